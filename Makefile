@@ -1,0 +1,61 @@
+# Entry points of pole_quad (see README.md). The catkin workspace lives in $(WS), with
+# this repository linked as $(WS)/src/pole_quad; several workspaces can coexist
+# (make test WS=.ws_other) so that parallel builds do not trample each other.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+WS ?= .catkin_ws
+JOBS ?= 2
+BUILD_TYPE ?= Release
+ROOT := $(abspath .)
+WS_ABS := $(abspath $(WS))
+# The ROS tools use /usr/bin/python3; a pyenv python3 earlier on PATH breaks catkin's generators.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export ROS_HOME ?= $(WS_ABS)/ros_home
+export ROS_LOG_DIR ?= $(WS_ABS)/ros_home/log
+# Debian's ROS lives in /usr: there is no /opt/ros setup file to source before building.
+CATKIN_MAKE := cd $(WS_ABS) && catkin_make -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPYTHON_EXECUTABLE=/usr/bin/python3
+DEVEL := source $(WS_ABS)/devel/setup.bash
+SIM := $(WS_ABS)/devel/lib/pole_quad/pole_quad_sim
+
+.PHONY: all deps workspace build test bench demo lint format clean
+
+all: build
+
+deps:
+	@$(ROOT)/scripts/install_deps
+
+workspace:
+	@mkdir -p $(WS_ABS)/src
+	@[ -L $(WS_ABS)/src/pole_quad ] || ln -sfn $(ROOT) $(WS_ABS)/src/pole_quad
+
+build: deps workspace
+	$(CATKIN_MAKE) -j$(JOBS)
+
+# Builds everything, runs every gtest and rostest, prints catkin_test_results' summary
+# and a closing "N passed, M failed" line; exits non-zero on any failure.
+test: build
+	@rm -rf $(WS_ABS)/build/test_results
+	$(CATKIN_MAKE) -j$(JOBS) tests
+	$(CATKIN_MAKE) -j1 run_tests 2>&1 | tee $(WS_ABS)/run_tests.log | grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|FAILURE|Error|rostest' || true
+	@$(ROOT)/scripts/test_summary $(WS_ABS)/build/test_results
+
+bench: build
+	$(CATKIN_MAKE) -j$(JOBS) bench
+	@for b in $(WS_ABS)/devel/lib/pole_quad/bench_*; do \
+	  echo "=== $$(basename $$b)"; $$b --benchmark_min_time=0.2 || exit 1; done
+
+# The main job. Until the software-in-the-loop flight exists this is the paper's Fig. 6
+# simulation (horizontal EKF on perturbed lines, 50 Monte-Carlo runs).
+demo: build
+	@mkdir -p $(ROOT)/demo_output
+	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6
+	@echo "demo outputs: $(ROOT)/demo_output/fig6/metrics.json and fig6.png"
+
+lint:
+	cd $(WS_ABS)/src && catkin_lint --strict -W2 pole_quad
+
+format:
+	@find include src test bench -name '*.h' -o -name '*.cpp' | xargs clang-format -i
+
+clean:
+	rm -rf $(WS_ABS) $(ROOT)/demo_output

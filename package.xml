@@ -1,0 +1,50 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>pole_quad</name>
+  <version>0.1.0</version>
+  <description>
+    100 Hz monocular position-based visual servoing that holds a quadrotor about a
+    metre from a vertical pole (Sa and Corke): Hough bootstrap and RANSAC line
+    tracker, Plücker-line EKF fused with IMU, altitude Kalman filter, nested PI/P
+    control and a MikroKopter serial bridge, as nodelets, with an offline and a
+    software-in-the-loop simulator.
+  </description>
+  <maintainer email="maintainers@users.noreply.polequad.example">pole_quad maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <build_depend>message_generation</build_depend>
+  <build_export_depend>message_runtime</build_export_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>cv_bridge</depend>
+  <depend>image_transport</depend>
+  <depend>camera_info_manager</depend>
+  <depend>rosbag</depend>
+  <depend>eigen</depend>
+  <depend>libopencv-dev</depend>
+  <depend>visp</depend>
+  <depend>boost</depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
+</package>
