@@ -14,7 +14,7 @@ find_package(catkin REQUIRED COMPONENTS ${POLE_QUAD_CATKIN_DEPS})
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(VISP QUIET COMPONENTS visp_core visp_me)
-find_package(Boost REQUIRED COMPONENTS system filesystem)
+find_package(Boost REQUIRED COMPONENTS system filesystem program_options)
 find_package(Threads REQUIRED)
 
 # Sources are collected by naming convention so that adding a component is adding a file:

@@ -73,9 +73,8 @@ TEST(Plucker, MatrixProjectionOfEq7EqualsVectorForm) {
   std::uniform_real_distribution<double> u(-1, 1);
   const CameraIntrinsics cam;
   for (int i = 0; i < 200; ++i) {
-    const CameraPose pose =
-        poseAt(-1.2 + 0.3 * u(rng), 0.4 * u(rng), -1 + 0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng),
-               0.3 * u(rng));
+    const CameraPose pose = poseAt(-1.2 + 0.3 * u(rng), 0.4 * u(rng), -1 + 0.3 * u(rng),
+                                   0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng));
     const Eigen::Vector3d a(0.3 * u(rng), 0.3 * u(rng), 0.5 * u(rng));
     const Eigen::Vector3d b = a + Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), 1.0);
     const Eigen::Vector3d l7 =

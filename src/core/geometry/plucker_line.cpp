@@ -28,8 +28,8 @@ Eigen::Vector3d projectPluckerLine(const CameraIntrinsics& intrinsics, const Cam
                                    const PluckerLine& line) {
   // Normal of the plane through the camera centre and the line, in camera coordinates;
   // the image line in pixels is K^-T times it.
-  const Eigen::Vector3d n = pose.world_from_camera.transpose() *
-                            (line.moment - pose.position_m.cross(line.direction));
+  const Eigen::Vector3d n =
+      pose.world_from_camera.transpose() * (line.moment - pose.position_m.cross(line.direction));
   return intrinsics.K().transpose().inverse() * n;
 }
 

@@ -45,8 +45,7 @@ bool projectPoleEdges(const CameraIntrinsics& camera, const PoleParams& pole, do
     const double dalpha_dratio = 1.0 / (1.0 + ratio * ratio);
     const Eigen::RowVector3d dalpha_dn =
         dalpha_dratio * Eigen::RowVector3d(k * n.y() / (n.x() * n.x()), -k / n.x(), 0.0);
-    const Eigen::RowVector3d dbeta_dn(camera.fx * n.z() / (n.x() * n.x()), 0.0,
-                                      -camera.fx / n.x());
+    const Eigen::RowVector3d dbeta_dn(camera.fx * n.z() / (n.x() * n.x()), 0.0, -camera.fx / n.x());
     view->jacobian.row(2 * i) = dalpha_dn * dn;
     view->jacobian.row(2 * i + 1) = dbeta_dn * dn;
   }

@@ -1,0 +1,108 @@
+// Horizontal-plane EKF of section IV-A: state W[x, y, vx, vy, roll, pitch] (eq. 10),
+// constant-acceleration process driven by the IMU's acceleration rotated into W and its
+// Euler rates (eq. 11-13), measurements the two tracked pole edges through the Plucker
+// projection (eq. 14-18, analytic Jacobian) and the IMU attitude (eq. 19-20).
+//
+// Time policy (one place): the filter holds the time of its state. predict(t) moves it
+// forward; an update stamped later than the state first predicts with the last input; a
+// measurement or prediction stamped earlier than the state is refused and counted as
+// kStale, never applied as if current. At 100 Hz a late frame is worth less than the
+// bookkeeping of re-propagation; the counter shows whether the transport reorders.
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+
+#include "pole_quad/estimation/estimation_params.h"
+#include "pole_quad/estimation/imu_sample.h"
+#include "pole_quad/estimation/measurement_outcome.h"
+#include "pole_quad/geometry/image_line.h"
+
+namespace pole_quad {
+namespace estimation {
+
+// The two tracked edges of one frame (left, right), in (alpha, beta) form.
+struct LineMeasurement {
+  double stamp_s = 0.0;
+  std::array<geometry::ImageLine, 2> lines;
+  // Tracker covariances of (alpha, beta) [rad^2, rad px; rad px, px^2]; used only when
+  // HorizontalEkfParams::use_tracker_covariance is set.
+  std::array<Eigen::Matrix2d, 2> covariance = {Eigen::Matrix2d::Identity(),
+                                               Eigen::Matrix2d::Identity()};
+  std::array<bool, 2> valid = {true, true};
+};
+
+class HorizontalEkf {
+ public:
+  enum Index { kX = 0, kY, kVx, kVy, kRoll, kPitch };
+  static constexpr int kStateSize = 6;
+  using State = Eigen::Matrix<double, 6, 1>;
+  using Covariance = Eigen::Matrix<double, 6, 6>;
+  // b_k of eq. 10: [ax_W, ay_W, roll_rate, pitch_rate].
+  using Input = Eigen::Vector4d;
+
+  explicit HorizontalEkf(const HorizontalEkfParams& params = HorizontalEkfParams());
+
+  // New parameters apply from the next call (no jump in the state).
+  void setParams(const HorizontalEkfParams& params);
+  const HorizontalEkfParams& params() const { return params_; }
+
+  void initialize(double t, const State& x, const Covariance& P);
+  // Initial x, y from the two edges by Gauss-Newton on h_cam (the bootstrap's "pinhole
+  // model" step), attitude from the IMU, velocity zero. False if the lines admit no pose.
+  bool initializeFromLines(const LineMeasurement& z, const ImuSample& imu);
+  void reset();
+  bool initialized() const { return initialized_; }
+
+  // Eq. 10-13 with b_k from an IMU sample (eq. 12 and eq. 4, evaluated at the estimated
+  // roll and pitch, the sample's yaw), including the input's dependence on the attitude
+  // in the transition Jacobian.
+  Outcome predict(double t, const ImuSample& imu);
+  // Eq. 10-13 with a given input (no attitude dependence).
+  Outcome predict(double t, const Input& b);
+
+  // Eq. 14-18, each edge its own 2-D update with its own gate. yaw_rad: heading, which
+  // the filter does not estimate (the paper's assumption: controlled independently).
+  std::array<Outcome, 2> updateLines(const LineMeasurement& z, double yaw_rad);
+  // Eq. 19-20.
+  Outcome updateAttitude(double t, double roll_rad, double pitch_rad);
+
+  // The paper's synchronous cycle at a camera frame: predict to the frame's stamp with
+  // the most recent IMU sample, fuse the lines (none when the frame is missing: an
+  // IMU-only step) and the IMU attitude.
+  struct CycleResult {
+    Outcome predict = Outcome::kAccepted;
+    std::array<Outcome, 2> lines = {Outcome::kNotInitialized, Outcome::kNotInitialized};
+    Outcome attitude = Outcome::kNotInitialized;
+  };
+  CycleResult step(double t, const ImuSample& latest_imu, const LineMeasurement* lines,
+                   bool fuse_imu_attitude = true);
+
+  double time() const { return time_; }
+  const State& state() const { return x_; }
+  const Covariance& covariance() const { return P_; }
+  const OutcomeCounters& predictCounters() const { return predict_counters_; }
+  const OutcomeCounters& lineCounters() const { return line_counters_; }
+  const OutcomeCounters& attitudeCounters() const { return attitude_counters_; }
+  // NIS of the last accepted update of each edge (for consistency checks).
+  const std::array<double, 2>& lastLineNis() const { return last_line_nis_; }
+
+ private:
+  Outcome propagate(double t, const Input& b, const Eigen::Matrix<double, 4, 6>& db_dx);
+  Input input(const ImuSample& imu, Eigen::Matrix<double, 4, 6>* db_dx) const;
+  Outcome bringTo(double t);
+  void updateGates();
+
+  HorizontalEkfParams params_;
+  bool initialized_ = false;
+  double time_ = 0.0;
+  State x_ = State::Zero();
+  Covariance P_ = Covariance::Identity();
+  Input last_input_ = Input::Zero();
+  double gate2_ = 0.0;  // chi-square threshold, 2 dof
+  OutcomeCounters predict_counters_, line_counters_, attitude_counters_;
+  std::array<double, 2> last_line_nis_ = {0.0, 0.0};
+};
+
+}  // namespace estimation
+}  // namespace pole_quad

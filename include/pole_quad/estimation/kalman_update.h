@@ -1,0 +1,53 @@
+// One linearised Kalman measurement update shared by both filters: chi-square gate on the
+// normalised innovation, then the Joseph-form covariance update, which keeps P symmetric
+// positive definite in floating point where the short form (I - KH) P drifts.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include "pole_quad/estimation/measurement_outcome.h"
+
+namespace pole_quad {
+namespace estimation {
+
+template <int N, int M>
+struct UpdateResult {
+  Outcome outcome = Outcome::kAccepted;
+  double nis = 0.0;  // normalised innovation squared, y^T S^-1 y
+};
+
+// x, P: state and covariance, updated in place when accepted.
+// innovation: z - h(x); H: dh/dx; R: measurement covariance; gate: chi-square threshold
+// (<= 0 disables gating).
+template <int N, int M>
+UpdateResult<N, M> kalmanUpdate(Eigen::Matrix<double, N, 1>* x, Eigen::Matrix<double, N, N>* P,
+                                const Eigen::Matrix<double, M, 1>& innovation,
+                                const Eigen::Matrix<double, M, N>& H,
+                                const Eigen::Matrix<double, M, M>& R, double gate) {
+  UpdateResult<N, M> result;
+  if (!innovation.allFinite() || !H.allFinite() || !R.allFinite()) {
+    result.outcome = Outcome::kNonFinite;
+    return result;
+  }
+  const Eigen::Matrix<double, N, M> PHt = (*P) * H.transpose();
+  const Eigen::Matrix<double, M, M> S = H * PHt + R;
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  if (llt.info() != Eigen::Success) {
+    result.outcome = Outcome::kNonFinite;
+    return result;
+  }
+  result.nis = innovation.dot(llt.solve(innovation));
+  if (gate > 0.0 && !(result.nis <= gate)) {
+    result.outcome = Outcome::kGated;
+    return result;
+  }
+  const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
+  *x += K * innovation;
+  const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
+  *P = IKH * (*P) * IKH.transpose() + K * R * K.transpose();
+  *P = 0.5 * (*P + P->transpose());
+  return result;
+}
+
+}  // namespace estimation
+}  // namespace pole_quad

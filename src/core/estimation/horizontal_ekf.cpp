@@ -1,0 +1,288 @@
+#include "pole_quad/estimation/horizontal_ekf.h"
+
+#include <cmath>
+
+#include "pole_quad/estimation/chi_square.h"
+#include "pole_quad/estimation/kalman_update.h"
+#include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/geometry/rotations.h"
+
+namespace pole_quad {
+namespace estimation {
+
+namespace {
+
+// Time stamps closer than this are the same instant (stamps arrive as ROS times).
+constexpr double kSameTimeS = 1e-6;
+
+double wrapHalfPi(double a) {
+  // alpha lives in (-pi/2, pi/2): a line and its reverse are the same line.
+  while (a > M_PI / 2) a -= M_PI;
+  while (a <= -M_PI / 2) a += M_PI;
+  return a;
+}
+
+}  // namespace
+
+HorizontalEkf::HorizontalEkf(const HorizontalEkfParams& params) { setParams(params); }
+
+void HorizontalEkf::setParams(const HorizontalEkfParams& params) {
+  params_ = params;
+  updateGates();
+}
+
+void HorizontalEkf::updateGates() { gate2_ = chiSquareQuantile(params_.gate_probability, 2); }
+
+void HorizontalEkf::initialize(double t, const State& x, const Covariance& P) {
+  time_ = t;
+  x_ = x;
+  P_ = 0.5 * (P + P.transpose());
+  last_input_.setZero();
+  initialized_ = true;
+}
+
+void HorizontalEkf::reset() {
+  initialized_ = false;
+  last_input_.setZero();
+}
+
+bool HorizontalEkf::initializeFromLines(const LineMeasurement& z, const ImuSample& imu) {
+  if (!z.valid[0] || !z.valid[1] || !imu.finite() || !std::isfinite(z.stamp_s)) return false;
+  const geometry::CameraIntrinsics& cam = params_.camera;
+  const double r = 0.5 * params_.pole.diameter_m;
+  const double width_px = z.lines[1].beta - z.lines[0].beta;
+  if (!(width_px > 0.5) || !(r > 0.0)) return false;
+  const double roll = imu.attitude_rad[0], pitch = imu.attitude_rad[1], yaw = imu.attitude_rad[2];
+
+  // Pinhole guess: range from the pole's apparent width, bearing from its centre column.
+  const double half_angle = std::atan(0.5 * width_px / cam.fx);
+  const double range = r / std::sin(half_angle);
+  const double bearing =
+      yaw + std::atan((0.5 * (z.lines[0].beta + z.lines[1].beta) - cam.u0) / cam.fx);
+  Eigen::Vector2d p(-range * std::cos(bearing), -range * std::sin(bearing));
+
+  // Gauss-Newton on the four line parameters for (x, y), attitude held at the IMU's.
+  Eigen::Vector4d meas(z.lines[0].alpha, z.lines[0].beta, z.lines[1].alpha, z.lines[1].beta);
+  const Eigen::Vector4d w(1.0 / params_.line_alpha_sigma_rad, 1.0 / params_.line_beta_sigma_px,
+                          1.0 / params_.line_alpha_sigma_rad, 1.0 / params_.line_beta_sigma_px);
+  for (int it = 0; it < 10; ++it) {
+    geometry::PoleView view;
+    if (!geometry::projectPoleEdges(cam, params_.pole, p.x(), p.y(), roll, pitch, yaw, &view)) {
+      return false;
+    }
+    Eigen::Vector4d res = meas - Eigen::Vector4d(view.lines[0].alpha, view.lines[0].beta,
+                                                 view.lines[1].alpha, view.lines[1].beta);
+    res[0] = wrapHalfPi(res[0]);
+    res[2] = wrapHalfPi(res[2]);
+    const Eigen::Matrix<double, 4, 2> J = w.asDiagonal() * view.jacobian.leftCols<2>();
+    const Eigen::Vector2d step =
+        (J.transpose() * J).ldlt().solve(J.transpose() * w.cwiseProduct(res));
+    if (!step.allFinite()) return false;
+    p += step;
+    if (step.norm() < 1e-7) break;
+  }
+  if (!p.allFinite() || p.norm() <= r) return false;
+
+  State x0;
+  x0 << p.x(), p.y(), 0.0, 0.0, roll, pitch;
+  Covariance P0 = Covariance::Zero();
+  const double sp = params_.initial_position_sigma_m, sv = params_.initial_velocity_sigma_mps,
+               sa = params_.initial_attitude_sigma_rad;
+  P0.diagonal() << sp * sp, sp * sp, sv * sv, sv * sv, sa * sa, sa * sa;
+  initialize(z.stamp_s, x0, P0);
+  return true;
+}
+
+HorizontalEkf::Input HorizontalEkf::input(const ImuSample& imu,
+                                          Eigen::Matrix<double, 4, 6>* db_dx) const {
+  const double roll = x_[kRoll], pitch = x_[kPitch], yaw = imu.attitude_rad[2];
+  const Eigen::Matrix3d rx = geometry::rotX(roll), ry = geometry::rotY(pitch),
+                        rz = geometry::rotZ(yaw);
+  const Eigen::Vector3d rz_f = rz * imu.specific_force_mps2;
+  // Eq. 12: a_W = WRB f_B + g e_z.
+  const Eigen::Vector3d a = rx * ry * rz_f + Eigen::Vector3d(0, 0, params_.gravity_mps2);
+  const Eigen::Vector3d da_droll = geometry::rotXDerivative(roll) * ry * rz_f;
+  const Eigen::Vector3d da_dpitch = rx * geometry::rotYDerivative(pitch) * rz_f;
+  // Eq. 4, first two rows, and their derivatives.
+  const Eigen::Vector3d& w = imu.body_rates_radps;
+  const double sr = std::sin(roll), cr = std::cos(roll), tp = std::tan(pitch), cp = std::cos(pitch);
+  const double roll_rate = w[0] + sr * tp * w[1] + cr * tp * w[2];
+  const double pitch_rate = cr * w[1] - sr * w[2];
+  db_dx->setZero();
+  db_dx->block<2, 1>(0, kRoll) = da_droll.head<2>();
+  db_dx->block<2, 1>(0, kPitch) = da_dpitch.head<2>();
+  (*db_dx)(2, kRoll) = cr * tp * w[1] - sr * tp * w[2];
+  (*db_dx)(2, kPitch) = (sr * w[1] + cr * w[2]) / (cp * cp);
+  (*db_dx)(3, kRoll) = -sr * w[1] - cr * w[2];
+  return Input(a.x(), a.y(), roll_rate, pitch_rate);
+}
+
+Outcome HorizontalEkf::predict(double t, const ImuSample& imu) {
+  if (!initialized_) {
+    predict_counters_.add(Outcome::kNotInitialized);
+    return Outcome::kNotInitialized;
+  }
+  if (!imu.finite()) {
+    predict_counters_.add(Outcome::kNonFinite);
+    return Outcome::kNonFinite;
+  }
+  Eigen::Matrix<double, 4, 6> db_dx;
+  const Input b = input(imu, &db_dx);
+  return propagate(t, b, db_dx);
+}
+
+Outcome HorizontalEkf::predict(double t, const Input& b) {
+  if (!initialized_) {
+    predict_counters_.add(Outcome::kNotInitialized);
+    return Outcome::kNotInitialized;
+  }
+  return propagate(t, b, Eigen::Matrix<double, 4, 6>::Zero());
+}
+
+Outcome HorizontalEkf::propagate(double t, const Input& b,
+                                 const Eigen::Matrix<double, 4, 6>& db_dx) {
+  Outcome o = Outcome::kAccepted;
+  const double dt = t - time_;
+  if (!std::isfinite(t) || !b.allFinite() || !db_dx.allFinite()) {
+    o = Outcome::kNonFinite;
+  } else if (dt < -kSameTimeS) {
+    o = Outcome::kStale;
+  } else if (dt > params_.max_predict_dt_s) {
+    o = Outcome::kOutOfRange;
+  }
+  predict_counters_.add(o);
+  if (o != Outcome::kAccepted) return o;
+  last_input_ = b;
+  if (dt <= kSameTimeS) return o;
+
+  // Eq. 11: A and B.
+  const double dt2 = 0.5 * dt * dt;
+  Eigen::Matrix<double, 6, 4> B = Eigen::Matrix<double, 6, 4>::Zero();
+  B(kX, 0) = dt2;
+  B(kY, 1) = dt2;
+  B(kVx, 0) = dt;
+  B(kVy, 1) = dt;
+  B(kRoll, 2) = dt;
+  B(kPitch, 3) = dt;
+  Covariance F = Covariance::Identity();
+  F(kX, kVx) = dt;
+  F(kY, kVy) = dt;
+  x_ = F * x_ + B * b;  // eq. 10
+  F += B * db_dx;
+
+  // Eq. 13 from densities: white acceleration (integrated twice) and Euler-rate noise.
+  const double qa = params_.accel_noise_density * params_.accel_noise_density;
+  const double qr = params_.euler_rate_noise_density * params_.euler_rate_noise_density;
+  Covariance Q = Covariance::Zero();
+  for (int axis = 0; axis < 2; ++axis) {
+    Q(kX + axis, kX + axis) = qa * dt * dt * dt / 3.0;
+    Q(kX + axis, kVx + axis) = Q(kVx + axis, kX + axis) = qa * dt * dt / 2.0;
+    Q(kVx + axis, kVx + axis) = qa * dt;
+  }
+  Q(kRoll, kRoll) = Q(kPitch, kPitch) = qr * dt;
+  const double pw = params_.position_random_walk, vw = params_.velocity_random_walk,
+               aw = params_.attitude_random_walk;
+  Q.diagonal() +=
+      dt * (Eigen::Matrix<double, 6, 1>() << pw * pw, pw * pw, vw * vw, vw * vw, aw * aw, aw * aw)
+               .finished();
+  P_ = F * P_ * F.transpose() + Q;
+  P_ = 0.5 * (P_ + P_.transpose());
+  time_ = t;
+  return o;
+}
+
+Outcome HorizontalEkf::bringTo(double t) {
+  if (!initialized_) return Outcome::kNotInitialized;
+  if (!std::isfinite(t)) return Outcome::kNonFinite;
+  if (t < time_ - kSameTimeS) return Outcome::kStale;
+  if (t > time_ + kSameTimeS) return propagate(t, last_input_, Eigen::Matrix<double, 4, 6>::Zero());
+  return Outcome::kAccepted;
+}
+
+std::array<Outcome, 2> HorizontalEkf::updateLines(const LineMeasurement& z, double yaw_rad) {
+  std::array<Outcome, 2> out = {Outcome::kAccepted, Outcome::kAccepted};
+  Outcome pre = bringTo(z.stamp_s);
+  if (pre == Outcome::kAccepted && !std::isfinite(yaw_rad)) pre = Outcome::kNonFinite;
+  for (int i = 0; i < 2; ++i) {
+    if (!z.valid[i]) {
+      out[i] = Outcome::kNotInitialized;  // nothing offered for this edge: not counted
+      continue;
+    }
+    if (pre != Outcome::kAccepted) {
+      out[i] = pre;
+      line_counters_.add(pre);
+      continue;
+    }
+    const geometry::ImageLine& l = z.lines[i];
+    Eigen::Matrix2d R;
+    if (params_.use_tracker_covariance) {
+      const double fa = params_.line_sigma_floor_fraction * params_.line_alpha_sigma_rad;
+      const double fb = params_.line_sigma_floor_fraction * params_.line_beta_sigma_px;
+      R = z.covariance[i];
+      R(0, 0) += fa * fa;
+      R(1, 1) += fb * fb;
+    } else {
+      R = Eigen::Vector2d(params_.line_alpha_sigma_rad * params_.line_alpha_sigma_rad,
+                          params_.line_beta_sigma_px * params_.line_beta_sigma_px)
+              .asDiagonal();
+    }
+    if (!std::isfinite(l.alpha) || !std::isfinite(l.beta) || !R.allFinite()) {
+      out[i] = Outcome::kNonFinite;
+      line_counters_.add(out[i]);
+      continue;
+    }
+    // Re-linearise for each edge: the second sees the first's correction.
+    geometry::PoleView view;
+    if (!geometry::projectPoleEdges(params_.camera, params_.pole, x_[kX], x_[kY], x_[kRoll],
+                                    x_[kPitch], yaw_rad, &view)) {
+      out[i] = Outcome::kNoView;
+      line_counters_.add(out[i]);
+      continue;
+    }
+    const Eigen::Vector2d innovation(wrapHalfPi(l.alpha - view.lines[i].alpha),
+                                     l.beta - view.lines[i].beta);
+    Eigen::Matrix<double, 2, 6> H = Eigen::Matrix<double, 2, 6>::Zero();
+    H.col(kX) = view.jacobian.block<2, 1>(2 * i, 0);
+    H.col(kY) = view.jacobian.block<2, 1>(2 * i, 1);
+    H.col(kRoll) = view.jacobian.block<2, 1>(2 * i, 2);
+    H.col(kPitch) = view.jacobian.block<2, 1>(2 * i, 3);
+    const auto r = kalmanUpdate<6, 2>(&x_, &P_, innovation, H, R, gate2_);
+    out[i] = r.outcome;
+    if (r.outcome == Outcome::kAccepted) last_line_nis_[i] = r.nis;
+    line_counters_.add(out[i]);
+  }
+  return out;
+}
+
+Outcome HorizontalEkf::updateAttitude(double t, double roll, double pitch) {
+  Outcome o = bringTo(t);
+  if (o == Outcome::kAccepted && (!std::isfinite(roll) || !std::isfinite(pitch))) {
+    o = Outcome::kNonFinite;
+  }
+  if (o == Outcome::kAccepted) {
+    // Eq. 20 (the printed H_IMU has its ones one column early; roll and pitch are the
+    // fifth and sixth states of eq. 10).
+    Eigen::Matrix<double, 2, 6> H = Eigen::Matrix<double, 2, 6>::Zero();
+    H(0, kRoll) = 1.0;
+    H(1, kPitch) = 1.0;
+    const double s2 = params_.imu_attitude_sigma_rad * params_.imu_attitude_sigma_rad;
+    const Eigen::Matrix2d R = Eigen::Vector2d(s2, s2).asDiagonal();
+    const Eigen::Vector2d innovation(roll - x_[kRoll], pitch - x_[kPitch]);
+    o = kalmanUpdate<6, 2>(&x_, &P_, innovation, H, R, gate2_).outcome;
+  }
+  attitude_counters_.add(o);
+  return o;
+}
+
+HorizontalEkf::CycleResult HorizontalEkf::step(double t, const ImuSample& imu,
+                                               const LineMeasurement* lines,
+                                               bool fuse_imu_attitude) {
+  CycleResult r;
+  r.predict = predict(t, imu);
+  if (lines != nullptr) r.lines = updateLines(*lines, imu.attitude_rad[2]);
+  if (fuse_imu_attitude) r.attitude = updateAttitude(t, imu.attitude_rad[0], imu.attitude_rad[1]);
+  return r;
+}
+
+}  // namespace estimation
+}  // namespace pole_quad
