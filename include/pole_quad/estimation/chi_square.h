@@ -1,7 +1,7 @@
 // Chi-square quantiles for innovation gating and for the NEES consistency band.
-// Hand-written (Wilson-Hilferty cube-root approximation, exact for 2 degrees of freedom)
-// because the core links only Eigen and OpenCV; WH is within 0.6% of the exact quantile
-// for dof >= 1 at p in [0.01, 0.999], far finer than any gate needs.
+// Hand-written because the core links only Eigen and OpenCV: exact for 1 and 2 degrees of
+// freedom (the gates), the Wilson-Hilferty cube-root approximation above that, within
+// 0.5% of the exact quantile for dof >= 3 at p in [0.01, 0.999] (the NEES band).
 #pragma once
 
 namespace pole_quad {

@@ -48,8 +48,9 @@ struct HorizontalEkfParams {
 };
 
 struct AltitudeKfParams {
-  // White acceleration input noise [m/s^2/sqrt(Hz)] on the rotated IMU z-acceleration.
-  double accel_noise_density = 0.3;
+  // White acceleration input noise [m/s^2/sqrt(Hz)] on the rotated IMU z-acceleration;
+  // 0.08 covers the paper's 0.5 m/s^2 per sample at 70 Hz (0.06) with a margin.
+  double accel_noise_density = 0.08;
   // Random walk on the accelerometer's z bias is not modelled; a small velocity random
   // walk absorbs it [m/s/sqrt(s)].
   double velocity_random_walk = 0.05;

@@ -25,6 +25,10 @@ double normalQuantile(double p) {
 
 double chiSquareQuantile(double p, int dof) {
   if (!(p > 0.0 && p < 1.0) || dof < 1) return std::nan("");
+  if (dof == 1) {  // square of a standard normal, exact
+    const double z = normalQuantile(0.5 * (1.0 + p));
+    return z * z;
+  }
   if (dof == 2) return -2.0 * std::log(1.0 - p);  // exponential distribution, exact
   const double k = dof;
   const double z = normalQuantile(p);

@@ -1,0 +1,246 @@
+// Horizontal EKF (eq. 10-20): convergence, bootstrap initialisation, every bad input
+// counted by reason, and covariance health over a 10-minute run.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <random>
+
+#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/geometry/pole_projection.h"
+
+using namespace pole_quad;
+using estimation::HorizontalEkf;
+using estimation::Outcome;
+
+namespace {
+
+constexpr double kG = 9.81;
+
+estimation::ImuSample hoverImu(double t) {
+  estimation::ImuSample s;
+  s.stamp_s = t;
+  s.specific_force_mps2 = Eigen::Vector3d(0, 0, -kG);
+  return s;
+}
+
+estimation::LineMeasurement linesAt(double t, double x, double y, double roll = 0,
+                                    double pitch = 0) {
+  geometry::PoleView view;
+  EXPECT_TRUE(geometry::projectPoleEdges(geometry::CameraIntrinsics(), geometry::PoleParams(), x, y,
+                                         roll, pitch, 0.0, &view));
+  estimation::LineMeasurement z;
+  z.stamp_s = t;
+  z.lines = view.lines;
+  return z;
+}
+
+// The tracker's sub-pixel noise rather than the paper's simulated 1 deg / 4 px.
+constexpr double kAlphaSigma = 0.0035, kBetaSigma = 0.5;
+
+HorizontalEkf hoveringFilter(double x = -1.2, double y = 0.0) {
+  estimation::HorizontalEkfParams p;
+  p.line_alpha_sigma_rad = kAlphaSigma;
+  p.line_beta_sigma_px = kBetaSigma;
+  HorizontalEkf ekf(p);
+  HorizontalEkf::State x0;
+  x0 << x, y, 0, 0, 0, 0;
+  HorizontalEkf::Covariance P0 = HorizontalEkf::Covariance::Identity() * 1e-4;
+  ekf.initialize(0.0, x0, P0);
+  return ekf;
+}
+
+}  // namespace
+
+TEST(HorizontalEkf, InitialisesFromTwoLinesByPinholeModel) {
+  HorizontalEkf ekf;
+  estimation::ImuSample imu = hoverImu(0.0);
+  imu.attitude_rad = Eigen::Vector3d(0.05, -0.04, 0.1);
+  const auto z = linesAt(0.0, -1.35, 0.22, 0.05, -0.04);
+  // The lines were made with yaw 0 but the IMU says 0.1 rad: re-project with that yaw.
+  geometry::PoleView view;
+  ASSERT_TRUE(geometry::projectPoleEdges(geometry::CameraIntrinsics(), geometry::PoleParams(),
+                                         -1.35, 0.22, 0.05, -0.04, 0.1, &view));
+  estimation::LineMeasurement zy = z;
+  zy.lines = view.lines;
+  ASSERT_TRUE(ekf.initializeFromLines(zy, imu));
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kX], -1.35, 1e-6);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kY], 0.22, 1e-6);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kRoll], 0.05, 1e-12);
+}
+
+TEST(HorizontalEkf, InitialisationRefusesImpossibleLinePairs) {
+  HorizontalEkf ekf;
+  auto z = linesAt(0.0, -1.2, 0.0);
+  std::swap(z.lines[0], z.lines[1]);  // right edge left of the left one: no pole width
+  EXPECT_FALSE(ekf.initializeFromLines(z, hoverImu(0.0)));
+  z = linesAt(0.0, -1.2, 0.0);
+  z.valid[1] = false;  // one edge only
+  EXPECT_FALSE(ekf.initializeFromLines(z, hoverImu(0.0)));
+  EXPECT_FALSE(ekf.initialized());
+}
+
+TEST(HorizontalEkf, ConvergesToTheTruePositionFromAWrongStart) {
+  HorizontalEkf ekf = hoveringFilter(-1.1, 0.05);
+  HorizontalEkf::Covariance P0 = HorizontalEkf::Covariance::Zero();
+  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-3, 1e-3;
+  ekf.initialize(0.0, ekf.state(), P0);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  for (int k = 1; k <= 300; ++k) {
+    const double t = 0.01 * k;
+    auto z = linesAt(t, -1.2, 0.0);
+    for (auto& l : z.lines) {
+      l.alpha += kAlphaSigma * n(rng);
+      l.beta += kBetaSigma * n(rng);
+    }
+    ekf.step(t, hoverImu(t - 0.01), &z);
+  }
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kX], -1.2, 0.02);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kY], 0.0, 0.005);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kVx], 0.0, 0.05);
+  EXPECT_EQ(ekf.lineCounters().count(Outcome::kAccepted), 600u);
+}
+
+TEST(HorizontalEkf, NonFiniteLineIsRejectedAndCountedNeverAbsorbed) {
+  HorizontalEkf ekf = hoveringFilter();
+  auto z = linesAt(0.01, -1.2, 0.0);
+  z.lines[0].beta = NAN;  // a tracker bug upstream
+  z.lines[1].alpha = INFINITY;
+  const auto out = ekf.updateLines(z, 0.0);
+  EXPECT_EQ(out[0], Outcome::kNonFinite);
+  EXPECT_EQ(out[1], Outcome::kNonFinite);
+  EXPECT_EQ(ekf.lineCounters().count(Outcome::kNonFinite), 2u);
+  EXPECT_TRUE(ekf.state().allFinite());
+  EXPECT_TRUE(ekf.covariance().allFinite());
+  // NaN yaw: refused for both edges.
+  EXPECT_EQ(ekf.updateLines(linesAt(0.02, -1.2, 0.0), NAN)[0], Outcome::kNonFinite);
+}
+
+TEST(HorizontalEkf, NonFiniteImuIsRefusedByPredictAndAttitudeUpdate) {
+  HorizontalEkf ekf = hoveringFilter();
+  estimation::ImuSample bad = hoverImu(0.0);
+  bad.specific_force_mps2.x() = NAN;  // a corrupted serial frame decoded as NaN
+  EXPECT_EQ(ekf.predict(0.01, bad), Outcome::kNonFinite);
+  EXPECT_EQ(ekf.updateAttitude(0.0, NAN, 0.0), Outcome::kNonFinite);
+  EXPECT_EQ(ekf.predictCounters().count(Outcome::kNonFinite), 1u);
+  EXPECT_EQ(ekf.attitudeCounters().count(Outcome::kNonFinite), 1u);
+  EXPECT_DOUBLE_EQ(ekf.time(), 0.0);
+  EXPECT_TRUE(ekf.state().allFinite());
+}
+
+TEST(HorizontalEkf, StaleFrameIsRefusedNotAppliedAsCurrent) {
+  HorizontalEkf ekf = hoveringFilter();
+  ASSERT_EQ(ekf.predict(0.10, hoverImu(0.09)), Outcome::kAccepted);
+  const HorizontalEkf::State before = ekf.state();
+  // A frame from 30 ms ago, arriving late (it would pull x towards -1.0 if applied).
+  const auto out = ekf.updateLines(linesAt(0.07, -1.0, 0.0), 0.0);
+  EXPECT_EQ(out[0], Outcome::kStale);
+  EXPECT_EQ(out[1], Outcome::kStale);
+  EXPECT_EQ(ekf.lineCounters().count(Outcome::kStale), 2u);
+  EXPECT_TRUE(ekf.state().isApprox(before));
+  // Prediction backwards in time is refused too.
+  EXPECT_EQ(ekf.predict(0.05, hoverImu(0.05)), Outcome::kStale);
+}
+
+TEST(HorizontalEkf, OutlierLineIsGatedAndTheOtherEdgeStillFused) {
+  HorizontalEkf ekf = hoveringFilter();
+  auto z = linesAt(0.01, -1.2, 0.0);
+  z.lines[0].beta += 60.0;  // locked on a background edge 60 px away
+  const auto out = ekf.updateLines(z, 0.0);
+  EXPECT_EQ(out[0], Outcome::kGated);
+  EXPECT_EQ(out[1], Outcome::kAccepted);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kY], 0.0, 1e-3);
+}
+
+TEST(HorizontalEkf, MissingFrameRunsAnImuOnlyCycleWithGrowingUncertainty) {
+  HorizontalEkf ekf = hoveringFilter();
+  const double var_before = ekf.covariance()(0, 0);
+  estimation::ImuSample imu = hoverImu(0.0);
+  imu.specific_force_mps2.x() = 1.0;  // 1 m/s^2 forward, level
+  const auto r = ekf.step(0.01, imu, nullptr);
+  EXPECT_EQ(r.predict, Outcome::kAccepted);
+  EXPECT_EQ(r.attitude, Outcome::kAccepted);
+  EXPECT_GT(ekf.covariance()(0, 0), var_before);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kVx], 0.01, 1e-9);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kX], -1.2 + 0.5 * 1e-4, 1e-9);
+}
+
+TEST(HorizontalEkf, HoverSpecificForceGivesNoAccelerationAtAnyAttitude) {
+  // Eq. 12: a level-equivalent hover (thrust along body -z balancing gravity) at a tilt
+  // accelerates the vehicle; the IMU reading of a vehicle at rest does not.
+  HorizontalEkf ekf = hoveringFilter();
+  HorizontalEkf::State x0 = ekf.state();
+  x0[HorizontalEkf::kRoll] = 0.1;
+  x0[HorizontalEkf::kPitch] = -0.15;
+  ekf.initialize(0.0, x0, ekf.covariance());
+  estimation::ImuSample rest = hoverImu(0.0);
+  rest.attitude_rad = Eigen::Vector3d(0.1, -0.15, 0.3);
+  const Eigen::Matrix3d wrb = (Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(-0.15, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))
+                                  .toRotationMatrix();
+  rest.specific_force_mps2 = wrb.transpose() * Eigen::Vector3d(0, 0, -kG);
+  ASSERT_EQ(ekf.predict(0.5, rest), Outcome::kAccepted);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kVx], 0.0, 1e-9);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kVy], 0.0, 1e-9);
+}
+
+TEST(HorizontalEkf, TooLongAGapIsRefusedAndTooFarBehindThePoleIsNoView) {
+  HorizontalEkf ekf = hoveringFilter();
+  EXPECT_EQ(ekf.predict(2.0, hoverImu(0.0)), Outcome::kOutOfRange);  // 2 s without IMU
+  EXPECT_EQ(ekf.predictCounters().count(Outcome::kOutOfRange), 1u);
+  // State inside the pole (a diverged filter): the line model cannot predict anything.
+  HorizontalEkf inside = hoveringFilter(-0.01, 0.0);
+  EXPECT_EQ(inside.updateLines(linesAt(0.0, -1.2, 0.0), 0.0)[0], Outcome::kNoView);
+  // Not initialised: everything is refused and counted as such.
+  HorizontalEkf fresh;
+  EXPECT_EQ(fresh.predict(0.1, hoverImu(0.0)), Outcome::kNotInitialized);
+  EXPECT_EQ(fresh.updateLines(linesAt(0.0, -1.2, 0.0), 0.0)[0], Outcome::kNotInitialized);
+}
+
+TEST(HorizontalEkf, ImuAttitudeUpdateCorrectsRollAndPitch) {
+  HorizontalEkf ekf = hoveringFilter();
+  ASSERT_EQ(ekf.updateAttitude(0.0, 0.02, -0.01), Outcome::kAccepted);
+  // Prior sigma 0.01 rad, IMU sigma 0.0087 rad: the estimate moves more than halfway.
+  EXPECT_GT(ekf.state()[HorizontalEkf::kRoll], 0.011);
+  EXPECT_LT(ekf.state()[HorizontalEkf::kPitch], -0.0055);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kVy], 0.0, 1e-12);  // eq. 20 touches only the angles
+}
+
+TEST(HorizontalEkf, CovarianceStaysSymmetricPositiveDefiniteOverTenMinutes) {
+  HorizontalEkf ekf = hoveringFilter();
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0, 1);
+  double min_eig = 1e9;
+  double max_asym = 0.0;
+  for (int k = 1; k <= 60000; ++k) {  // 10 min at 100 Hz
+    const double t = 0.01 * k;
+    estimation::ImuSample imu = hoverImu(t - 0.01);
+    for (int i = 0; i < 3; ++i) {
+      imu.specific_force_mps2[i] += 0.5 * n(rng);
+      imu.body_rates_radps[i] += 0.1 * n(rng);
+      if (i < 2) imu.attitude_rad[i] += 0.0087 * n(rng);
+    }
+    auto z = linesAt(t, -1.2, 0.0);
+    for (auto& l : z.lines) {
+      l.alpha += kAlphaSigma * n(rng);
+      l.beta += kBetaSigma * n(rng);
+    }
+    // Every 10th frame missing (IMU-only cycles), as with a flaky USB camera.
+    ekf.step(t, imu, k % 10 == 0 ? nullptr : &z);
+    if (k % 1000 == 0) {
+      const auto& P = ekf.covariance();
+      max_asym = std::max(max_asym, (P - P.transpose()).cwiseAbs().maxCoeff());
+      Eigen::SelfAdjointEigenSolver<HorizontalEkf::Covariance> es(P);
+      min_eig = std::min(min_eig, es.eigenvalues().minCoeff());
+    }
+  }
+  EXPECT_GT(min_eig, 0.0);
+  EXPECT_LT(max_asym, 1e-15);
+  EXPECT_TRUE(ekf.state().allFinite());
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kX], -1.2, 0.05);
+  // The filter keeps accepting: well under 1% of the lines gated over 10 minutes.
+  EXPECT_LT(ekf.lineCounters().count(Outcome::kGated),
+            0.01 * ekf.lineCounters().count(Outcome::kAccepted));
+}
