@@ -1,8 +1,14 @@
 // Chi-square quantiles (gates, NEES band), outcome counters and the sonar calibration fit.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
 
 #include "pole_quad/estimation/chi_square.h"
 #include "pole_quad/estimation/measurement_outcome.h"
@@ -69,4 +75,30 @@ TEST(SonarCalibration, DegenerateInputIsAClearError) {
   EXPECT_FALSE(flat.error.empty());
   EXPECT_FALSE(fitSonarCalibration({1.0, 2.0}, {1.0}).ok);  // length mismatch
   EXPECT_FALSE(fitSonarCalibration({}, {}).ok);
+}
+
+TEST(SonarCalibrationTool, FitsACsvAndRefusesABadOne) {
+  const std::string dir = "/tmp/pole_quad_sonar_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  {
+    std::ofstream csv(dir + "/good.csv");
+    csv << "raw_range_m,true_height_m,roll_rad,pitch_rad\n";
+    for (int i = 0; i < 50; ++i) {
+      const double h = 0.3 + 0.03 * i;
+      csv << (h - 0.02) / 0.98 << ',' << h << ",0,0\n";
+    }
+    std::ofstream bad(dir + "/bad.csv");
+    bad << "1.0,2.0,3.0\n";  // three columns: neither format
+  }
+  const std::string tool = std::string(POLE_QUAD_TOOL_DIR) + "/sonar_calibrate";
+  const std::string out = dir + "/out.yaml";
+  ASSERT_EQ(std::system((tool + " --csv " + dir + "/good.csv > " + out).c_str()), 0);
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("sonar_scale: 0.98"), std::string::npos) << text;
+  EXPECT_NE(text.find("sonar_offset_m: 0.02"), std::string::npos) << text;
+  EXPECT_NE(std::system((tool + " --csv " + dir + "/bad.csv 2>/dev/null").c_str()), 0);
+  EXPECT_NE(std::system((tool + " --csv " + dir + "/missing.csv 2>/dev/null").c_str()), 0);
+  EXPECT_NE(std::system((tool + " 2>/dev/null").c_str()), 0);  // neither --csv nor --bag
+  std::system(("rm -rf " + dir).c_str());
 }
