@@ -1,0 +1,108 @@
+// A stand-in MikroKopter FlightCtrl without ROS or clocks: consumes the bytes the onboard
+// computer sends and produces the bytes the FlightCtrl would put on the wire by a given
+// simulated time. Streams 'D' at the requested interval but never faster than the baud rate
+// allows (so the IMU rate is set by the link budget, Sec. VI-A), answers 'v' and 'a', applies
+// ExternControl to the eq. 23 attitude model, falls back to the RC input on Config = 0 or 5 s
+// without 'b', and injects faults on request (garbage, bad CRCs, truncated frames, a hang).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <random>
+#include <string>
+
+#include "pole_quad/mikrokopter/messages.h"
+#include "pole_quad/mikrokopter/stream_decoder.h"
+#include "pole_quad/sim/attitude_model.h"
+#include "pole_quad/sim/simulated_flight_ctrl_params.h"
+
+namespace pole_quad {
+namespace sim {
+
+struct SimulatedFlightCtrlStats {
+  uint64_t debug_frames_sent = 0;  // every D frame put on the wire, faulty ones included
+  uint64_t replies_sent = 0;       // V, A, B
+  uint64_t commands_received = 0;  // valid 'b' frames
+  uint64_t garbage_bytes_sent = 0;
+  uint64_t bad_crc_frames_sent = 0;
+  uint64_t truncated_frames_sent = 0;
+  uint64_t rx_discarded_bytes = 0;  // input dropped while hung
+};
+
+class SimulatedFlightCtrl {
+ public:
+  using CommandHandler = std::function<void(const mikrokopter::ExternControl&, double t_s)>;
+
+  explicit SimulatedFlightCtrl(const SimulatedFlightCtrlParams& params = {});
+  // The decoder's handler refers to this object: not copyable or movable.
+  SimulatedFlightCtrl(const SimulatedFlightCtrl&) = delete;
+  SimulatedFlightCtrl& operator=(const SimulatedFlightCtrl&) = delete;
+
+  // Bytes from the onboard computer, received at t_s.
+  void receive(const uint8_t* data, std::size_t n, double t_s);
+  void receive(const std::string& s, double t_s) {
+    receive(reinterpret_cast<const uint8_t*>(s.data()), s.size(), t_s);
+  }
+  // Advances the model to t_s (non-decreasing) and appends to out the bytes the FC has
+  // finished putting on the wire by then.
+  void step(double t_s, std::string& out);
+
+  // The RC pilot's sticks (used whenever external control is not active).
+  void setRcInput(const mikrokopter::ExternControl& rc) { rc_ = rc; }
+  void setCommandHandler(CommandHandler h) { on_command_ = std::move(h); }
+  // A new wire (e.g. the pseudo-terminal was reopened): forgets half-received input and the
+  // debug subscription (the onboard computer has to ask again).
+  void resetLink();
+
+  // Faults, applied to the next frames on the wire.
+  void injectGarbage(std::size_t n_bytes);  // random bytes, never '#' or '\r'
+  void injectBadCrc(int n_frames);          // next n D frames with a wrong CRC
+  void injectTruncated(int n_frames);       // next n D frames cut in half (no '\r')
+  void hang(double until_s);                // silent and deaf until then
+
+  bool externalActive() const { return external_active_; }
+  bool streaming() const { return debug_interval_s_ > 0.0; }
+  double debugIntervalS() const { return debug_interval_s_; }
+  const mikrokopter::ExternControl& lastExternControl() const { return last_extern_; }
+  double rollRad() const { return roll_.output().angle_rad; }
+  double pitchRad() const { return pitch_.output().angle_rad; }
+  double yawRad() const { return yaw_rad_; }
+  const SimulatedFlightCtrlStats& stats() const { return stats_; }
+  const mikrokopter::StreamDecoderStats& rxStats() const { return decoder_.stats(); }
+  const SimulatedFlightCtrlParams& params() const { return params_; }
+
+ private:
+  void onFrame(const mikrokopter::Frame& f, double t_s);
+  void advanceModel(double t_s);
+  std::string debugFrame();
+  std::string labelFor(int index) const;
+
+  SimulatedFlightCtrlParams params_;
+  mikrokopter::StreamDecoder decoder_;
+  AttitudeModel roll_, pitch_;
+  double yaw_rad_ = 0.0;
+  double model_t_ = 0.0;
+  bool started_ = false;
+  double rx_t_ = 0.0;  // time of the bytes being decoded
+  mikrokopter::ExternControl rc_;
+  mikrokopter::ExternControl last_extern_;
+  bool external_active_ = false;
+  double last_b_t_ = -1e9;
+  double debug_interval_s_ = 0.0;
+  double last_d_t_ = -1e9;
+  double next_debug_t_ = 0.0;
+  double wire_free_t_ = 0.0;
+  double hang_until_s_ = -1e9;
+  std::deque<std::pair<double, std::string>> replies_;  // (ready time, frame)
+  std::size_t garbage_pending_ = 0;
+  double garbage_ready_t_ = 0.0;
+  int bad_crc_pending_ = 0;
+  int truncated_pending_ = 0;
+  std::mt19937_64 rng_;
+  CommandHandler on_command_;
+  SimulatedFlightCtrlStats stats_;
+};
+
+}  // namespace sim
+}  // namespace pole_quad

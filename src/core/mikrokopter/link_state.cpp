@@ -1,0 +1,171 @@
+#include "pole_quad/mikrokopter/link_state.h"
+
+#include "pole_quad/mikrokopter/command_conversion.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pole_quad {
+namespace mikrokopter {
+
+const char* portStateName(PortState s) {
+  switch (s) {
+    case PortState::kClosed:
+      return "port closed";
+    case PortState::kWaitingForData:
+      return "waiting for data";
+    case PortState::kStreaming:
+      return "streaming";
+    case PortState::kStale:
+      return "stale";
+  }
+  return "unknown";
+}
+
+const char* controlStateName(ControlState s) {
+  switch (s) {
+    case ControlState::kDisabled:
+      return "disabled (RC pilot)";
+    case ControlState::kEnabledIdle:
+      return "enabled, no command";
+    case ControlState::kActive:
+      return "active";
+    case ControlState::kWatchdog:
+      return "watchdog: handed back to RC pilot";
+  }
+  return "unknown";
+}
+
+LinkState::LinkState(const LinkParams& params) : params_(params) {}
+
+std::string LinkState::encode(char command, const std::vector<uint8_t>& payload) const {
+  return encodeFrame(params_.fc_address, command, payload);
+}
+
+void LinkState::onPortOpened(double t) {
+  open_ = true;
+  opened_t_ = t;
+  last_rx_t_ = -1.0;
+  wire_free_t_ = t;
+  next_debug_request_t_ = t;
+  version_pending_ = params_.query_version;
+  next_label_ = params_.query_labels ? 0 : 32;
+  pending_command_.reset();
+  ++counters_.connections;
+  // Whatever the FlightCtrl last heard from us is stale now: start from a hand-back.
+  if (control_ != ControlState::kDisabled) {
+    control_ = ControlState::kEnabledIdle;
+    startRelease(t);
+  }
+}
+
+void LinkState::onPortClosed(double) {
+  open_ = false;
+  pending_command_.reset();
+  release_remaining_ = 0;
+  // Without a port nothing can be sent; the FlightCtrl's own 5 s timeout returns it to RC.
+  if (control_ == ControlState::kActive) control_ = ControlState::kEnabledIdle;
+}
+
+void LinkState::onFrameReceived(const Frame& f, double t) {
+  last_rx_t_ = t;
+  if (f.command == cmd::kVersion) {
+    VersionInfo v;
+    if (VersionInfo::unpack(f.payload, v)) {
+      version_ = v;
+      version_pending_ = false;
+    }
+  } else if (f.command == cmd::kLabel) {
+    AnalogLabel l;
+    if (AnalogLabel::unpack(f.payload, l)) labels_[l.index] = l.label;
+  } else if (f.command == cmd::kExternControlConfirm) {
+    ++counters_.confirms_received;
+  }
+}
+
+void LinkState::startRelease(double t) {
+  release_remaining_ = std::max(1, params_.release_repeats);
+  next_release_t_ = t;
+}
+
+void LinkState::setExternalControlEnabled(bool enabled, double t) {
+  if (enabled) {
+    if (control_ == ControlState::kDisabled) control_ = ControlState::kEnabledIdle;
+    return;
+  }
+  if (control_ != ControlState::kDisabled) {
+    pending_command_.reset();
+    startRelease(t);
+  }
+  control_ = ControlState::kDisabled;
+}
+
+void LinkState::onCommand(const ExternControl& c, double t) {
+  if (control_ == ControlState::kDisabled) {
+    ++counters_.commands_ignored;
+    return;
+  }
+  if (!c.valid()) {
+    pending_command_.reset();
+    if (control_ == ControlState::kActive) startRelease(t);
+    control_ = ControlState::kEnabledIdle;
+    return;
+  }
+  if (pending_command_) ++counters_.commands_replaced;
+  pending_command_ = c;
+  last_command_t_ = t;
+  control_ = ControlState::kActive;
+  release_remaining_ = 0;
+}
+
+std::string LinkState::poll(double t) {
+  if (control_ == ControlState::kActive && t - last_command_t_ > params_.watchdog_timeout_s) {
+    control_ = ControlState::kWatchdog;
+    pending_command_.reset();
+    ++counters_.watchdog_trips;
+    last_trip_t_ = t;
+    startRelease(t);
+  }
+  if (!open_ || t < wire_free_t_) return std::string();
+
+  std::string f;
+  if (release_remaining_ > 0 && t >= next_release_t_) {
+    f = encode(cmd::kExternControl, releaseFrame().pack());
+    --release_remaining_;
+    next_release_t_ = t + params_.release_repeat_s;
+    ++counters_.releases_sent;
+  } else if (pending_command_) {
+    f = encode(cmd::kExternControl, pending_command_->pack());
+    pending_command_.reset();
+    ++counters_.commands_sent;
+  } else if (t >= next_debug_request_t_) {
+    const double units = std::round(params_.debug_interval_s / 0.01);
+    const uint8_t interval = static_cast<uint8_t>(std::clamp(units, 1.0, 255.0));
+    f = encode(cmd::kDebugRequest, {interval});
+    next_debug_request_t_ = t + params_.debug_renew_s;
+    ++counters_.debug_requests_sent;
+  } else if (version_pending_) {
+    f = encode(cmd::kVersionRequest, {});
+    version_pending_ = false;  // asked once per connection; the reply is stored when it comes
+    ++counters_.version_requests_sent;
+  } else if (next_label_ < 32) {
+    f = encode(cmd::kLabelRequest, {static_cast<uint8_t>(next_label_)});
+    ++next_label_;
+    ++counters_.label_requests_sent;
+  }
+  if (!f.empty()) {
+    wire_free_t_ = t + wireTimeS(f.size(), params_.baud) + params_.min_frame_gap_s;
+    ++counters_.frames_sent;
+  }
+  return f;
+}
+
+PortState LinkState::portState(double t) const {
+  if (!open_) return PortState::kClosed;
+  if (last_rx_t_ < 0.0) return PortState::kWaitingForData;
+  if (t - last_rx_t_ > params_.stale_timeout_s) return PortState::kStale;
+  return PortState::kStreaming;
+}
+
+}  // namespace mikrokopter
+}  // namespace pole_quad

@@ -1,0 +1,209 @@
+// Link state machine: nothing is commanded before an explicit enable, frames are paced by
+// their wire time, the debug subscription is renewed, and the watchdog sends Config = 0
+// 50 ms after the last fresh command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "pole_quad/mikrokopter/command_conversion.h"
+#include "pole_quad/mikrokopter/link_state.h"
+
+using namespace pole_quad::mikrokopter;
+
+namespace {
+struct Sent {
+  double t;
+  Frame f;
+};
+
+// Polls every 1 ms from t0 to t1, decoding every frame sent.
+std::vector<Sent> run(LinkState& l, double t0, double t1, double dt = 0.001) {
+  std::vector<Sent> out;
+  for (double t = t0; t < t1 - 1e-12; t += dt) {
+    const std::string s = l.poll(t);
+    if (s.empty()) continue;
+    Sent x{t, {}};
+    EXPECT_EQ(decodeFrame(s, x.f), FrameError::kNone);
+    out.push_back(x);
+  }
+  return out;
+}
+
+ExternControl validCommand(int8_t nick) {
+  ExternControl e;
+  e.nick = nick;
+  e.gas = 100;
+  e.config = 1;
+  return e;
+}
+}  // namespace
+
+TEST(MikroKopterLinkState, StartUpAsksForDebugAndVersionButNeverCommands) {
+  LinkState l;
+  EXPECT_EQ(l.portState(0.0), PortState::kClosed);
+  EXPECT_TRUE(l.poll(0.0).empty());  // port closed: nothing
+  l.onPortOpened(0.0);
+  EXPECT_EQ(l.portState(0.0), PortState::kWaitingForData);
+  l.onCommand(validCommand(10), 0.0);  // not enabled: ignored
+  const auto sent = run(l, 0.0, 1.0);
+  ASSERT_EQ(sent.size(), 2u);
+  EXPECT_EQ(sent[0].f.command, 'd');
+  EXPECT_EQ(sent[0].f.payload[0], 1);  // 10 ms interval
+  EXPECT_EQ(sent[1].f.command, 'v');
+  EXPECT_EQ(l.counters().commands_ignored, 1u);
+  EXPECT_EQ(l.counters().commands_sent, 0u);
+  EXPECT_EQ(l.controlState(), ControlState::kDisabled);
+}
+
+TEST(MikroKopterLinkState, FramesArePacedByWireTimePlusGap) {
+  LinkParams p;
+  LinkState l(p);
+  l.setExternalControlEnabled(true, 0.0);
+  l.onPortOpened(0.0);  // enabled: a fresh connection starts with a hand-back frame
+  const auto sent = run(l, 0.0, 0.05, 0.0001);
+  ASSERT_GE(sent.size(), 3u);
+  for (std::size_t i = 1; i < sent.size(); ++i) {
+    const double prev_wire = wireTimeS(
+        encodeFrame(1, sent[i - 1].f.command, std::vector<uint8_t>(sent[i - 1].f.payload.size()))
+            .size(),
+        p.baud);
+    EXPECT_GE(sent[i].t - sent[i - 1].t, prev_wire + p.min_frame_gap_s - 1e-9);
+  }
+}
+
+TEST(MikroKopterLinkState, DebugSubscriptionRenewedWellInsideFourSeconds) {
+  LinkState l;
+  l.onPortOpened(0.0);
+  int d = 0;
+  double last = -10, max_gap = 0;
+  for (const auto& s : run(l, 0.0, 10.0)) {
+    if (s.f.command != 'd') continue;
+    if (d++ > 0) max_gap = std::max(max_gap, s.t - last);
+    last = s.t;
+  }
+  EXPECT_EQ(d, 5);  // at 0, 2, 4, 6, 8 s
+  EXPECT_LE(max_gap, 2.001);
+}
+
+TEST(MikroKopterLinkState, WatchdogSendsConfigZero50msAfterTheLastCommand) {
+  LinkState l;
+  l.onPortOpened(0.0);
+  run(l, 0.0, 0.1);
+  l.setExternalControlEnabled(true, 0.1);
+  run(l, 0.1, 0.5);  // the connection's hand-back frames
+  const uint64_t releases0 = l.counters().releases_sent;
+  double t = 0.5;
+  std::vector<Sent> sent;
+  for (int i = 0; i < 50; ++i, t += 0.01) {  // 100 Hz commands for 0.5 s
+    l.onCommand(validCommand(static_cast<int8_t>(i)), t);
+    auto s = run(l, t, t + 0.01);
+    sent.insert(sent.end(), s.begin(), s.end());
+  }
+  const double t_last = t - 0.01;
+  EXPECT_EQ(l.controlState(), ControlState::kActive);
+  int commands = 0;
+  for (const auto& s : sent) {
+    if (s.f.command != 'b') continue;
+    ExternControl e;
+    ASSERT_TRUE(ExternControl::unpack(s.f.payload, e));
+    EXPECT_TRUE(e.valid());
+    ++commands;
+  }
+  EXPECT_EQ(commands, 50);  // 22-byte frames at 100 Hz fit the wire: every command goes out
+  EXPECT_EQ(l.counters().releases_sent, releases0);
+  // Stop commanding: the first Config = 0 goes out 50 ms (+ one 1 ms poll) later.
+  const auto after = run(l, t, t + 0.5);
+  double first_release = -1;
+  int releases = 0;
+  for (const auto& s : after) {
+    if (s.f.command != 'b') continue;
+    ExternControl e;
+    ASSERT_TRUE(ExternControl::unpack(s.f.payload, e));
+    EXPECT_FALSE(e.valid());
+    if (first_release < 0) first_release = s.t;
+    ++releases;
+  }
+  EXPECT_NEAR(first_release - t_last, 0.050, 0.0025);
+  EXPECT_EQ(releases, 3);  // release_repeats
+  EXPECT_EQ(l.controlState(), ControlState::kWatchdog);
+  EXPECT_EQ(l.counters().watchdog_trips, 1u);
+  // A new command re-arms it.
+  l.onCommand(validCommand(1), t + 0.5);
+  EXPECT_EQ(l.controlState(), ControlState::kActive);
+}
+
+TEST(MikroKopterLinkState, InvalidCommandAndDisableHandBackAtOnce) {
+  LinkState l;
+  l.onPortOpened(0.0);
+  run(l, 0.0, 0.1);
+  l.setExternalControlEnabled(true, 0.1);
+  run(l, 0.1, 0.5);
+  l.onCommand(validCommand(5), 0.5);
+  run(l, 0.5, 0.51);
+  const uint64_t r0 = l.counters().releases_sent;
+  ExternControl invalid = validCommand(5);
+  invalid.config = 0;
+  l.onCommand(invalid, 0.51);
+  run(l, 0.51, 0.52);
+  EXPECT_EQ(l.counters().releases_sent, r0 + 1);
+  EXPECT_EQ(l.controlState(), ControlState::kEnabledIdle);
+  EXPECT_EQ(l.counters().watchdog_trips, 0u);
+  l.onCommand(validCommand(5), 0.6);
+  l.setExternalControlEnabled(false, 0.6);
+  const auto s = run(l, 0.6, 0.61);
+  ASSERT_EQ(s.size(), 1u);
+  ExternControl e;
+  ASSERT_TRUE(ExternControl::unpack(s[0].f.payload, e));
+  EXPECT_FALSE(e.valid());  // the pending valid command was dropped, the release sent
+}
+
+TEST(MikroKopterLinkState, StaleAndReconnect) {
+  LinkState l;
+  l.onPortOpened(0.0);
+  Frame v;
+  v.command = 'V';
+  v.payload = VersionInfo{0, 84, 11, 0, 2, {0, 0, 0, 0, 0}}.pack();
+  l.onFrameReceived(v, 0.1);
+  EXPECT_EQ(l.portState(0.2), PortState::kStreaming);
+  EXPECT_EQ(l.portState(0.7), PortState::kStale);
+  ASSERT_TRUE(l.version().has_value());
+  EXPECT_EQ(l.version()->sw_minor, 84);
+  l.onPortClosed(1.0);
+  EXPECT_EQ(l.portState(1.0), PortState::kClosed);
+  l.onPortOpened(2.0);
+  EXPECT_EQ(l.counters().connections, 2u);
+  const auto s = run(l, 2.0, 2.1);
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(s[0].f.command, 'd');  // the subscription is renewed at once after reconnecting
+}
+
+TEST(MikroKopterCommandConversion, ScalingClampingAndNaN) {
+  CommandScaling s;
+  AttitudeThrust c;
+  c.pitch_rad = 0.1;
+  c.roll_rad = -0.05;
+  c.yaw_rate_radps = 0.2;
+  c.thrust = 0.5;
+  c.valid = true;
+  ExternControl e = externControlFromCommand(c, s);
+  EXPECT_EQ(e.nick, 6);   // 0.1 * 57.14 = 5.7
+  EXPECT_EQ(e.roll, -3);  // -2.857
+  EXPECT_EQ(e.yaw, 8);
+  EXPECT_EQ(e.gas, 128);  // 127.5 rounds away from zero
+  EXPECT_TRUE(e.valid());
+  const AttitudeThrust back = commandFromExternControl(e, s);
+  EXPECT_NEAR(back.pitch_rad, 0.1, 0.5 / 57.14);
+  c.pitch_rad = 10.0;  // saturates
+  c.thrust = 3.0;
+  e = externControlFromCommand(c, s);
+  EXPECT_EQ(e.nick, 127);
+  EXPECT_EQ(e.gas, 255);
+  c.roll_rad = std::numeric_limits<double>::quiet_NaN();  // never a command from NaN
+  e = externControlFromCommand(c, s);
+  EXPECT_FALSE(e.valid());
+  EXPECT_EQ(e.gas, 0);
+  c.roll_rad = 0.0;
+  c.valid = false;
+  EXPECT_FALSE(externControlFromCommand(c, s).valid());
+}
