@@ -1,2 +1,9 @@
 <class_libraries>
+  <library path="lib/libpole_quad_nodelets">
+    <class name="pole_quad/CameraDriverNodelet" type="pole_quad::CameraDriverNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>V4L2 camera driver (320x240 at 100 Hz by default) or recorded-footage
+        player; publishes camera/image_raw and camera/camera_info.</description>
+    </class>
+  </library>
 </class_libraries>
