@@ -1,0 +1,60 @@
+// The pole line tracker as the rest of the system sees it (section III-C): it owns the
+// Hough bootstrap (PoleBootstrap) and one tracker backend (ours or ViSP's, chosen by
+// VisionParams::backend), runs the bootstrap while lost, tracks the two edges from the
+// previous lines or from lines predicted by the caller (filter state + IMU rates), checks
+// that the pair still looks like the pole, and counts every rejection by reason.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "pole_quad/geometry/camera_model.h"
+#include "pole_quad/vision/line_tracker_backend.h"
+#include "pole_quad/vision/pole_bootstrap.h"
+#include "pole_quad/vision/track_result.h"
+#include "pole_quad/vision/vision_params.h"
+
+namespace pole_quad {
+namespace vision {
+
+class LineTracker {
+ public:
+  // camera: the image geometry (size, v0) and, with pole_diameter_m > 0, the calibration
+  // the bootstrap's width prior uses. Throws std::invalid_argument if the requested
+  // backend is not available (kVisp without ViSP) or the camera is invalid.
+  LineTracker(const VisionParams& params, const geometry::CameraIntrinsics& camera,
+              double pole_diameter_m = 0.15);
+
+  // One frame. image must be CV_8UC1 of the camera's size (otherwise kLost/kBadImage,
+  // counted, and the track is kept for the next good frame). predicted: optional search
+  // centres for this frame (left, right); when null the previous lines are used.
+  TrackResult update(const cv::Mat& image,
+                     const std::array<geometry::ImageLine, 2>* predicted = nullptr);
+
+  void reset();  // forget the track: the next frame bootstraps
+  bool tracking() const { return tracking_; }
+  const TrackerCounters& counters() const { return counters_; }
+  const TrackResult& last() const { return last_; }
+  std::string backendName() const { return backend_->name(); }
+  const BootstrapResult& lastBootstrap() const { return last_bootstrap_; }
+
+ private:
+  RejectReason checkPair(const std::array<EdgeEstimate, 2>& edges) const;
+  TrackResult lose(RejectReason reason);
+
+  VisionParams params_;
+  geometry::CameraIntrinsics camera_;
+  PoleBootstrap bootstrap_;
+  std::unique_ptr<LineTrackerBackend> backend_;
+  bool tracking_ = false;
+  std::array<geometry::ImageLine, 2> lines_;
+  double width_px_ = 0.0;
+  TrackResult last_;
+  BootstrapResult last_bootstrap_;
+  TrackerCounters counters_;
+};
+
+}  // namespace vision
+}  // namespace pole_quad

@@ -1,0 +1,148 @@
+#include "pole_quad/vision/line_tracker.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pole_quad {
+namespace vision {
+namespace {
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+}
+
+const char* toString(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::kLost:
+      return "LOST";
+    case TrackStatus::kBootstrapped:
+      return "BOOTSTRAPPED";
+    case TrackStatus::kTracking:
+      return "TRACKING";
+  }
+  return "?";
+}
+
+const char* toString(RejectReason r) {
+  switch (r) {
+    case RejectReason::kNone:
+      return "none";
+    case RejectReason::kBadImage:
+      return "bad_image";
+    case RejectReason::kNotFound:
+      return "not_found";
+    case RejectReason::kFewInliers:
+      return "few_inliers";
+    case RejectReason::kPairGeometry:
+      return "pair_geometry";
+    case RejectReason::kBackendError:
+      return "backend_error";
+  }
+  return "?";
+}
+
+LineTracker::LineTracker(const VisionParams& params, const geometry::CameraIntrinsics& camera,
+                         double pole_diameter_m)
+    : params_(params),
+      camera_(camera),
+      bootstrap_(params.bootstrap, camera, pole_diameter_m),
+      backend_(makeBackend(params.backend, params.tracker, camera)) {
+  if (!camera.valid()) throw std::invalid_argument("LineTracker: invalid camera intrinsics");
+  if (!backend_)
+    throw std::invalid_argument("LineTracker: backend 'visp' requested but ViSP is not built in");
+}
+
+void LineTracker::reset() { tracking_ = false; }
+
+TrackResult LineTracker::lose(RejectReason reason) {
+  TrackResult r;
+  r.status = TrackStatus::kLost;
+  r.reason = reason;
+  ++counters_.lost;
+  switch (reason) {
+    case RejectReason::kBadImage:
+      ++counters_.rejected_bad_image;
+      break;
+    case RejectReason::kNotFound:
+      ++counters_.rejected_not_found;
+      break;
+    case RejectReason::kFewInliers:
+      ++counters_.rejected_few_inliers;
+      break;
+    case RejectReason::kPairGeometry:
+      ++counters_.rejected_pair_geometry;
+      break;
+    case RejectReason::kBackendError:
+    case RejectReason::kNone:
+      ++counters_.rejected_backend_error;
+      break;
+  }
+  if (reason != RejectReason::kBadImage) tracking_ = false;
+  last_ = r;
+  return r;
+}
+
+RejectReason LineTracker::checkPair(const std::array<EdgeEstimate, 2>& e) const {
+  for (const auto& x : e)
+    if (!x.ok) return RejectReason::kFewInliers;
+  const auto& l = e[0].measurement.line;
+  const auto& r = e[1].measurement.line;
+  const TrackerParams& p = params_.tracker;
+  if (!std::isfinite(l.alpha + l.beta + r.alpha + r.beta)) return RejectReason::kFewInliers;
+  if (std::abs(l.alpha) > p.max_line_angle_deg * kDegToRad ||
+      std::abs(r.alpha) > p.max_line_angle_deg * kDegToRad ||
+      std::abs(l.alpha - r.alpha) > p.max_pair_angle_deg * kDegToRad)
+    return RejectReason::kPairGeometry;
+  const double width = r.beta - l.beta;
+  if (width < p.min_width_px) return RejectReason::kPairGeometry;
+  if (width_px_ > 0.0 && std::abs(width - width_px_) > p.max_width_change_fraction * width_px_)
+    return RejectReason::kPairGeometry;
+  return RejectReason::kNone;
+}
+
+TrackResult LineTracker::update(const cv::Mat& image,
+                                const std::array<geometry::ImageLine, 2>* predicted) {
+  ++counters_.frames;
+  if (image.empty() || image.type() != CV_8UC1 || image.cols != camera_.width ||
+      image.rows != camera_.height)
+    return lose(RejectReason::kBadImage);
+
+  TrackResult result;
+  std::array<geometry::ImageLine, 2> centres = lines_;
+  bool bootstrapped = false;
+  if (!tracking_) {
+    ++counters_.bootstrap_attempts;
+    last_bootstrap_ = bootstrap_.detect(image);
+    if (!last_bootstrap_.found) return lose(RejectReason::kNotFound);
+    centres = last_bootstrap_.lines;
+    width_px_ = 0.0;  // no width history: the bootstrap's own width prior applied
+    backend_->start(image, centres, last_bootstrap_.signs);
+    bootstrapped = true;
+    result.bootstrap_confidence = last_bootstrap_.confidence;
+  } else if (predicted != nullptr && std::isfinite((*predicted)[0].alpha + (*predicted)[0].beta +
+                                                   (*predicted)[1].alpha + (*predicted)[1].beta)) {
+    centres = *predicted;
+    result.used_prediction = true;
+  }
+
+  std::array<EdgeEstimate, 2> edges;
+  try {
+    backend_->track(image, centres, &edges);
+  } catch (const std::exception&) {
+    return lose(RejectReason::kBackendError);
+  }
+  const RejectReason why = checkPair(edges);
+  if (why != RejectReason::kNone) return lose(why);
+
+  for (int i = 0; i < 2; ++i) {
+    result.lines[i] = edges[i].measurement;
+    lines_[i] = edges[i].measurement.line;
+  }
+  width_px_ = lines_[1].beta - lines_[0].beta;
+  tracking_ = true;
+  result.status = bootstrapped ? TrackStatus::kBootstrapped : TrackStatus::kTracking;
+  ++(bootstrapped ? counters_.bootstrapped : counters_.tracking);
+  last_ = result;
+  return result;
+}
+
+}  // namespace vision
+}  // namespace pole_quad
