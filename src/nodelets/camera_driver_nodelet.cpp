@@ -248,6 +248,7 @@ void CameraDriverNodelet::openSource(const CameraDriverConfig& config) {
   file_source_ = config.source == "file";
   min_rate_hz_ = 0.9 * config.frame_rate;
   max_rate_hz_ = 1.1 * config.frame_rate;
+  updater_->setHardwareID(file_source_ ? config.file_path : config.device);
   try {
     if (file_source_) {
       camera::FileSourceParams p;
@@ -259,7 +260,6 @@ void CameraDriverNodelet::openSource(const CameraDriverConfig& config) {
       src->start();
       source_ = std::move(src);
       v4l2_ = nullptr;
-      updater_->setHardwareID(config.file_path);
       playback_start_ = std::chrono::steady_clock::now();
       playback_start_ros_ = ros::Time::now();
       published_file_frames_ = 0;
@@ -275,7 +275,6 @@ void CameraDriverNodelet::openSource(const CameraDriverConfig& config) {
       cap->start();
       v4l2_ = cap.get();
       source_ = std::move(cap);
-      updater_->setHardwareID(config.device);
       min_rate_hz_ = 0.9 * source_->rateHz();
       max_rate_hz_ = 1.1 * source_->rateHz();
     }

@@ -60,6 +60,7 @@ class FakeV4l2Device : public V4l2Io {
   std::deque<int> dqbuf_errnos;  // errors the next VIDIOC_DQBUF calls return, in order
   int streamon_errno = 0;
   uint32_t buffers_granted = 0;  // 0: as requested
+  bool fill_frames = true;       // false: produce() leaves the pixels (benchmarks)
 
   // ---- what the test observes
   int open_count = 0;
@@ -79,7 +80,7 @@ class FakeV4l2Device : public V4l2Io {
     queued_.pop_front();
     Buf& b = bufs_[i];
     const uint32_t bpp = pixel_format == kFourccGrey ? 1 : 2;
-    for (uint32_t y = 0; y < height; ++y) {
+    for (uint32_t y = 0; fill_frames && y < height; ++y) {
       uint8_t* row = b.data.data() + static_cast<size_t>(y) * width * bpp;
       for (uint32_t x = 0; x < width; ++x) {
         const uint8_t luma = static_cast<uint8_t>((x + y + seed) & 255);
