@@ -7,7 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 set(POLE_QUAD_CATKIN_DEPS
-  roscpp nodelet pluginlib dynamic_reconfigure std_msgs sensor_msgs geometry_msgs nav_msgs
+  roscpp nodelet pluginlib dynamic_reconfigure std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
   diagnostic_msgs diagnostic_updater tf2 tf2_ros tf2_geometry_msgs cv_bridge image_transport
   camera_info_manager rosbag message_generation)
 find_package(catkin REQUIRED COMPONENTS ${POLE_QUAD_CATKIN_DEPS})

@@ -23,6 +23,7 @@
   <depend>pluginlib</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>

@@ -1,0 +1,509 @@
+// MikroKopter bridge nodelet: the serial link between the onboard computer and the
+// FlightCtrl (Sec. VI-A). A thin adapter around the core's StreamDecoder and LinkState: serial
+// I/O (Boost.Asio, raw 8N1) runs on its own io thread, so no ROS callback ever waits on the
+// port; ROS callbacks only take a short mutex to hand over a command or read the state.
+//
+// Topics (node namespace): sub attitude_thrust_command (pole_quad/AttitudeThrustCommand);
+// pub imu (sensor_msgs/Imu), sonar (sensor_msgs/Range), battery (sensor_msgs/BatteryState),
+// diagnostics. Service ~enable_external_control (std_srvs/SetBool): external control is off
+// at start-up and only this service turns it on.
+//
+// Stamps: the reception time minus the frame's wire time (bytes x 10 / baud), i.e. the time
+// the FlightCtrl started sending it. ros::Time::now() at reception is the right clock for this
+// (it IS the receiving computer's clock); with use_sim_time it is the simulated clock.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
+#include <std_srvs/SetBool.h>
+#include <termios.h>
+#include <pluginlib/class_list_macros.hpp>
+
+#include <Eigen/Geometry>
+#include <atomic>
+#include <boost/asio.hpp>
+#include <boost/thread/recursive_mutex.hpp>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "pole_quad/AttitudeThrustCommand.h"
+#include "pole_quad/MikroKopterBridgeConfig.h"
+#include "pole_quad/geometry/rotations.h"
+#include "pole_quad/mikrokopter/command_conversion.h"
+#include "pole_quad/mikrokopter/flight_ctrl_sample.h"
+#include "pole_quad/mikrokopter/link_state.h"
+#include "pole_quad/mikrokopter/stream_decoder.h"
+#include "pole_quad/nodelets/mikrokopter_params_ros.h"
+
+namespace pole_quad {
+
+namespace mk = pole_quad::mikrokopter;
+
+class MikroKopterBridgeNodelet : public nodelet::Nodelet {
+ public:
+  MikroKopterBridgeNodelet() : tick_timer_(io_), reopen_timer_(io_) {}
+  ~MikroKopterBridgeNodelet() override {
+    diag_timer_.stop();
+    io_.stop();
+    if (io_thread_.joinable()) io_thread_.join();
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Received {
+    mk::Frame frame;
+    ros::Time stamp;
+  };
+
+  // Monotonic seconds for the core (never jumps with NTP/PTP adjustments).
+  double now() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    t0_ = Clock::now();
+    pnh.param<std::string>("device", device_, "/dev/ttyUSB0");
+    pnh.param<std::string>("frame_id", frame_id_, "mk_body_frd");
+    pnh.param<std::string>("sonar_frame_id", sonar_frame_id_, "mk_sonar");
+    pnh.param("reconnect_period_s", reconnect_period_s_, 0.5);
+    pnh.param("tick_period_s", tick_period_s_, 0.001);
+    pnh.param("battery_period_s", battery_period_s_, 0.1);
+    pnh.param("publish_range", publish_range_, true);
+    pnh.param("range_min_m", range_min_m_, 0.1);
+    pnh.param("range_max_m", range_max_m_, 3.0);
+    pnh.param("range_fov_rad", range_fov_rad_, 0.5);
+    pnh.param("angle_stddev_rad", angle_stddev_rad_, 0.005);
+    pnh.param("rate_stddev_radps", rate_stddev_radps_, 0.05);
+    pnh.param("acc_stddev_mps2", acc_stddev_mps2_, 0.3);
+    params_.analog = mikrokopter_ros::loadAnalogMap(pnh);
+    params_.command = mikrokopter_ros::loadCommandScaling(pnh);
+    params_.link = mikrokopter_ros::loadLinkParams(pnh);
+    link_.setParams(params_.link);
+
+    mk::StreamDecoderParams dp;
+    dp.accepted_commands = mk::kCommandsFromFlightCtrl;
+    decoder_ = mk::StreamDecoder(dp);
+    decoder_.setFrameHandler([this](const mk::Frame& f, std::size_t bytes) {
+      // The stamp of a frame is when its first byte left the FlightCtrl.
+      const ros::Time rx = ros::Time::now();
+      const double wire = mk::wireTimeS(bytes, params_.link.baud);
+      received_.push_back({f, rx - ros::Duration(std::min(wire, rx.toSec()))});
+    });
+
+    imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu", 10);
+    range_pub_ = nh.advertise<sensor_msgs::Range>("sonar", 10);
+    battery_pub_ = nh.advertise<sensor_msgs::BatteryState>("battery", 10);
+    command_sub_ =
+        nh.subscribe("attitude_thrust_command", 10, &MikroKopterBridgeNodelet::commandCallback,
+                     this, ros::TransportHints().tcpNoDelay());
+    enable_srv_ = pnh.advertiseService("enable_external_control",
+                                       &MikroKopterBridgeNodelet::enableCallback, this);
+
+    reconfigure_.reset(
+        new dynamic_reconfigure::Server<MikroKopterBridgeConfig>(reconfigure_mutex_, pnh));
+    reconfigure_->setCallback(
+        [this](MikroKopterBridgeConfig& cfg, uint32_t level) { reconfigure(cfg, level); });
+
+    updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    updater_->setHardwareID(device_);
+    updater_->add("MikroKopter link", this, &MikroKopterBridgeNodelet::diagnoseLink);
+    updater_->add("MikroKopter external control", this, &MikroKopterBridgeNodelet::diagnoseControl);
+    diag_timer_ =
+        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
+
+    boost::asio::post(io_, [this] { openPort(); });
+    startTick();
+    io_thread_ = std::thread([this] { io_.run(); });
+    NODELET_INFO("MikroKopter bridge on %s at %d baud; external control disabled until %s",
+                 device_.c_str(), params_.link.baud, enable_srv_.getService().c_str());
+  }
+
+  // ------------------------------------------------------------------ io thread
+  void openPort() {
+    boost::system::error_code ec;
+    port_ = std::make_unique<boost::asio::serial_port>(io_);
+    port_->open(device_, ec);
+    if (!ec) {
+      using boost::asio::serial_port_base;
+      port_->set_option(serial_port_base::baud_rate(params_.link.baud), ec);
+      if (!ec) port_->set_option(serial_port_base::character_size(8), ec);
+      if (!ec) port_->set_option(serial_port_base::parity(serial_port_base::parity::none), ec);
+      if (!ec) port_->set_option(serial_port_base::stop_bits(serial_port_base::stop_bits::one), ec);
+      if (!ec) {
+        port_->set_option(serial_port_base::flow_control(serial_port_base::flow_control::none), ec);
+      }
+      // Asio already opens in raw mode; cfmakeraw states it explicitly (no CR/LF translation,
+      // no echo, no signals), the cause of "frames end in \n" with cooked ports.
+      termios tio;
+      if (!ec && ::tcgetattr(port_->native_handle(), &tio) == 0) {
+        const speed_t ispeed = cfgetispeed(&tio), ospeed = cfgetospeed(&tio);
+        ::cfmakeraw(&tio);
+        cfsetispeed(&tio, ispeed);
+        cfsetospeed(&tio, ospeed);
+        tio.c_cflag |= CLOCAL | CREAD;
+        tio.c_cc[VMIN] = 1;
+        tio.c_cc[VTIME] = 0;
+        if (::tcsetattr(port_->native_handle(), TCSANOW, &tio) != 0) {
+          ec = boost::system::error_code(errno, boost::system::system_category());
+        }
+        ::tcflush(port_->native_handle(), TCIOFLUSH);
+      }
+    }
+    if (ec) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        last_error_ = device_ + ": " + ec.message();
+      }
+      boost::system::error_code ignored;
+      port_->close(ignored);
+      port_.reset();
+      NODELET_WARN_THROTTLE(10.0, "MikroKopter bridge: cannot open %s (%s); retrying",
+                            device_.c_str(), ec.message().c_str());
+      scheduleReopen();
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      decoder_.reset();
+      link_.onPortOpened(now());
+      last_error_.clear();
+      writing_ = false;
+    }
+    NODELET_INFO("MikroKopter bridge: %s open", device_.c_str());
+    startRead();
+  }
+
+  void scheduleReopen() {
+    reopen_timer_.expires_after(std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(reconnect_period_s_)));
+    reopen_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (!ec) openPort();
+    });
+  }
+
+  void closePort(const std::string& why) {
+    if (!port_) return;
+    NODELET_WARN("MikroKopter bridge: %s lost (%s); reconnecting", device_.c_str(), why.c_str());
+    boost::system::error_code ignored;
+    port_->close(ignored);
+    port_.reset();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      link_.onPortClosed(now());
+      last_error_ = why;
+      ++disconnects_;
+    }
+    scheduleReopen();
+  }
+
+  void startRead() {
+    port_->async_read_some(boost::asio::buffer(rx_buf_),
+                           [this](const boost::system::error_code& ec, std::size_t n) {
+                             if (ec == boost::asio::error::operation_aborted) return;
+                             if (ec || n == 0) {
+                               closePort(ec ? ec.message() : "end of file");
+                               return;
+                             }
+                             std::vector<Received> frames;
+                             {
+                               std::lock_guard<std::mutex> lock(mutex_);
+                               decoder_.feed(rx_buf_.data(), n);
+                               const double t = now();
+                               for (const Received& r : received_)
+                                 link_.onFrameReceived(r.frame, t);
+                               frames.swap(received_);
+                             }
+                             for (const Received& r : frames) handleFrame(r);
+                             if (port_) startRead();
+                           });
+  }
+
+  void startTick() {
+    tick_timer_.expires_after(
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(tick_period_s_)));
+    tick_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (ec) return;
+      tick();
+      startTick();
+    });
+  }
+
+  void tick() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!port_ || writing_) {
+      link_.poll(now());  // the watchdog runs even while nothing can be written
+      return;
+    }
+    tx_buf_ = link_.poll(now());
+    if (tx_buf_.empty()) return;
+    writing_ = true;
+    boost::asio::async_write(*port_, boost::asio::buffer(tx_buf_),
+                             [this](const boost::system::error_code& ec, std::size_t) {
+                               {
+                                 std::lock_guard<std::mutex> lock(mutex_);
+                                 writing_ = false;
+                               }
+                               if (ec && ec != boost::asio::error::operation_aborted) {
+                                 closePort("write: " + ec.message());
+                               }
+                             });
+  }
+
+  void handleFrame(const Received& r) {
+    if (r.frame.command != mk::cmd::kDebug) return;  // V, A, B are kept by the LinkState
+    mk::DebugOut d;
+    if (!mk::DebugOut::unpack(r.frame.payload, d)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++short_debug_frames_;
+      return;
+    }
+    mk::FlightCtrlSample s;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      s = mk::sampleFromDebug(d, params_.analog);
+    }
+    publishImu(s, r.stamp);
+    if (publish_range_ && s.has_altitude) publishRange(s, r.stamp);
+    if (s.has_voltage && (r.stamp - last_battery_stamp_).toSec() >= battery_period_s_) {
+      publishBattery(s, r.stamp);
+      last_battery_stamp_ = r.stamp;
+    }
+  }
+
+  void publishImu(const mk::FlightCtrlSample& s, const ros::Time& stamp) {
+    sensor_msgs::ImuPtr m(new sensor_msgs::Imu);
+    m->header.stamp = stamp;
+    m->header.frame_id = frame_id_;
+    // Orientation of B in W as the paper's eq. 1 (both z down); yaw 0 without a compass.
+    const Eigen::Quaterniond q(
+        geometry::worldFromBody(s.roll_rad, s.pitch_rad, s.has_yaw ? s.yaw_rad : 0.0));
+    m->orientation.w = q.w();
+    m->orientation.x = q.x();
+    m->orientation.y = q.y();
+    m->orientation.z = q.z();
+    const double av = angle_stddev_rad_ * angle_stddev_rad_;
+    m->orientation_covariance = {av, 0, 0, 0, av, 0, 0, 0, s.has_yaw ? 10 * av : 1e6};
+    // Missing gyros: Euler-angle rate from successive frames (close to the body rate for the
+    // small angles of hover), flagged by a larger covariance.
+    const double dt = have_prev_ ? (stamp - prev_stamp_).toSec() : 0.0;
+    auto rate = [&](bool has, double measured, double angle, double prev_angle, double& var) {
+      const double rv = rate_stddev_radps_ * rate_stddev_radps_;
+      if (has) {
+        var = rv;
+        return measured;
+      }
+      var = 25 * rv;
+      return dt > 1e-4 ? (angle - prev_angle) / dt : 0.0;
+    };
+    double vr = 0, vp = 0, vy = 0;
+    m->angular_velocity.x =
+        rate(s.has_roll_rate, s.roll_rate_radps, s.roll_rad, prev_.roll_rad, vr);
+    m->angular_velocity.y =
+        rate(s.has_pitch_rate, s.pitch_rate_radps, s.pitch_rad, prev_.pitch_rad, vp);
+    m->angular_velocity.z = s.has_yaw_rate ? s.yaw_rate_radps : 0.0;
+    vy = s.has_yaw_rate ? rate_stddev_radps_ * rate_stddev_radps_ : 1e6;
+    m->angular_velocity_covariance = {vr, 0, 0, 0, vp, 0, 0, 0, vy};
+    if (s.has_acc) {
+      m->linear_acceleration.x = s.acc_x_mps2;
+      m->linear_acceleration.y = s.acc_y_mps2;
+      m->linear_acceleration.z = s.acc_z_mps2;
+      const double v = acc_stddev_mps2_ * acc_stddev_mps2_;
+      m->linear_acceleration_covariance = {v, 0, 0, 0, v, 0, 0, 0, v};
+    } else {
+      m->linear_acceleration_covariance[0] = -1;  // sensor_msgs/Imu: no data
+    }
+    imu_pub_.publish(m);
+    prev_ = s;
+    prev_stamp_ = stamp;
+    have_prev_ = true;
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++imu_published_;
+  }
+
+  void publishRange(const mk::FlightCtrlSample& s, const ros::Time& stamp) {
+    sensor_msgs::RangePtr m(new sensor_msgs::Range);
+    m->header.stamp = stamp;
+    m->header.frame_id = sonar_frame_id_;
+    m->radiation_type = sensor_msgs::Range::ULTRASOUND;
+    m->field_of_view = static_cast<float>(range_fov_rad_);
+    m->min_range = static_cast<float>(range_min_m_);
+    m->max_range = static_cast<float>(range_max_m_);
+    m->range = static_cast<float>(s.altitude_m);
+    range_pub_.publish(m);
+  }
+
+  void publishBattery(const mk::FlightCtrlSample& s, const ros::Time& stamp) {
+    sensor_msgs::BatteryStatePtr m(new sensor_msgs::BatteryState);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    m->header.stamp = stamp;
+    m->voltage = static_cast<float>(s.voltage_v);
+    m->current = nan;
+    m->charge = nan;
+    m->capacity = nan;
+    m->design_capacity = nan;
+    m->percentage = nan;
+    m->power_supply_status = sensor_msgs::BatteryState::POWER_SUPPLY_STATUS_DISCHARGING;
+    m->power_supply_health = sensor_msgs::BatteryState::POWER_SUPPLY_HEALTH_UNKNOWN;
+    m->power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_LIPO;
+    m->present = true;
+    battery_pub_.publish(m);
+  }
+
+  // ------------------------------------------------------------------ ROS threads
+  void commandCallback(const AttitudeThrustCommand::ConstPtr& msg) {
+    mk::AttitudeThrust c;
+    c.roll_rad = msg->roll;
+    c.pitch_rad = msg->pitch;
+    c.yaw_rate_radps = msg->yaw_rate;
+    c.thrust = msg->thrust;
+    c.valid = msg->valid;
+    const ros::Time rx = ros::Time::now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    const mk::ExternControl e = mk::externControlFromCommand(c, params_.command);
+    if (c.valid && !e.valid()) ++non_finite_commands_;
+    link_.onCommand(e, now());
+    if (!msg->header.stamp.isZero()) {
+      const double latency = (rx - msg->header.stamp).toSec();
+      latency_s_ = latency_n_ == 0 ? latency : 0.95 * latency_s_ + 0.05 * latency;
+      ++latency_n_;
+    }
+  }
+
+  bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    link_.setExternalControlEnabled(req.data, now());
+    res.success = true;
+    res.message = std::string("external control ") + (req.data ? "enabled" : "disabled") +
+                  "; port " + mk::portStateName(link_.portState(now()));
+    NODELET_INFO("MikroKopter bridge: %s", res.message.c_str());
+    return true;
+  }
+
+  void reconfigure(MikroKopterBridgeConfig& cfg, uint32_t) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mk::CommandScaling& s = params_.command;
+    s.nick_units_per_rad = cfg.nick_units_per_rad;
+    s.roll_units_per_rad = cfg.roll_units_per_rad;
+    s.yaw_units_per_radps = cfg.yaw_units_per_radps;
+    s.nick_sign = cfg.nick_sign >= 0 ? 1.0 : -1.0;
+    s.roll_sign = cfg.roll_sign >= 0 ? 1.0 : -1.0;
+    s.yaw_sign = cfg.yaw_sign >= 0 ? 1.0 : -1.0;
+    s.gas_min = cfg.gas_min;
+    s.gas_max = cfg.gas_max;
+    s.max_angle_units = cfg.max_angle_units;
+  }
+
+  void diagnoseLink(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double t = now();
+    const mk::PortState ps = link_.portState(t);
+    using diagnostic_msgs::DiagnosticStatus;
+    const uint8_t level = ps == mk::PortState::kStreaming ? DiagnosticStatus::OK
+                          : ps == mk::PortState::kClosed  ? DiagnosticStatus::ERROR
+                                                          : DiagnosticStatus::WARN;
+    st.summary(level, mk::portStateName(ps));
+    st.add("device", device_);
+    st.add("baud", params_.link.baud);
+    if (!last_error_.empty()) st.add("last_error", last_error_);
+    st.add("connections", link_.counters().connections);
+    st.add("disconnects", disconnects_);
+    const double since = link_.lastFrameReceivedS() < 0 ? -1.0 : t - link_.lastFrameReceivedS();
+    st.add("seconds_since_last_frame", since);
+    const mk::StreamDecoderStats& ds = decoder_.stats();
+    st.add("frames_received", ds.frames);
+    st.add("bytes_received", ds.bytes);
+    for (int i = 0; i < mk::kRejectionCount; ++i) {
+      st.add(std::string("rejected_") + mk::rejectionName(static_cast<mk::Rejection>(i)),
+             ds.rejected[i]);
+    }
+    st.add("short_debug_frames", short_debug_frames_);
+    st.add("imu_published", imu_published_);
+    const double dt = t - last_rate_t_;
+    if (dt > 0.5) {
+      imu_rate_hz_ = (imu_published_ - last_rate_count_) / dt;
+      last_rate_t_ = t;
+      last_rate_count_ = imu_published_;
+    }
+    st.add("imu_rate_hz", imu_rate_hz_);
+    // The budget: one debug frame per its wire time, or the requested interval if longer.
+    const double wire = mk::wireTimeS(mk::frameBytes(mk::DebugOut::kSize), params_.link.baud);
+    st.add("imu_rate_budget_hz", 1.0 / std::max(wire, params_.link.debug_interval_s));
+    st.add("firmware", link_.version() ? link_.version()->toString() : std::string("unknown"));
+    for (const auto& l : link_.labels()) st.add("label_" + std::to_string(l.first), l.second);
+    st.add("frames_sent", link_.counters().frames_sent);
+    st.add("debug_requests_sent", link_.counters().debug_requests_sent);
+  }
+
+  void diagnoseControl(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const mk::ControlState cs = link_.controlState();
+    using diagnostic_msgs::DiagnosticStatus;
+    const uint8_t level =
+        cs == mk::ControlState::kWatchdog ? DiagnosticStatus::WARN : DiagnosticStatus::OK;
+    st.summary(level, mk::controlStateName(cs));
+    const mk::LinkCounters& c = link_.counters();
+    st.add("external_control_enabled", link_.externalControlEnabled());
+    st.add("watchdog_timeout_s", params_.link.watchdog_timeout_s);
+    st.add("watchdog_trips", c.watchdog_trips);
+    st.add("commands_sent", c.commands_sent);
+    st.add("releases_sent", c.releases_sent);
+    st.add("commands_replaced", c.commands_replaced);
+    st.add("commands_ignored_while_disabled", c.commands_ignored);
+    st.add("non_finite_commands", non_finite_commands_);
+    st.add("confirms_received", c.confirms_received);
+    st.add("command_latency_s", latency_s_);
+  }
+
+  // Configuration (written in onInit and, for the scaling, under mutex_).
+  std::string device_, frame_id_, sonar_frame_id_;
+  double reconnect_period_s_ = 0.5, tick_period_s_ = 0.001, battery_period_s_ = 0.1;
+  bool publish_range_ = true;
+  double range_min_m_ = 0.1, range_max_m_ = 3.0, range_fov_rad_ = 0.5;
+  double angle_stddev_rad_ = 0.005, rate_stddev_radps_ = 0.05, acc_stddev_mps2_ = 0.3;
+  mk::MikroKopterParams params_;
+  Clock::time_point t0_;
+
+  // Shared between the io thread and ROS callbacks, under mutex_.
+  std::mutex mutex_;
+  mk::StreamDecoder decoder_;
+  mk::LinkState link_;
+  std::vector<Received> received_;
+  std::string last_error_;
+  bool writing_ = false;
+  uint64_t disconnects_ = 0, short_debug_frames_ = 0, imu_published_ = 0;
+  uint64_t non_finite_commands_ = 0, latency_n_ = 0;
+  double latency_s_ = 0.0;
+  double imu_rate_hz_ = 0.0, last_rate_t_ = 0.0;
+  uint64_t last_rate_count_ = 0;
+
+  // io thread only.
+  boost::asio::io_context io_;
+  std::unique_ptr<boost::asio::serial_port> port_;
+  boost::asio::steady_timer tick_timer_, reopen_timer_;
+  std::array<uint8_t, 1024> rx_buf_{};
+  std::string tx_buf_;
+  mk::FlightCtrlSample prev_;
+  ros::Time prev_stamp_, last_battery_stamp_;
+  bool have_prev_ = false;
+  std::thread io_thread_;
+
+  ros::Publisher imu_pub_, range_pub_, battery_pub_;
+  ros::Subscriber command_sub_;
+  ros::ServiceServer enable_srv_;
+  ros::Timer diag_timer_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<MikroKopterBridgeConfig>> reconfigure_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+};
+
+}  // namespace pole_quad
+
+PLUGINLIB_EXPORT_CLASS(pole_quad::MikroKopterBridgeNodelet, nodelet::Nodelet)
