@@ -101,11 +101,14 @@ void FileFrameSource::start() {
   sequence_ = isSequencePattern(params_.path);
   if (sequence_) {
     const std::string first = formatSequencePath(params_.path, params_.start_index);
+    if (!fileExists(first)) {  // checked first: OpenCV would also log a warning per attempt
+      throw CameraError(CameraError::Kind::kFileSource,
+                        "no first frame " + first + " of image sequence " + params_.path);
+    }
     const cv::Mat m = cv::imread(first, cv::IMREAD_GRAYSCALE);
     if (m.empty()) {
-      throw CameraError(CameraError::Kind::kFileSource,
-                        (fileExists(first) ? "cannot decode first frame " : "no first frame ") +
-                            first + " of image sequence " + params_.path);
+      throw CameraError(CameraError::Kind::kFileSource, "cannot decode first frame " + first +
+                                                            " of image sequence " + params_.path);
     }
     width_ = m.cols;
     height_ = m.rows;
