@@ -29,9 +29,9 @@
 #include "pole_quad/CameraDriverConfig.h"
 #include "pole_quad/camera/camera_error.h"
 #include "pole_quad/camera/camera_params.h"
-#include "pole_quad/camera/clock_offset_estimator.h"
 #include "pole_quad/camera/file_frame_source.h"
 #include "pole_quad/camera/frame_source.h"
+#include "pole_quad/camera/frame_stamper.h"
 #include "pole_quad/camera/v4l2_capture.h"
 
 namespace pole_quad {
@@ -81,7 +81,7 @@ class CameraDriverNodelet : public nodelet::Nodelet {
   std::unique_ptr<camera::FrameSource> source_;
   camera::V4l2Capture* v4l2_ = nullptr;  // source_ when it is the live camera
   bool file_source_ = false;
-  camera::ClockOffsetEstimator clock_;
+  camera::FrameStamper stamper_;
   sensor_msgs::ImagePtr next_image_;  // allocated, not yet published
   std::chrono::steady_clock::time_point next_open_attempt_, playback_start_;
   ros::Time playback_start_ros_;
@@ -91,7 +91,7 @@ class CameraDriverNodelet : public nodelet::Nodelet {
   // Statistics for diagnostics; the updater runs in the capture thread too.
   std::string state_ = "starting", last_error_, source_text_, controls_text_;
   uint64_t published_ = 0, dropped_ = 0, dropped_reported_ = 0, corrupt_ = 0, timeouts_ = 0;
-  uint64_t open_failures_ = 0, losses_ = 0, unknown_clock_frames_ = 0, late_frames_ = 0;
+  uint64_t open_failures_ = 0, losses_ = 0, late_frames_ = 0;
   double latency_sum_s_ = 0.0, latency_max_s_ = 0.0;
   uint64_t latency_count_ = 0;
   bool size_mismatch_warned_ = false;
@@ -294,6 +294,10 @@ void CameraDriverNodelet::openSource(const CameraDriverConfig& config) {
   }
   source_text_ = source_->description();
   state_ = "streaming";
+  if (v4l2_ != nullptr) {
+    NODELET_INFO("camera: %s offers %s", config.device.c_str(),
+                 camera::describeModes(v4l2_->offeredModes()).c_str());
+  }
   if (lost_) {
     NODELET_WARN("camera: %s back after %.1f s", source_text_.c_str(),
                  (ros::WallTime::now() - lost_since_).toSec());
@@ -302,7 +306,7 @@ void CameraDriverNodelet::openSource(const CameraDriverConfig& config) {
     NODELET_INFO("camera: streaming %s", source_text_.c_str());
   }
   last_error_.clear();
-  clock_.reset();
+  stamper_.reset();
   size_mismatch_warned_ = false;
 }
 
@@ -313,20 +317,12 @@ void CameraDriverNodelet::closeSource() {
 }
 
 ros::Time CameraDriverNodelet::stampFor(const camera::FrameInfo& info, ros::Time* now) {
-  // Bracket one reading of ROS time between two monotonic readings; the estimator keeps the
-  // narrowest bracket of the recent ones (see ClockOffsetEstimator).
+  // One reading of ROS time bracketed by two monotonic readings feeds the offset estimate;
+  // the frame's own monotonic capture stamp is converted with it.
   const double before = monotonicNowS();
   *now = ros::Time::now();
   const double after = monotonicNowS();
-  clock_.addSample(before, now->toSec(), after);
-  if (info.clock == camera::StampClock::kMonotonic) {
-    const double stamp = clock_.toRos(info.stamp_s);
-    const double latency = now->toSec() - stamp;
-    // A driver stamp more than 1 s off its receipt is not a capture time: fall back.
-    if (latency > -0.005 && latency < 1.0) return ros::Time(stamp);
-  }
-  ++unknown_clock_frames_;
-  return *now;
+  return ros::Time(stamper_.stamp(info, before, now->toSec(), after).stamp_s);
 }
 
 sensor_msgs::CameraInfoPtr CameraDriverNodelet::cameraInfoFor(const sensor_msgs::Image& image) {
@@ -475,11 +471,12 @@ void CameraDriverNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& 
   stat.add("timeouts", timeouts_);
   stat.add("open failures", open_failures_);
   stat.add("streams lost", losses_);
-  stat.add("frames stamped on receipt (no monotonic driver stamp)", unknown_clock_frames_);
+  stat.add("frames stamped on receipt (no usable driver stamp)", stamper_.fallbacks());
   stat.add("file frames published late", late_frames_);
-  if (clock_.valid()) {
-    stat.addf("monotonic to ROS offset [s]", "%.6f", clock_.offsetS());
-    stat.addf("offset uncertainty [us]", "%.1f", 1e6 * clock_.uncertaintyS());
+  if (stamper_.clock().valid()) {
+    stat.addf("monotonic to ROS offset [s]", "%.6f", stamper_.clock().offsetS());
+    stat.addf("offset uncertainty [us]", "%.1f", 1e6 * stamper_.clock().uncertaintyS());
+    stat.add("ROS clock jumps", stamper_.clock().jumps());
   }
   if (latency_count_ > 0) {
     stat.addf("capture to publish latency mean [ms]", "%.2f",

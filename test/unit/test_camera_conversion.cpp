@@ -1,5 +1,5 @@
-// Pixel conversion to mono8, the monotonic->ROS clock offset estimator and the sequence-gap
-// counter: the ROS-free pieces between the V4L2 buffer and the published image.
+// Pixel conversion to mono8, the monotonic->ROS clock offset estimator, the frame stamper and
+// the sequence-gap counter: the ROS-free pieces between the V4L2 buffer and the published image.
 #include <cmath>
 #include <limits>
 #include <random>
@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "pole_quad/camera/clock_offset_estimator.h"
+#include "pole_quad/camera/frame_stamper.h"
 #include "pole_quad/camera/pixel_conversion.h"
 #include "pole_quad/camera/sequence_gap_counter.h"
 
@@ -138,4 +139,53 @@ TEST(CameraSequence, GapsWrapAndRestarts) {
   c.reset();
   EXPECT_EQ(0u, c.update(1000));
   EXPECT_EQ(6u, c.delivered());
+}
+
+TEST(CameraFrameStamper, CaptureStampsAreConvertedToRosTime) {
+  // Monotonic clock near 4000 s since boot; ROS time = monotonic + offset.
+  const double offset = 1.7e9 + 0.25;
+  FrameStamper stamper;
+  FrameInfo info;
+  info.clock = StampClock::kMonotonic;
+  double previous = 0.0;
+  for (int n = 0; n < 100; ++n) {
+    const double capture = 4000.0 + 0.01 * n;
+    const double receipt = capture + 0.012 + 0.001 * (n % 3);  // USB transfer + wake-up
+    const double bracket = (n % 5 == 1) ? 5e-4 : 3e-6;         // some readings preempted
+    const double read_at = receipt + bracket * (n % 7) / 6.0;  // anywhere inside the bracket
+    info.stamp_s = capture;
+    const auto r = stamper.stamp(info, receipt, read_at + offset, receipt + bracket);
+    ASSERT_TRUE(r.from_capture) << n;
+    // 3 us brackets bound the error; 2.4e-7 s is double rounding at 1.7e9 s.
+    EXPECT_NEAR(capture + offset, r.stamp_s, 2e-6) << n;
+    EXPECT_NEAR(read_at - capture, r.latency_s, 2e-6) << n;  // against the ROS reading
+    if (n > 0) {
+      EXPECT_GT(r.stamp_s, previous) << "stamps must increase";
+    }
+    previous = r.stamp_s;
+  }
+  EXPECT_EQ(0u, stamper.fallbacks());
+}
+
+TEST(CameraFrameStamper, StampsOnNoKnownClockOrOutOfBoundsUseTheReceipt) {
+  FrameStamper stamper(1.0, 0.005);
+  FrameInfo info;
+  info.clock = StampClock::kUnknown;  // e.g. a driver stamping with gettimeofday
+  info.stamp_s = 1.7e9;
+  auto r = stamper.stamp(info, 100.0, 500.0, 100.0);
+  EXPECT_FALSE(r.from_capture);
+  EXPECT_DOUBLE_EQ(500.0, r.stamp_s);
+  info.clock = StampClock::kMonotonic;
+  info.stamp_s = 98.5;  // 1.5 s before receipt: not this frame's capture time
+  r = stamper.stamp(info, 100.0, 500.0, 100.0);
+  EXPECT_FALSE(r.from_capture);
+  EXPECT_DOUBLE_EQ(500.0, r.stamp_s);
+  info.stamp_s = 100.1;  // in the future of its own receipt
+  r = stamper.stamp(info, 100.0, 500.0, 100.0);
+  EXPECT_FALSE(r.from_capture);
+  info.stamp_s = 99.99;  // 10 ms old: fine
+  r = stamper.stamp(info, 100.0, 500.0, 100.0);
+  EXPECT_TRUE(r.from_capture);
+  EXPECT_NEAR(499.99, r.stamp_s, 1e-9);
+  EXPECT_EQ(3u, stamper.fallbacks());
 }
