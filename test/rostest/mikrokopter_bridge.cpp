@@ -1,0 +1,313 @@
+// Bridge against the simulated FlightCtrl over a real pseudo-terminal (mikrokopter_bridge.test).
+// The tests run in order and share one harness: rate, enable, commands, watchdog, faults,
+// hang, disconnect.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
+#include <std_msgs/Int16MultiArray.h>
+#include <std_msgs/String.h>
+#include <std_srvs/SetBool.h>
+
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "pole_quad/AttitudeThrustCommand.h"
+
+namespace {
+
+struct Received {
+  ros::Time rx;
+  std::vector<int16_t> data;  // nick, roll, yaw, gas, config, frame
+};
+
+struct Status {
+  uint8_t level = 255;
+  std::string message;
+  std::map<std::string, std::string> values;
+  ros::Time rx;
+};
+
+class Harness {
+ public:
+  Harness() {
+    imu_sub_ = nh_.subscribe("/mikrokopter/imu", 1000, &Harness::imu, this);
+    range_sub_ = nh_.subscribe("/mikrokopter/sonar", 10, &Harness::range, this);
+    battery_sub_ = nh_.subscribe("/mikrokopter/battery", 10, &Harness::battery, this);
+    ext_sub_ = nh_.subscribe("/simulated_flight_ctrl/extern_control", 1000, &Harness::ext, this);
+    diag_sub_ = nh_.subscribe("/diagnostics", 100, &Harness::diag, this);
+    cmd_pub_ =
+        nh_.advertise<pole_quad::AttitudeThrustCommand>("/mikrokopter/attitude_thrust_command", 10);
+    fault_pub_ = nh_.advertise<std_msgs::String>("/simulated_flight_ctrl/inject_fault", 10);
+    enable_ = nh_.serviceClient<std_srvs::SetBool>(
+        "/mikrokopter/mikrokopter_bridge/enable_external_control");
+    spinner_.start();
+  }
+
+  void imu(const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu_);
+    imu_stamps_.push_back(m->header.stamp);
+    imu_rx_.push_back(ros::Time::now());
+    last_imu_ = *m;
+  }
+  void range(const sensor_msgs::Range::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu_);
+    last_range_ = m->range;
+    ++ranges_;
+  }
+  void battery(const sensor_msgs::BatteryState::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu_);
+    last_voltage_ = m->voltage;
+    ++batteries_;
+  }
+  void ext(const std_msgs::Int16MultiArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu_);
+    ext_.push_back({ros::Time::now(), m->data});
+  }
+  void diag(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mu_);
+    for (const auto& s : m->status) {
+      const auto pos = s.name.find(": ");
+      const std::string name = pos == std::string::npos ? s.name : s.name.substr(pos + 2);
+      Status& st = status_[name];
+      st.level = s.level;
+      st.message = s.message;
+      st.rx = ros::Time::now();
+      for (const auto& kv : s.values) st.values[kv.key] = kv.value;
+    }
+  }
+
+  bool waitFor(const std::function<bool()>& cond, double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::WallTime::now() < end) {
+      {
+        std::lock_guard<std::mutex> l(mu_);
+        if (cond()) return true;
+      }
+      ros::WallDuration(0.005).sleep();
+    }
+    return false;
+  }
+  // The named status as published after `after` (waits for a fresh one).
+  Status freshStatus(const std::string& name, ros::Time after) {
+    Status s;
+    waitFor(
+        [&] {
+          auto it = status_.find(name);
+          if (it == status_.end() || it->second.rx <= after) return false;
+          s = it->second;
+          return true;
+        },
+        3.0);
+    return s;
+  }
+  long counter(const Status& s, const std::string& key) {
+    auto it = s.values.find(key);
+    return it == s.values.end() ? -1 : std::stol(it->second);
+  }
+
+  void command(double pitch, double roll, double thrust, bool valid) {
+    pole_quad::AttitudeThrustCommand c;
+    c.header.stamp = ros::Time::now();
+    c.pitch = pitch;
+    c.roll = roll;
+    c.thrust = thrust;
+    c.valid = valid;
+    cmd_pub_.publish(c);
+  }
+  void fault(const std::string& f) {
+    std_msgs::String s;
+    s.data = f;
+    fault_pub_.publish(s);
+  }
+  std::size_t imuCount() {
+    std::lock_guard<std::mutex> l(mu_);
+    return imu_rx_.size();
+  }
+
+  ros::NodeHandle nh_;
+  ros::AsyncSpinner spinner_{2};
+  ros::Subscriber imu_sub_, range_sub_, battery_sub_, ext_sub_, diag_sub_;
+  ros::Publisher cmd_pub_, fault_pub_;
+  ros::ServiceClient enable_;
+  std::mutex mu_;
+  std::vector<ros::Time> imu_stamps_, imu_rx_;
+  sensor_msgs::Imu last_imu_;
+  float last_range_ = 0, last_voltage_ = 0;
+  int ranges_ = 0, batteries_ = 0;
+  std::vector<Received> ext_;
+  std::map<std::string, Status> status_;
+  ros::Time last_command_t;
+};
+
+Harness* h = nullptr;
+constexpr double kBudgetHz = 57600.0 / 940.0;  // 61.28 Hz
+constexpr double kWireS = 940.0 / 57600.0;     // 16.32 ms
+
+}  // namespace
+
+TEST(MikroKopterBridge, ImuRateIsTheLinkBudgetAndStampsPrecedeReception) {
+  ASSERT_TRUE(h->waitFor([] { return h->imu_rx_.size() > 30; }, 20.0)) << "no IMU";
+  std::size_t i0;
+  {
+    std::lock_guard<std::mutex> l(h->mu_);
+    i0 = h->imu_rx_.size();
+  }
+  ros::WallDuration(3.0).sleep();
+  std::lock_guard<std::mutex> l(h->mu_);
+  const std::size_t i1 = h->imu_rx_.size() - 1;
+  const double rate = (i1 - i0) / (h->imu_rx_[i1] - h->imu_rx_[i0]).toSec();
+  EXPECT_NEAR(rate, kBudgetHz, 0.03 * kBudgetHz);
+  const double stamp_period = (h->imu_stamps_[i1] - h->imu_stamps_[i0]).toSec() / (i1 - i0);
+  EXPECT_NEAR(stamp_period, kWireS, 0.02 * kWireS);
+  // Each stamp is the reception time minus the wire time: earlier than our reception by at
+  // least the wire time, and not by much more (1 ms loops on both sides, ROS transport).
+  double lag = 0;
+  for (std::size_t i = i0; i <= i1; ++i) lag += (h->imu_rx_[i] - h->imu_stamps_[i]).toSec();
+  lag /= (i1 - i0 + 1);
+  std::printf("imu rate %.2f Hz (budget %.2f), stamp period %.3f ms, stamp lag %.2f ms\n", rate,
+              kBudgetHz, 1e3 * stamp_period, 1e3 * lag);
+  EXPECT_GE(lag, kWireS);
+  EXPECT_LT(lag, kWireS + 0.015);
+  // Level hover: specific force -g along body z; sonar and battery from the FC's channels.
+  EXPECT_NEAR(h->last_imu_.linear_acceleration.z, -9.80665, 0.16);
+  EXPECT_NEAR(h->last_imu_.orientation.w, 1.0, 1e-6);
+  EXPECT_GT(h->ranges_, 100);
+  EXPECT_NEAR(h->last_range_, 1.0, 1e-6);
+  EXPECT_GT(h->batteries_, 10);
+  EXPECT_NEAR(h->last_voltage_, 12.0, 1e-5);
+}
+
+TEST(MikroKopterBridge, NoCommandReachesTheFcBeforeTheExplicitEnable) {
+  for (int i = 0; i < 30; ++i) {
+    h->command(0.1, 0.0, 0.5, true);
+    ros::WallDuration(0.01).sleep();
+  }
+  ros::WallDuration(0.2).sleep();
+  std::lock_guard<std::mutex> l(h->mu_);
+  EXPECT_TRUE(h->ext_.empty()) << h->ext_.size() << " ExternControl frames while disabled";
+}
+
+TEST(MikroKopterBridge, CommandsArriveAfterEnable) {
+  std_srvs::SetBool srv;
+  srv.request.data = true;
+  ASSERT_TRUE(h->enable_.waitForExistence(ros::Duration(5.0)));
+  ASSERT_TRUE(h->enable_.call(srv));
+  EXPECT_TRUE(srv.response.success);
+  ros::WallDuration(0.5).sleep();  // the enable's initial hand-back frames go first
+  std::size_t n0;
+  {
+    std::lock_guard<std::mutex> l(h->mu_);
+    n0 = h->ext_.size();
+  }
+  ros::Time t_last;
+  for (int i = 0; i < 100; ++i) {
+    h->command(0.1, -0.05, 0.5, true);
+    t_last = ros::Time::now();
+    ros::WallDuration(0.01).sleep();
+  }
+  std::lock_guard<std::mutex> l(h->mu_);
+  int valid = 0;
+  for (std::size_t i = n0; i < h->ext_.size(); ++i) {
+    const auto& d = h->ext_[i].data;
+    ASSERT_EQ(d.size(), 6u);
+    if (d[4] != 1) continue;
+    ++valid;
+    EXPECT_EQ(d[0], 6);    // nick: 0.1 rad * 57.14
+    EXPECT_EQ(d[1], -3);   // roll: -0.05 rad * 57.14
+    EXPECT_EQ(d[3], 128);  // gas: 0.5 of 255
+  }
+  EXPECT_GE(valid, 95);  // 22-byte frames at 100 Hz fit the wire: all but the last in flight
+  h->last_command_t = t_last;
+}
+
+TEST(MikroKopterBridge, WatchdogHandsBackAbout50msAfterCommandsStop) {
+  const ros::Time t_last = h->last_command_t;
+  ros::WallDuration(0.6).sleep();
+  std::lock_guard<std::mutex> l(h->mu_);
+  double first = -1;
+  int releases = 0;
+  for (const auto& r : h->ext_) {
+    if (r.rx <= t_last || r.data[4] != 0) continue;
+    if (first < 0) first = (r.rx - t_last).toSec();
+    ++releases;
+  }
+  ASSERT_GE(first, 0.0) << "no Config = 0 after the last command";
+  std::printf("first Config = 0 received by the FC %.1f ms after the last command\n", 1e3 * first);
+  EXPECT_GE(first, 0.048);
+  EXPECT_LE(first, 0.080);
+  EXPECT_EQ(releases, 3);
+}
+
+TEST(MikroKopterBridge, WatchdogShowsInDiagnostics) {
+  const Status s = h->freshStatus("MikroKopter external control", ros::Time::now());
+  EXPECT_EQ(s.level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_NE(s.message.find("watchdog"), std::string::npos) << s.message;
+  EXPECT_EQ(h->counter(s, "watchdog_trips"), 1);
+}
+
+TEST(MikroKopterBridge, InjectedFaultsAreCountedExactlyAndValidFramesStillDecode) {
+  const Status before = h->freshStatus("MikroKopter link", ros::Time::now());
+  const std::size_t imu0 = h->imuCount();
+  h->fault("bad_crc 5");
+  h->fault("truncated 3");
+  h->fault("garbage 40");
+  ros::WallDuration(1.5).sleep();
+  const Status after = h->freshStatus("MikroKopter link", ros::Time::now());
+  EXPECT_EQ(h->counter(after, "rejected_bad_crc") - h->counter(before, "rejected_bad_crc"), 5);
+  EXPECT_EQ(h->counter(after, "rejected_truncated") - h->counter(before, "rejected_truncated"), 3);
+  EXPECT_EQ(h->counter(after, "rejected_garbage") - h->counter(before, "rejected_garbage"), 40);
+  EXPECT_EQ(h->counter(after, "rejected_malformed"), 0);
+  EXPECT_EQ(h->counter(after, "rejected_oversize"), 0);
+  // Every frame received is one IMU message but the V reply: the faults cost no other frame.
+  // (The two counters are read at one instant; one frame may be between them.)
+  EXPECT_NEAR(h->counter(after, "frames_received") - h->counter(after, "imu_published"), 1, 1);
+  EXPECT_GT(h->imuCount() - imu0, 60u);
+  EXPECT_EQ(after.level, diagnostic_msgs::DiagnosticStatus::OK);
+}
+
+TEST(MikroKopterBridge, HungFlightCtrlIsReportedStaleThenRecovers) {
+  h->fault("hang 1.2");
+  ros::WallDuration(0.9).sleep();
+  const Status s = h->freshStatus("MikroKopter link", ros::Time::now());
+  EXPECT_EQ(s.message, "stale");
+  EXPECT_EQ(s.level, diagnostic_msgs::DiagnosticStatus::WARN);
+  const std::size_t n = h->imuCount();
+  EXPECT_TRUE(h->waitFor([&] { return h->imu_rx_.size() > n + 30; }, 3.0));
+}
+
+TEST(MikroKopterBridge, RecoversAfterTheSimulatorClosesAndReopensItsEnd) {
+  const Status before = h->freshStatus("MikroKopter link", ros::Time::now());
+  h->fault("disconnect 1.0");
+  ros::WallDuration(0.3).sleep();
+  const Status closed = h->freshStatus("MikroKopter link", ros::Time::now());
+  EXPECT_EQ(closed.message, "port closed");
+  EXPECT_EQ(closed.level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  const std::size_t n = h->imuCount();
+  ros::WallDuration(0.5).sleep();
+  EXPECT_LE(h->imuCount(), n + 1) << "IMU kept flowing while the device was gone";
+  const ros::WallTime t0 = ros::WallTime::now();
+  ASSERT_TRUE(h->waitFor([&] { return h->imu_rx_.size() > n + 60; }, 6.0));
+  // Back within the 1 s outage + reconnect period + one second of frames.
+  EXPECT_LT((ros::WallTime::now() - t0).toSec(), 3.5);
+  const Status after = h->freshStatus("MikroKopter link", ros::Time::now());
+  EXPECT_EQ(after.message, "streaming");
+  EXPECT_EQ(h->counter(after, "disconnects") - h->counter(before, "disconnects"), 1);
+  EXPECT_EQ(h->counter(after, "connections") - h->counter(before, "connections"), 1);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "mikrokopter_bridge_test");
+  Harness harness;
+  h = &harness;
+  const int rc = RUN_ALL_TESTS();
+  h = nullptr;
+  return rc;
+}
