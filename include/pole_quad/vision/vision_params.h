@@ -63,11 +63,13 @@ struct TrackerParams {
   // or fewer than min_inliers [-], [count].
   double min_inlier_ratio = 0.4;
   int min_inliers = 15;
-  // Pair consistency: edges ordered left/right, at most this apart in angle [deg], at least
-  // min_width_px apart, and the width changes by at most this fraction per frame [-].
+  // Pair consistency: edges ordered left/right, at most max_pair_angle_deg apart in angle,
+  // at least min_width_px apart, and the width (beta2 - beta1) changing by at most
+  // max_width_change_px per frame: at 100 Hz and 1 m/s towards the pole the width grows by
+  // about 0.3 px a frame, so a larger jump means an edge hopped to a look-alike [deg, px].
   double max_pair_angle_deg = 6.0;
   double min_width_px = 5.0;
-  double max_width_change_fraction = 0.25;
+  double max_width_change_px = 2.0;
   double max_line_angle_deg = 40.0;  // |alpha| beyond this is not the pole [deg]
 };
 

@@ -93,7 +93,7 @@ RejectReason LineTracker::checkPair(const std::array<EdgeEstimate, 2>& e) const 
     return RejectReason::kPairGeometry;
   const double width = r.beta - l.beta;
   if (width < p.min_width_px) return RejectReason::kPairGeometry;
-  if (width_px_ > 0.0 && std::abs(width - width_px_) > p.max_width_change_fraction * width_px_)
+  if (width_px_ > 0.0 && std::abs(width - width_px_) > p.max_width_change_px)
     return RejectReason::kPairGeometry;
   return RejectReason::kNone;
 }

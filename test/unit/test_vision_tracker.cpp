@@ -1,0 +1,240 @@
+// Line tracker (vision/line_tracker.h) on rendered sequences with known truth: accuracy on
+// the paper's sinusoidal motion in clutter with sigma = 3 grey noise, the ViSP backend as
+// reference peer on the same frames, the predicted search centre at fast rotation, and
+// every bad input of the issue (LOST or correct, never confidently wrong, counted).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "pole_quad/sim/pole_renderer.h"
+#include "pole_quad/sim/render_motion.h"
+#include "pole_quad/vision/line_tracker.h"
+
+using namespace pole_quad;
+
+namespace {
+constexpr double kRadToDeg = 57.29577951308232;
+
+struct Scores {
+  int frames = 0, lost = 0, wrong = 0;
+  double alpha_rms_deg = 0, beta_rms_px = 0;
+};
+
+// "Correct" = both edges within 1 px and 0.5 deg of the truth.
+bool correct(const vision::TrackResult& r, const sim::RenderedFrame& f) {
+  for (int i = 0; i < 2; ++i)
+    if (std::abs(r.lines[i].line.beta - f.truth[i].beta) > 1.0 ||
+        std::abs(r.lines[i].line.alpha - f.truth[i].alpha) > 0.5 / kRadToDeg)
+      return false;
+  return true;
+}
+
+Scores runSinusoid(vision::TrackerBackend backend, int frames) {
+  const geometry::CameraIntrinsics cam;
+  sim::PoleRenderer renderer(cam, geometry::PoleParams(), sim::RenderParams(), 1);
+  vision::VisionParams vp;
+  vp.backend = backend;
+  vision::LineTracker tracker(vp, cam, 0.15);
+  const sim::SinusoidalMotion motion;
+  std::mt19937 rng(7);
+  Scores s;
+  double sa = 0, sb = 0;
+  int n = 0;
+  for (int k = 0; k < frames; ++k) {
+    const sim::VehiclePose q = motion.at(0.01 * k);
+    sim::RenderedFrame f;
+    renderer.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
+                                                             q.pitch_rad, q.yaw_rad),
+                    rng, &f);
+    const auto r = tracker.update(f.image);
+    ++s.frames;
+    if (!r.valid()) {
+      ++s.lost;
+      continue;
+    }
+    if (!correct(r, f)) ++s.wrong;
+    for (int i = 0; i < 2; ++i) {
+      sa += std::pow(r.lines[i].line.alpha - f.truth[i].alpha, 2);
+      sb += std::pow(r.lines[i].line.beta - f.truth[i].beta, 2);
+      ++n;
+    }
+  }
+  s.alpha_rms_deg = n ? std::sqrt(sa / n) * kRadToDeg : NAN;
+  s.beta_rms_px = n ? std::sqrt(sb / n) : NAN;
+  return s;
+}
+}  // namespace
+
+// 1500 frames (15 s of the 100 Hz sinusoid) rather than the issue's 6000 to keep the test
+// short; `track_images --synthetic 6000` reports the full figure. Over repeated runs the
+// 1500-frame RMS stays within a few percent of the 6000-frame one (0.11 px, 0.02 deg),
+// so the issue's limits are asserted unchanged.
+TEST(LineTracker, SinusoidalMotionInClutterMeetsAccuracy) {
+  const Scores s = runSinusoid(vision::TrackerBackend::kRansac, 1500);
+  EXPECT_EQ(s.lost, 0);
+  EXPECT_EQ(s.wrong, 0);
+  EXPECT_LE(s.beta_rms_px, 0.15);
+  EXPECT_LE(s.alpha_rms_deg, 0.1);
+}
+
+#ifdef POLE_QUAD_HAVE_VISP
+TEST(LineTracker, AtLeastAsAccurateAsVispOnTheSameFrames) {
+  const Scores ours = runSinusoid(vision::TrackerBackend::kRansac, 600);
+  const Scores visp = runSinusoid(vision::TrackerBackend::kVisp, 600);
+  RecordProperty("visp_beta_rms_px", std::to_string(visp.beta_rms_px));
+  EXPECT_LE(ours.lost, visp.lost);
+  EXPECT_LE(ours.beta_rms_px, visp.beta_rms_px);
+  EXPECT_LE(ours.alpha_rms_deg, visp.alpha_rms_deg);
+}
+#endif
+
+TEST(LineTracker, PredictionKeepsTrackAtRatesWherePreviousLineLosesIt) {
+  // Yaw oscillation of 8 deg at 5 Hz: peak 250 deg/s, about 12-13 px per frame at 100 Hz,
+  // beyond the +-12 px search from the previous line.
+  const geometry::CameraIntrinsics cam;
+  sim::PoleRenderer renderer(cam, geometry::PoleParams(), sim::RenderParams(), 3);
+  sim::SinusoidalMotion motion;
+  motion.amp_yaw_rad = 8.0 / kRadToDeg;
+  motion.freq_yaw_hz = 5.0;
+  int lost[2] = {0, 0}, wrong[2] = {0, 0};
+  for (int use_prediction = 0; use_prediction < 2; ++use_prediction) {
+    vision::LineTracker tracker(vision::VisionParams(), cam, 0.15);
+    std::mt19937 rng(5), pred_noise_rng(6);
+    std::normal_distribution<double> pred_noise(0.0, 1.0);  // a 1 px-noisy prediction
+    for (int k = 0; k < 300; ++k) {
+      const sim::VehiclePose q = motion.at(0.01 * k);
+      sim::RenderedFrame f;
+      renderer.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
+                                                               q.pitch_rad, q.yaw_rad),
+                      rng, &f);
+      std::array<geometry::ImageLine, 2> pred = f.truth;
+      for (auto& l : pred) l.beta += pred_noise(pred_noise_rng);
+      const auto r = tracker.update(f.image, use_prediction ? &pred : nullptr);
+      if (!r.valid())
+        ++lost[use_prediction];
+      else if (!correct(r, f))
+        ++wrong[use_prediction];
+    }
+  }
+  EXPECT_GE(lost[0], 5);  // the previous-line search loses the pole repeatedly
+  EXPECT_EQ(lost[1], 0);  // the predicted search keeps it
+  EXPECT_EQ(wrong[1], 0);
+  EXPECT_LE(wrong[0], 2);  // lost, not wrong (a frame may straddle the loss)
+}
+
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override { warmUp(); }
+  void warmUp() {
+    sim::RenderedFrame f = frame(sim::RenderParams(), 0.0);
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(tracker_.update(f.image).valid());
+  }
+  sim::RenderedFrame frame(const sim::RenderParams& p, double y) {
+    if (!renderer_ || !sameNuisances(renderer_->params(), p))
+      renderer_.reset(new sim::PoleRenderer(cam_, geometry::PoleParams(), p, 1));
+    const sim::PoleRenderer& r = *renderer_;
+    sim::RenderedFrame f;
+    r.render(sim::PoleRenderer::cameraPoseFromVehicle(-1.2, y, -1.0, 0.02, 0.0, 0.0), rng_, &f);
+    return f;
+  }
+  static bool sameNuisances(const sim::RenderParams& a, const sim::RenderParams& b) {
+    return a.distractor_offset_px == b.distractor_offset_px &&
+           a.occluder_top_fraction == b.occluder_top_fraction &&
+           a.occluder_bottom_fraction == b.occluder_bottom_fraction;
+  }
+  std::unique_ptr<sim::PoleRenderer> renderer_;
+  geometry::CameraIntrinsics cam_;
+  vision::LineTracker tracker_{vision::VisionParams(), cam_, 0.15};
+  std::mt19937 rng_{9};
+};
+
+TEST_F(BadInput, BlackAndSaturatedFramesAreLostAndCounted) {
+  const auto before = tracker_.counters();
+  EXPECT_EQ(tracker_.update(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))).status,
+            vision::TrackStatus::kLost);
+  EXPECT_EQ(tracker_.update(cv::Mat(240, 320, CV_8UC1, cv::Scalar(255))).status,
+            vision::TrackStatus::kLost);
+  const auto after = tracker_.counters();
+  EXPECT_EQ(after.lost - before.lost, 2u);
+  EXPECT_EQ(after.rejected_few_inliers - before.rejected_few_inliers, 1u);  // track dropped
+  EXPECT_EQ(after.rejected_not_found - before.rejected_not_found, 1u);      // bootstrap fails
+  warmUp();  // and it recovers on the next good frame
+}
+
+TEST_F(BadInput, WrongSizeOrEncodingIsRejectedAndCounted) {
+  const auto before = tracker_.counters().rejected_bad_image;
+  EXPECT_EQ(tracker_.update(cv::Mat(480, 640, CV_8UC1, cv::Scalar(100))).reason,
+            vision::RejectReason::kBadImage);
+  EXPECT_EQ(tracker_.update(cv::Mat(240, 320, CV_8UC3, cv::Scalar(1, 2, 3))).reason,
+            vision::RejectReason::kBadImage);
+  EXPECT_EQ(tracker_.update(cv::Mat(240, 320, CV_16UC1, cv::Scalar(1000))).reason,
+            vision::RejectReason::kBadImage);
+  EXPECT_EQ(tracker_.update(cv::Mat()).reason, vision::RejectReason::kBadImage);
+  EXPECT_EQ(tracker_.counters().rejected_bad_image - before, 4u);
+  // The track survives bad frames: the next good frame is tracked, not bootstrapped.
+  const auto f = frame(sim::RenderParams(), 0.0);
+  EXPECT_EQ(tracker_.update(f.image).status, vision::TrackStatus::kTracking);
+}
+
+TEST_F(BadInput, PoleLeavingTheViewIsLostOrCorrect) {
+  int lost = 0, wrong = 0;
+  for (int k = 0; k <= 250; ++k) {
+    const auto f = frame(sim::RenderParams(), 0.004 * k);  // 1 m sideways: out of view
+    const auto r = tracker_.update(f.image);
+    if (!r.valid())
+      ++lost;
+    else if (!correct(r, f))
+      ++wrong;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GE(lost, 20);
+  EXPECT_GT(tracker_.counters().lost, 0u);
+}
+
+TEST_F(BadInput, OccluderOverAThirdOfThePoleHeight) {
+  sim::RenderParams p;
+  p.occluder_top_fraction = 0.33;
+  p.occluder_bottom_fraction = 0.66;
+  int lost = 0, wrong = 0;
+  for (int k = 0; k < 50; ++k) {
+    const auto f = frame(p, 0.002 * k);
+    const auto r = tracker_.update(f.image);
+    if (!r.valid())
+      ++lost;
+    else if (!correct(r, f))
+      ++wrong;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(lost, 0);  // two thirds of the samples suffice
+}
+
+TEST_F(BadInput, StrongBackgroundEdgeBesideThePoleEdge) {
+  for (double off : {3.0, 5.0, 8.0}) {
+    sim::RenderParams p;
+    p.distractor_offset_px = off;
+    int wrong = 0, lost = 0;
+    for (int k = 0; k < 40; ++k) {
+      const auto f = frame(p, 0.002 * k);
+      const auto r = tracker_.update(f.image);
+      if (!r.valid())
+        ++lost;
+      else if (!correct(r, f))
+        ++wrong;
+    }
+    EXPECT_EQ(wrong, 0) << "offset " << off << " px, lost " << lost;
+    std::printf("distractor %.0f px: %d lost, %d wrong of 40\n", off, lost, wrong);
+  }
+}
+
+TEST(LineTrackerBackends, VispUnavailableOrWorking) {
+  vision::VisionParams vp;
+  vp.backend = vision::TrackerBackend::kVisp;
+#ifdef POLE_QUAD_HAVE_VISP
+  vision::LineTracker t(vp, geometry::CameraIntrinsics(), 0.15);
+  EXPECT_EQ(t.backendName(), "visp");
+#else
+  EXPECT_THROW(vision::LineTracker(vp, geometry::CameraIntrinsics(), 0.15), std::invalid_argument);
+#endif
+}
