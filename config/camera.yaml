@@ -11,7 +11,7 @@ pixel_format: auto           # auto (GREY if offered, else YUYV), yuyv or grey
 buffer_count: 4              # mmap streaming buffers [-]
 # Fixed exposure and gain: auto exposure shifts brightness under the line tracker.
 auto_exposure: false
-exposure: 120                # device units (PS3 Eye: 0-255 line periods; UVC: 100 us)
+exposure: 80                 # device units (PS3 Eye: 0-255; UVC: 100 us, 80 = 8 ms < 10 ms period)
 auto_gain: false
 gain: 20                     # device units
 auto_white_balance: false

@@ -357,7 +357,7 @@ TEST(CameraV4l2, ControlsDefaultToFixedExposureAndClampToRange) {
   c.gain = 100;  // the device's range is 0..63
   const auto report = rig.cap->applyControls(c);
   EXPECT_EQ(V4L2_EXPOSURE_MANUAL, rig.dev->controls[V4L2_CID_EXPOSURE_AUTO].value);
-  EXPECT_EQ(120, rig.dev->controls[V4L2_CID_EXPOSURE].value);
+  EXPECT_EQ(80, rig.dev->controls[V4L2_CID_EXPOSURE].value);
   EXPECT_EQ(0, rig.dev->controls[V4L2_CID_AUTOGAIN].value);
   EXPECT_EQ(63, rig.dev->controls[V4L2_CID_GAIN].value);
   EXPECT_EQ(0, rig.dev->controls[V4L2_CID_AUTO_WHITE_BALANCE].value);
@@ -366,6 +366,26 @@ TEST(CameraV4l2, ControlsDefaultToFixedExposureAndClampToRange) {
   EXPECT_EQ(0, report.failed);
   EXPECT_NE(std::string::npos, report.text.find("gain = 63 (clamped from 100)")) << report.text;
   EXPECT_NE(std::string::npos, report.text.find("white_balance_temperature: not supported"));
+}
+
+TEST(CameraV4l2, UvcCameraGetsAbsoluteExposureAndKeepsItsFrameRate) {
+  Rig rig;
+  // A UVC camera: absolute exposure in 100 us, exposure priority on, manual/aperture menu.
+  rig.dev->controls.erase(V4L2_CID_EXPOSURE);
+  rig.dev->controls[V4L2_CID_EXPOSURE_ABSOLUTE] = {3, 2047, 250};
+  rig.dev->controls[V4L2_CID_EXPOSURE_AUTO_PRIORITY] = {0, 1, 1};
+  rig.dev->controls[V4L2_CID_EXPOSURE_AUTO] = {0, 3, 3};
+  rig.make();
+  rig.cap->start();
+  const auto report = rig.cap->applyControls(CameraControls{});
+  EXPECT_EQ(V4L2_EXPOSURE_MANUAL, rig.dev->controls[V4L2_CID_EXPOSURE_AUTO].value);
+  EXPECT_EQ(80, rig.dev->controls[V4L2_CID_EXPOSURE_ABSOLUTE].value);  // 8 ms < 10 ms
+  EXPECT_EQ(0, rig.dev->controls[V4L2_CID_EXPOSURE_AUTO_PRIORITY].value);
+  EXPECT_EQ(0, report.failed) << report.text;
+  CameraControls autoexp;
+  autoexp.auto_exposure = true;
+  rig.cap->applyControls(autoexp);
+  EXPECT_EQ(V4L2_EXPOSURE_APERTURE_PRIORITY, rig.dev->controls[V4L2_CID_EXPOSURE_AUTO].value);
 }
 
 TEST(CameraV4l2, AutoExposureFallsBackToTheMenuEntryTheDriverHas) {

@@ -32,7 +32,9 @@ struct CaptureParams {
 // auto exposure changes the image brightness under the tracker, which hurts its edge search.
 struct CameraControls {
   bool auto_exposure = false;  // V4L2_CID_EXPOSURE_AUTO (aperture priority when true)
-  int exposure = 120;  // V4L2_CID_EXPOSURE_ABSOLUTE [100 us] or V4L2_CID_EXPOSURE [device units]
+  // V4L2_CID_EXPOSURE_ABSOLUTE [100 us] or V4L2_CID_EXPOSURE [device units; PS3 Eye 0-255].
+  // 80 = 8 ms on UVC cameras: under the 10 ms frame period, so the rate holds at 100 Hz.
+  int exposure = 80;
   bool auto_gain = false;                // V4L2_CID_AUTOGAIN
   int gain = 20;                         // V4L2_CID_GAIN [device units]
   bool auto_white_balance = false;       // V4L2_CID_AUTO_WHITE_BALANCE

@@ -501,6 +501,9 @@ ControlReport V4l2Capture::applyControls(const CameraControls& c) {
       unsupported("exposure");
     }
   }
+  // UVC cameras may stretch the frame period for a long exposure unless told not to; the
+  // control exists on UVC only, so its absence is not reported.
+  setControl(V4L2_CID_EXPOSURE_AUTO_PRIORITY, 0, "exposure_auto_priority", &r);
   if (!setControl(V4L2_CID_AUTOGAIN, c.auto_gain ? 1 : 0, "auto_gain", &r)) {
     unsupported("auto_gain");
   }
