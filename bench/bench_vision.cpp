@@ -1,0 +1,99 @@
+// Vision benchmarks: tracker update for both lines (ours and ViSP's vpMeLine on the same
+// frames), the Hough bootstrap on a full frame, and rendering one frame. Frames are the
+// paper's sinusoidal motion in the cluttered scene with sigma = 3 grey noise.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "pole_quad/sim/pole_renderer.h"
+#include "pole_quad/sim/render_motion.h"
+#include "pole_quad/vision/line_tracker.h"
+#include "pole_quad/vision/pole_bootstrap.h"
+
+using namespace pole_quad;
+
+namespace {
+const std::vector<cv::Mat>& frames() {
+  static std::vector<cv::Mat> f = [] {
+    const geometry::CameraIntrinsics cam;
+    sim::PoleRenderer r(cam, geometry::PoleParams(), sim::RenderParams(), 1);
+    const sim::SinusoidalMotion m;
+    std::mt19937 rng(7);
+    std::vector<cv::Mat> out;
+    for (int k = 0; k < 500; ++k) {
+      const auto q = m.at(0.01 * k);
+      sim::RenderedFrame fr;
+      r.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
+                                                        q.pitch_rad, q.yaw_rad),
+               rng, &fr);
+      out.push_back(fr.image);
+    }
+    return out;
+  }();
+  return f;
+}
+
+void trackerUpdate(benchmark::State& state, vision::TrackerBackend backend) {
+  vision::VisionParams vp;
+  vp.backend = backend;
+  vision::LineTracker t(vp, geometry::CameraIntrinsics(), 0.15);
+  const auto& f = frames();
+  t.update(f[0]);  // bootstrap outside the timed loop
+  size_t k = 1;
+  std::int64_t lost = 0;
+  for (auto _ : state) {
+    const auto r = t.update(f[k]);
+    lost += !r.valid();
+    // At the end of the sequence, restart it with a new bootstrap (outside the norm).
+    k = (k + 1) % f.size();
+    if (k == 0) {
+      t.reset();
+      t.update(f[0]);
+      k = 1;
+    }
+  }
+  state.counters["lost"] = static_cast<double>(lost);
+}
+}  // namespace
+
+static void BM_TrackerUpdateBothLines_Ransac(benchmark::State& s) {
+  trackerUpdate(s, vision::TrackerBackend::kRansac);
+}
+BENCHMARK(BM_TrackerUpdateBothLines_Ransac)->Unit(benchmark::kMicrosecond);
+
+#ifdef POLE_QUAD_HAVE_VISP
+static void BM_TrackerUpdateBothLines_Visp(benchmark::State& s) {
+  trackerUpdate(s, vision::TrackerBackend::kVisp);
+}
+BENCHMARK(BM_TrackerUpdateBothLines_Visp)->Unit(benchmark::kMicrosecond);
+#endif
+
+static void BM_BootstrapFullFrame(benchmark::State& state) {
+  vision::PoleBootstrap b(vision::BootstrapParams(), geometry::CameraIntrinsics(), 0.15);
+  const auto& f = frames();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(b.detect(f[k]));
+    k = (k + 7) % f.size();
+  }
+}
+BENCHMARK(BM_BootstrapFullFrame)->Unit(benchmark::kMicrosecond);
+
+static void BM_RenderOneFrame(benchmark::State& state) {
+  const geometry::CameraIntrinsics cam;
+  sim::PoleRenderer r(cam, geometry::PoleParams(), sim::RenderParams(), 1);
+  const sim::SinusoidalMotion m;
+  std::mt19937 rng(1);
+  sim::RenderedFrame f;
+  int k = 0;
+  for (auto _ : state) {
+    const auto q = m.at(0.01 * (k++ % 1000));
+    r.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad, q.pitch_rad,
+                                                      q.yaw_rad),
+             rng, &f);
+    benchmark::DoNotOptimize(f.image.data);
+  }
+}
+BENCHMARK(BM_RenderOneFrame)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
