@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <linux/videodev2.h>
 #include <sys/mman.h>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -61,6 +62,9 @@ class FakeV4l2Device : public V4l2Io {
   int streamon_errno = 0;
   uint32_t buffers_granted = 0;  // 0: as requested
   bool fill_frames = true;       // false: produce() leaves the pixels (benchmarks)
+  // Stepwise sizes (160x120 to 640x480, step 16) with continuous intervals (5 to 120 Hz) for
+  // the first mode's format, as some UVC and platform drivers report them.
+  bool stepwise = false;
 
   // ---- what the test observes
   int open_count = 0;
@@ -168,6 +172,12 @@ class FakeV4l2Device : public V4l2Io {
       }
       case VIDIOC_ENUM_FRAMESIZES: {
         auto* s = static_cast<v4l2_frmsizeenum*>(arg);
+        if (stepwise) {
+          if (s->index > 0) return setErrno(EINVAL);
+          s->type = V4L2_FRMSIZE_TYPE_STEPWISE;
+          s->stepwise = v4l2_frmsize_stepwise{160, 640, 16, 120, 480, 16};
+          return 0;
+        }
         uint32_t k = 0;
         for (const FakeMode& m : modes) {
           if (m.pixel_format != s->pixel_format) continue;
@@ -182,6 +192,14 @@ class FakeV4l2Device : public V4l2Io {
       }
       case VIDIOC_ENUM_FRAMEINTERVALS: {
         auto* v = static_cast<v4l2_frmivalenum*>(arg);
+        if (stepwise) {
+          if (v->index > 0) return setErrno(EINVAL);
+          v->type = V4L2_FRMIVAL_TYPE_CONTINUOUS;
+          v->stepwise.min = v4l2_fract{1, 120};
+          v->stepwise.max = v4l2_fract{1, 5};
+          v->stepwise.step = v4l2_fract{1, 1};
+          return 0;
+        }
         const FakeMode* m = find(v->pixel_format, v->width, v->height);
         if (m == nullptr || v->index >= m->rates_hz.size()) return setErrno(EINVAL);
         v->type = V4L2_FRMIVAL_TYPE_DISCRETE;
@@ -197,6 +215,10 @@ class FakeV4l2Device : public V4l2Io {
         pixel_format = m->pixel_format;
         width = adjust_to_width != 0 ? adjust_to_width : m->width;
         height = m->height;
+        if (stepwise) {
+          width = std::min(640u, std::max(160u, f->fmt.pix.width / 16 * 16));
+          height = std::min(480u, std::max(120u, f->fmt.pix.height / 16 * 16));
+        }
         f->fmt.pix.pixelformat = pixel_format;
         f->fmt.pix.width = width;
         f->fmt.pix.height = height;
@@ -211,7 +233,8 @@ class FakeV4l2Device : public V4l2Io {
                             p->parm.capture.timeperframe.numerator;
         const FakeMode* m = find(pixel_format, width, height);
         double best = 30.0;
-        if (m != nullptr) {
+        if (stepwise) best = std::min(120.0, std::max(5.0, want));
+        if (m != nullptr && !stepwise) {
           for (uint32_t r : m->rates_hz) {
             if (std::abs(r - want) < std::abs(best - want)) best = r;
           }

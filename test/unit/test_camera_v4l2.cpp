@@ -107,6 +107,29 @@ TEST(CameraV4l2, RefusedPixelFormatNamesIt) {
   EXPECT_NE(std::string::npos, msg.find("YUYV 320x240")) << msg;
 }
 
+TEST(CameraV4l2, StepwiseSizesAndContinuousRatesAreNegotiated) {
+  Rig rig;
+  rig.dev->stepwise = true;
+  rig.make();
+  rig.cap->start();
+  EXPECT_EQ(320, rig.cap->width());
+  EXPECT_DOUBLE_EQ(100.0, rig.cap->rateHz());
+  EXPECT_EQ("YUYV 320x240 @ 5-120 Hz", pole_quad::camera::describeModes(rig.cap->offeredModes()));
+  // Out of the continuous range: refused, naming the range.
+  Rig fast;
+  fast.dev->stepwise = true;
+  fast.params.rate_hz = 200.0;
+  const std::string msg = startError(&fast, CameraError::Kind::kModeRefused);
+  EXPECT_NE(std::string::npos, msg.find("5-120 Hz")) << msg;
+  // Out of the stepwise size range: refused, naming the largest size.
+  Rig big;
+  big.dev->stepwise = true;
+  big.params.width = 1280;
+  big.params.height = 720;
+  const std::string big_msg = startError(&big, CameraError::Kind::kModeRefused);
+  EXPECT_NE(std::string::npos, big_msg.find("YUYV 640x480")) << big_msg;
+}
+
 TEST(CameraV4l2, UnconvertibleFormatsAreListedAsSuch) {
   Rig rig;
   rig.dev->modes = {{pole_quad::camera::fourcc('M', 'J', 'P', 'G'), 320, 240, {100}}};
