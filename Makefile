@@ -59,3 +59,18 @@ format:
 
 clean:
 	rm -rf $(WS_ABS) $(ROOT)/demo_output
+
+# ---------------------------------------------------------------- fuzzing (MikroKopter)
+# libFuzzer on the MikroKopter stream decoder, with ASan and UBSan: needs clang and
+# libclang-rt-14-dev (in scripts/install_deps); not part of `make test` (which replays the
+# seed corpus through the decoder with gcc). New inputs go to $(WS)/fuzz/corpus_mk.
+FUZZ_TIME ?= 60
+FUZZ_MK := $(WS_ABS)/fuzz/fuzz_mikrokopter_stream_decoder
+.PHONY: fuzz-mk
+fuzz-mk: deps
+	@mkdir -p $(WS_ABS)/fuzz/corpus_mk
+	clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -I$(ROOT)/include \
+	  $(ROOT)/test/fuzz/fuzz_mikrokopter_stream_decoder.cpp $(ROOT)/src/core/mikrokopter/*.cpp \
+	  -o $(FUZZ_MK)
+	$(FUZZ_MK) -max_total_time=$(FUZZ_TIME) -max_len=4096 $(WS_ABS)/fuzz/corpus_mk \
+	  $(ROOT)/test/fuzz/corpus_mikrokopter
