@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "pole_quad/sim/closed_loop_sim.h"
 #include "pole_quad/sim/fig6_scenario.h"
 #include "pole_quad/sim/time_series_plot.h"
 
@@ -134,18 +135,214 @@ int runFig6Scenario(const po::variables_map& vm, const std::string& out) {
   return 0;
 }
 
+// ------------------------------------------------------------------ closed-loop scenarios
+
+const char* kTableUnits[8] = {"m", "m", "m", "m/s", "m/s", "m/s", "deg", "deg"};
+double tableScale(int i) { return i >= 6 ? 180.0 / M_PI : 1.0; }
+
+sim::ClosedLoopConfig closedLoopConfig(const po::variables_map& vm) {
+  sim::ClosedLoopConfig c;
+  c.duration_s = vm["duration"].as<double>();
+  c.camera_rate_hz = vm["rate"].as<double>();
+  if (vm["lines"].as<std::string>() == "perturbed") c.vision = sim::VisionMode::kPerturbedLines;
+  c.metrics_end_s = c.duration_s;
+  return c;
+}
+
+void writeTraceFigure(const std::string& path, const std::string& title,
+                      const std::vector<sim::ClosedLoopSample>& trace, bool velocity_setpoints) {
+  static const char* titles[8] = {"x [m]",    "y [m]",    "z [m] (down)", "vx [m/s]",
+                                  "vy [m/s]", "vz [m/s]", "roll [deg]",   "pitch [deg]"};
+  std::vector<sim::PlotPanel> panels;
+  for (int i = 0; i < 8; ++i) {
+    const double k = tableScale(i);
+    sim::PlotPanel p;
+    p.title = titles[i];
+    p.x_label = "time [s]";
+    sim::PlotBand band{"3 sigma", {}, {}, {}};
+    sim::PlotSeries est{"estimate", {}, {}, cv::Scalar(200, 60, 0), 1};
+    sim::PlotSeries truth{"truth", {}, {}, cv::Scalar(0, 0, 0), 1};
+    sim::PlotSeries sp{"set-point", {}, {}, cv::Scalar(0, 0, 220), 1};
+    for (const auto& s : trace) {
+      band.t.push_back(s.t);
+      band.low.push_back(k * (s.estimate[i] - 3 * s.sigma[i]));
+      band.high.push_back(k * (s.estimate[i] + 3 * s.sigma[i]));
+      est.t.push_back(s.t);
+      est.y.push_back(k * s.estimate[i]);
+      truth.t.push_back(s.t);
+      truth.y.push_back(k * s.truth[i]);
+      if (i < 3) {
+        sp.t.push_back(s.t);
+        sp.y.push_back(s.setpoint[i]);
+      } else if (velocity_setpoints && i < 5) {
+        sp.t.push_back(s.t);
+        sp.y.push_back(s.velocity_setpoint[i - 3]);
+      }
+    }
+    p.bands.push_back(band);
+    p.series.push_back(est);
+    p.series.push_back(truth);
+    if (!sp.t.empty()) p.series.push_back(sp);
+    panels.push_back(p);
+  }
+  if (!sim::writePlot(path, title, panels, 2))
+    std::cerr << "warning: could not write " << path << "\n";
+}
+
+void writeTables(cv::FileStorage& fs, const sim::ClosedLoopResult& r) {
+  fs << "estimation_rms"
+     << "{";
+  for (int i = 0; i < 8; ++i) fs << sim::tableStateNames()[i] << r.estimation_rms[i];
+  fs << "}"
+     << "control_rms"
+     << "{";
+  for (int i = 0; i < 6; ++i) fs << sim::tableStateNames()[i] << r.control_rms[i];
+  fs << "}";
+  fs << "min_distance_to_pole_m" << r.min_distance_to_pole_m << "frames"
+     << static_cast<int>(r.frames) << "frames_lost" << static_cast<int>(r.frames_lost)
+     << "ekf_initialisations" << static_cast<int>(r.ekf_reinitialisations) << "hold_level_cycles"
+     << static_cast<int>(r.hold_level_cycles) << "handed_back_cycles"
+     << static_cast<int>(r.handed_back_cycles) << "line_outcomes" << r.line_outcomes.summary()
+     << "sonar_outcomes" << r.sonar_outcomes.summary();
+}
+
+void printTables(const std::vector<std::string>& columns,
+                 const std::vector<sim::ClosedLoopResult>& results) {
+  std::printf("\nTable I: RMS error of the estimators against truth\n%-10s", "state");
+  for (const auto& c : columns) std::printf(" %10s", c.c_str());
+  std::printf("  unit\n");
+  for (int i = 0; i < 8; ++i) {
+    std::printf("%-10s", sim::tableStateNames()[i]);
+    for (const auto& r : results) std::printf(" %10.4f", r.estimation_rms[i] * tableScale(i));
+    std::printf("  %s\n", kTableUnits[i]);
+  }
+  std::printf("\nTable II: RMS error of the control against the set-point\n%-10s", "state");
+  for (const auto& c : columns) std::printf(" %10s", c.c_str());
+  std::printf("  unit\n");
+  for (int i = 0; i < 6; ++i) {
+    std::printf("%-10s", sim::tableStateNames()[i]);
+    for (const auto& r : results) std::printf(" %10.4f", r.control_rms[i]);
+    std::printf("  %s\n", kTableUnits[i]);
+  }
+  std::printf("%-10s", "lost");
+  for (const auto& r : results) std::printf(" %10d", static_cast<int>(r.frames_lost));
+  std::printf("  frames\n");
+}
+
+int runStepScenario(const po::variables_map& vm, const std::string& out) {
+  sim::ClosedLoopConfig c = closedLoopConfig(vm);
+  if (vm["duration"].defaulted()) c.duration_s = c.metrics_end_s = 30.0;
+  const double x0 = -1.5, x1 = -1.0;
+  c.start_position_m = Eigen::Vector3d(x0, 0.0, -0.6);
+  c.setpoints = {{0.0, {x0, 0.0, 0.6}}, {1.0, {x1, 0.0, 0.6}}};
+  c.metrics_start_s = 6.0;
+  const sim::ClosedLoopResult r =
+      sim::runClosedLoop(c, static_cast<std::uint32_t>(vm["seed"].as<int>()));
+  const double rise = sim::riseTime(r.trace, 1.0, x0, x1);
+  const double std_x = sim::truthStd(r.trace, 0, 5.0, 30.0);
+  cv::FileStorage fs(out + "/metrics.json", cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+  fs << "scenario"
+     << "step"
+     << "seed" << vm["seed"].as<int>() << "rate_hz" << c.camera_rate_hz << "step_from_m" << x0
+     << "step_to_m" << x1 << "step_time_s" << 1.0 << "rise_time_s" << rise << "x_std_5_30_m"
+     << std_x;
+  writeTables(fs, r);
+  fs.release();
+  writeTraceFigure(out + "/step.png",
+                   "Fig. 10 reproduced: x step response, PI position / P velocity", r.trace, true);
+  std::printf(
+      "Fig. 10 step %.1f -> %.1f m at t = 1 s (%s lines, %.0f Hz): rise time (10-90%%) %.2f s, "
+      "x std in 5-30 s %.4f m (paper: about 5 s, 0.031 m)\n",
+      x0, x1, c.vision == sim::VisionMode::kRendered ? "rendered" : "perturbed", c.camera_rate_hz,
+      rise, std_x);
+  std::printf("wrote %s/metrics.json, %s/step.png\n", out.c_str(), out.c_str());
+  return 0;
+}
+
+sim::ClosedLoopConfig hoverConfig(const po::variables_map& vm) {
+  sim::ClosedLoopConfig c = closedLoopConfig(vm);
+  if (vm["duration"].defaulted()) c.duration_s = c.metrics_end_s = 70.0;
+  c.metrics_start_s = std::min(10.0, 0.5 * c.duration_s);
+  c.start_position_m = Eigen::Vector3d(-1.2, 0.0, -0.6);
+  c.setpoints = {{0.0, {-1.2, 0.0, 0.6}}};
+  if (vm.count("blackout")) {
+    c.blackout_start_s = vm["blackout"].as<double>();
+    c.blackout_end_s = c.blackout_start_s + 1.0;
+  }
+  return c;
+}
+
+int runHoverScenario(const po::variables_map& vm, const std::string& out) {
+  const sim::ClosedLoopConfig c = hoverConfig(vm);
+  const sim::ClosedLoopResult r =
+      sim::runClosedLoop(c, static_cast<std::uint32_t>(vm["seed"].as<int>()));
+  cv::FileStorage fs(out + "/metrics.json", cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+  fs << "scenario"
+     << "hover"
+     << "seed" << vm["seed"].as<int>() << "rate_hz" << c.camera_rate_hz << "interval_s"
+     << "[:" << c.metrics_start_s << c.metrics_end_s << "]";
+  writeTables(fs, r);
+  fs.release();
+  writeTraceFigure(out + "/hover.png",
+                   "Fig. 12 reproduced: hover at (-1.2, 0, 0.6) m with vision in the loop", r.trace,
+                   true);
+  printTables({std::to_string(static_cast<int>(c.camera_rate_hz)) + " Hz"}, {r});
+  std::printf(
+      "closest approach to the pole axis %.3f m; EKF initialisations %d; line updates: %s\n",
+      r.min_distance_to_pole_m, static_cast<int>(r.ekf_reinitialisations),
+      r.line_outcomes.summary().c_str());
+  std::printf("wrote %s/metrics.json, %s/hover.png\n", out.c_str(), out.c_str());
+  return 0;
+}
+
+int runRatesScenario(const po::variables_map& vm, const std::string& out) {
+  const std::vector<double> rates = {30.0, 60.0, 100.0, 200.0};
+  std::vector<sim::ClosedLoopResult> results;
+  std::vector<std::string> columns;
+  cv::FileStorage fs(out + "/metrics.json", cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
+  fs << "scenario"
+     << "rates"
+     << "seed" << vm["seed"].as<int>() << "columns"
+     << "{";
+  for (double rate : rates) {
+    sim::ClosedLoopConfig c = hoverConfig(vm);
+    c.camera_rate_hz = rate;
+    // The processing delay is two frames at every rate, as the paper's budget (Fig. 9).
+    c.processing_delay_s = 2.0 / rate;
+    results.push_back(sim::runClosedLoop(c, static_cast<std::uint32_t>(vm["seed"].as<int>())));
+    columns.push_back(std::to_string(static_cast<int>(rate)) + " Hz");
+    fs << ("hz_" + std::to_string(static_cast<int>(rate))) << "{";
+    writeTables(fs, results.back());
+    fs << "}";
+    writeTraceFigure(out + "/hover_" + std::to_string(static_cast<int>(rate)) + "hz.png",
+                     "Hover at " + columns.back() + " camera rate, fixed gains",
+                     results.back().trace, true);
+  }
+  fs << "}";
+  fs.release();
+  printTables(columns, results);
+  std::printf("wrote %s/metrics.json and hover_<rate>hz.png\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   po::options_description opts("pole_quad_sim: offline simulator (no ROS master)");
-  opts.add_options()("help,h", "this help")(
-      "scenario", po::value<std::string>()->default_value("fig6"), "fig6")(
-      "seed", po::value<int>()->default_value(1), "random seed of the first run")(
-      "runs", po::value<int>()->default_value(1), "Monte-Carlo runs")(
-      "duration", po::value<double>()->default_value(10.0), "simulated time per run [s]")(
-      "rate", po::value<double>()->default_value(100.0), "camera / filter rate [Hz]")(
-      "imu-attitude", "fig6: also fuse the IMU attitude (eq. 19-20)")(
-      "out", po::value<std::string>()->default_value("pole_quad_sim_out"), "output folder");
+  opts.add_options()  // clang-format off
+      ("help,h", "this help")
+      ("scenario", po::value<std::string>()->default_value("fig6"), "fig6 | step | hover | rates")
+      ("seed", po::value<int>()->default_value(1), "random seed (of the first run)")
+      ("runs", po::value<int>()->default_value(1), "fig6: Monte-Carlo runs")
+      ("duration", po::value<double>()->default_value(10.0),
+       "simulated time [s] (defaults: fig6 10, step 30, hover and rates 70)")
+      ("rate", po::value<double>()->default_value(100.0), "camera / filter rate [Hz]")
+      ("imu-attitude", "fig6: also fuse the IMU attitude (eq. 19-20)")
+      ("lines", po::value<std::string>()->default_value("rendered"),
+       "closed loop: rendered (renderer + tracker) | perturbed (true lines + noise)")
+      ("blackout", po::value<double>(), "hover: blank the camera for 1 s from this time [s]")
+      ("out", po::value<std::string>()->default_value("pole_quad_sim_out"), "output folder");
+  // clang-format on
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -165,6 +362,10 @@ int main(int argc, char** argv) {
   }
   const std::string scenario = vm["scenario"].as<std::string>();
   if (scenario == "fig6") return runFig6Scenario(vm, out);
-  std::cerr << "pole_quad_sim: unknown scenario '" << scenario << "' (known: fig6)\n";
+  if (scenario == "step") return runStepScenario(vm, out);
+  if (scenario == "hover") return runHoverScenario(vm, out);
+  if (scenario == "rates") return runRatesScenario(vm, out);
+  std::cerr << "pole_quad_sim: unknown scenario '" << scenario
+            << "' (known: fig6 step hover rates)\n";
   return 2;
 }

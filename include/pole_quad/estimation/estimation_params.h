@@ -32,6 +32,9 @@ struct HorizontalEkfParams {
   bool use_tracker_covariance = false;
   double line_sigma_floor_fraction = 0.05;
   double imu_attitude_sigma_rad = 0.0087;  // IMU roll/pitch (eq. 19) [rad]
+  // Uncertainty of the yaw the line update is given (not estimated, eq. 16): it moves both
+  // edges by about fx * error, so it is added to each edge's beta variance [rad].
+  double yaw_sigma_rad = 0.0;
 
   // Innovation gate: probability of the chi-square region accepted (per 2-D measurement).
   double gate_probability = 0.9999;

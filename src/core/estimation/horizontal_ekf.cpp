@@ -226,6 +226,8 @@ std::array<Outcome, 2> HorizontalEkf::updateLines(const LineMeasurement& z, doub
                           params_.line_beta_sigma_px * params_.line_beta_sigma_px)
               .asDiagonal();
     }
+    const double yaw_px = params_.camera.fx * params_.yaw_sigma_rad;
+    R(1, 1) += yaw_px * yaw_px;
     if (!std::isfinite(l.alpha) || !std::isfinite(l.beta) || !R.allFinite()) {
       out[i] = Outcome::kNonFinite;
       line_counters_.add(out[i]);

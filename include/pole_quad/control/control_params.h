@@ -1,0 +1,62 @@
+// Parameters of the controllers of section V: the nested PI position / P velocity loops
+// for x and y (Fig. 9), the altitude PID of eq. 24 with the battery hover offset, the
+// safety envelope and the lost-vision policy. Defaults are tuned in the offline
+// simulator (pole_quad_sim --scenario step / hover) against the paper's Fig. 10.
+#pragma once
+
+namespace pole_quad {
+namespace control {
+
+struct HorizontalControlParams {
+  double position_kp = 0.8;                  // position error -> velocity set-point [1/s]
+  double position_ki = 0.05;                 // integral of position error -> velocity [1/s^2]
+  double position_integral_limit_mps = 0.1;  // velocity authority of the integral [m/s]
+  double velocity_kp = 3.0;                  // velocity error -> acceleration [1/s]
+  double max_velocity_mps = 0.1;             // velocity set-point limit [m/s]
+  double max_accel_mps2 = 1.5;               // acceleration command limit [m/s^2]
+  double max_tilt_rad = 0.2;                 // attitude command limit [rad]
+  double gravity_mps2 = 9.81;
+};
+
+struct AltitudeControlParams {
+  // Eq. 24 in height h = -z (up positive): thrust = u_off(V) + kp e + ki int(e) - kd h_dot.
+  double kp = 0.12;              // [thrust fraction / m]
+  double ki = 0.03;              // [thrust fraction / (m s)]
+  double kd = 0.10;              // [thrust fraction / (m/s)]
+  double integral_limit = 0.08;  // thrust authority of the integral [fraction]
+  double min_thrust = 0.1;       // never idle the motors in flight [fraction]
+  double max_thrust = 0.9;       // [fraction]
+};
+
+// Hover thrust as a cubic in battery voltage (ref. [20]): u_off = c0 + c1 V + c2 V^2 + c3 V^3.
+// Defaults fitted to the simulator's plant (hover at 0.5 and 11.1 V, thrust ~ V^2) over
+// 10.4..12.6 V, a 3-cell LiPo; within 5e-5 of the plant there.
+struct HoverThrustParams {
+  double c0 = 4.7072045;
+  double c1 = -0.82124947;
+  double c2 = 0.053656861;
+  double c3 = -0.0012447778;
+  double min_voltage_v = 10.4;  // outside the fitted range the voltage is clamped [V]
+  double max_voltage_v = 12.6;  // [V]
+};
+
+struct SafetyEnvelopeParams {
+  double min_standoff_m = 0.6;  // closest horizontal distance to the pole axis [m]
+  double max_standoff_m = 3.0;  // farthest (the tracker loses the pole beyond) [m]
+  double min_height_m = 0.2;    // [m]
+  double max_height_m = 1.8;    // ceiling: the sonar works to 2 m [m]
+};
+
+struct ServoParams {
+  HorizontalControlParams horizontal;
+  AltitudeControlParams altitude;
+  HoverThrustParams hover;
+  SafetyEnvelopeParams envelope;
+  // Vision lost for longer than this: hold level attitude and altitude [s] ...
+  double lost_hold_after_s = 0.1;
+  // ... and for longer than this: hand the vehicle back to the RC pilot [s].
+  double lost_handback_after_s = 3.0;
+};
+
+}  // namespace control
+}  // namespace pole_quad

@@ -1,0 +1,90 @@
+// The pole-relative servo of section V: nested PI position / P velocity loops for x and y
+// at the camera rate (Fig. 9), altitude PID (eq. 24) with the battery hover offset, the
+// safety envelope on set-points, and the lost-vision policy: hold level attitude and
+// altitude instead of acting on a stale horizontal estimate, then hand back to the pilot.
+// It sees only the estimators' output, never the truth.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+
+#include "pole_quad/control/control_params.h"
+#include "pole_quad/control/pi_controller.h"
+
+namespace pole_quad {
+namespace control {
+
+// Position set-point in the pole frame (W, z down, origin on the pole axis at the ground).
+struct Setpoint {
+  double x_m = -1.2;
+  double y_m = 0.0;
+  double height_m = 0.6;  // height above the ground (-z)
+};
+
+// What the controller knows at one cycle, from the estimators.
+struct ServoInput {
+  double stamp_s = 0.0;
+  bool horizontal_valid = false;                         // the EKF is tracking (vision fresh)
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();  // W x, y
+  Eigen::Vector2d velocity_mps = Eigen::Vector2d::Zero();
+  bool altitude_valid = false;
+  double height_m = 0.0;        // -z
+  double climb_rate_mps = 0.0;  // -vz
+  double battery_voltage_v = 12.0;
+};
+
+enum class ServoMode : std::uint8_t {
+  kIdle = 0,    // not enabled: no commands
+  kServoing,    // vision and altitude valid: full control
+  kHoldLevel,   // vision lost: level attitude, altitude held
+  kHandedBack,  // vision lost too long or altitude lost: command invalid, pilot flies
+};
+const char* servoModeName(ServoMode m);
+
+struct ServoCommand {
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double thrust = 0.0;  // normalised
+  bool valid = false;   // false: the bridge hands control to the RC pilot
+  ServoMode mode = ServoMode::kIdle;
+  Eigen::Vector2d velocity_setpoint_mps = Eigen::Vector2d::Zero();  // for plots (Fig. 12b)
+};
+
+class PoleServoController {
+ public:
+  explicit PoleServoController(const ServoParams& params = ServoParams());
+  // Gains apply from the next cycle; integrators keep their output contribution.
+  void setParams(const ServoParams& params);
+  const ServoParams& params() const { return params_; }
+
+  // Enabling starts servoing bumplessly from the current hover thrust.
+  void enable(bool on);
+  bool enabled() const { return enabled_; }
+
+  // Clips the set-point into the safety envelope; returns true when it had to.
+  bool setSetpoint(const Setpoint& sp);
+  const Setpoint& setpoint() const { return setpoint_; }
+  std::uint64_t clippedSetpoints() const { return clipped_setpoints_; }
+
+  // One cycle; dt from the previous call's stamp (the first call only initialises).
+  ServoCommand update(const ServoInput& in);
+  ServoMode mode() const { return mode_; }
+
+ private:
+  void applyGains();
+  double altitudeThrust(const ServoInput& in, double dt);
+
+  ServoParams params_;
+  Setpoint setpoint_;
+  bool enabled_ = false;
+  bool have_time_ = false;
+  double last_stamp_ = 0.0;
+  double last_vision_stamp_ = -1e9;
+  ServoMode mode_ = ServoMode::kIdle;
+  PiController position_[2];
+  PiController altitude_;
+  std::uint64_t clipped_setpoints_ = 0;
+};
+
+}  // namespace control
+}  // namespace pole_quad

@@ -1,0 +1,162 @@
+#include "pole_quad/control/pole_servo_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pole_quad/control/hover_thrust_model.h"
+
+namespace pole_quad {
+namespace control {
+
+const char* servoModeName(ServoMode m) {
+  switch (m) {
+    case ServoMode::kIdle:
+      return "idle";
+    case ServoMode::kServoing:
+      return "servoing";
+    case ServoMode::kHoldLevel:
+      return "hold_level";
+    case ServoMode::kHandedBack:
+      return "handed_back";
+  }
+  return "unknown";
+}
+
+PoleServoController::PoleServoController(const ServoParams& params) : params_(params) {
+  applyGains();
+  setSetpoint(setpoint_);
+  clipped_setpoints_ = 0;
+}
+
+void PoleServoController::setParams(const ServoParams& params) {
+  params_ = params;
+  applyGains();
+  setSetpoint(setpoint_);
+}
+
+void PoleServoController::applyGains() {
+  const HorizontalControlParams& h = params_.horizontal;
+  PiController::Gains pg;
+  pg.kp = h.position_kp;
+  pg.ki = h.position_ki;
+  pg.output_limit = h.max_velocity_mps;
+  pg.integral_limit = h.position_integral_limit_mps;
+  for (auto& c : position_) c.setGains(pg);
+  const AltitudeControlParams& a = params_.altitude;
+  PiController::Gains ag;
+  ag.kp = a.kp;
+  ag.ki = a.ki;
+  ag.kd = a.kd;
+  ag.output_limit = 1.0;
+  ag.integral_limit = a.integral_limit;
+  altitude_.setGains(ag);
+}
+
+void PoleServoController::enable(bool on) {
+  if (on && !enabled_) {
+    for (auto& c : position_) c.reset(0.0);
+    altitude_.reset(0.0);
+    have_time_ = false;
+    last_vision_stamp_ = -1e9;
+  }
+  enabled_ = on;
+  if (!on) mode_ = ServoMode::kIdle;
+}
+
+bool PoleServoController::setSetpoint(const Setpoint& sp_in) {
+  Setpoint sp = sp_in;
+  const SafetyEnvelopeParams& e = params_.envelope;
+  bool clipped = false;
+  if (!std::isfinite(sp.x_m) || !std::isfinite(sp.y_m) || !std::isfinite(sp.height_m)) {
+    ++clipped_setpoints_;
+    return true;  // refused: keep the previous set-point
+  }
+  const double r = std::hypot(sp.x_m, sp.y_m);
+  if (r < e.min_standoff_m || r > e.max_standoff_m) {
+    const double target = std::max(e.min_standoff_m, std::min(e.max_standoff_m, r));
+    // On the axis itself the direction is undefined: back off along -x, facing the pole.
+    const double ux = r > 1e-9 ? sp.x_m / r : -1.0, uy = r > 1e-9 ? sp.y_m / r : 0.0;
+    sp.x_m = target * ux;
+    sp.y_m = target * uy;
+    clipped = true;
+  }
+  if (sp.height_m < e.min_height_m || sp.height_m > e.max_height_m) {
+    sp.height_m = std::max(e.min_height_m, std::min(e.max_height_m, sp.height_m));
+    clipped = true;
+  }
+  setpoint_ = sp;
+  if (clipped) ++clipped_setpoints_;
+  return clipped;
+}
+
+double PoleServoController::altitudeThrust(const ServoInput& in, double dt) {
+  const double hover = hoverThrust(params_.hover, in.battery_voltage_v);
+  const double u = altitude_.update(setpoint_.height_m - in.height_m, in.climb_rate_mps, dt);
+  return std::max(params_.altitude.min_thrust, std::min(params_.altitude.max_thrust, hover + u));
+}
+
+ServoCommand PoleServoController::update(const ServoInput& in) {
+  ServoCommand cmd;
+  if (!enabled_) {
+    mode_ = ServoMode::kIdle;
+    cmd.mode = mode_;
+    return cmd;
+  }
+  const double dt = have_time_ ? in.stamp_s - last_stamp_ : 0.0;
+  if (!std::isfinite(in.stamp_s) || (have_time_ && dt < 0.0)) {
+    cmd.mode = mode_;
+    return cmd;  // out-of-order input: no command rather than a wrong one
+  }
+  have_time_ = true;
+  last_stamp_ = in.stamp_s;
+
+  const bool horizontal_ok =
+      in.horizontal_valid && in.position_m.allFinite() && in.velocity_mps.allFinite();
+  const bool altitude_ok =
+      in.altitude_valid && std::isfinite(in.height_m) && std::isfinite(in.climb_rate_mps);
+  if (horizontal_ok) last_vision_stamp_ = in.stamp_s;
+  const double lost_for = in.stamp_s - last_vision_stamp_;
+
+  if (!altitude_ok || lost_for > params_.lost_handback_after_s) {
+    mode_ = ServoMode::kHandedBack;
+  } else if (!horizontal_ok || lost_for > params_.lost_hold_after_s) {
+    mode_ = ServoMode::kHoldLevel;
+  } else {
+    if (mode_ != ServoMode::kServoing) {
+      for (auto& c : position_) c.reset(0.0);  // fresh start on the new estimate
+    }
+    mode_ = ServoMode::kServoing;
+  }
+  cmd.mode = mode_;
+  if (mode_ == ServoMode::kHandedBack) return cmd;
+
+  cmd.valid = true;
+  cmd.thrust = altitudeThrust(in, dt);
+  if (mode_ == ServoMode::kHoldLevel) return cmd;  // level attitude, altitude held
+
+  const HorizontalControlParams& h = params_.horizontal;
+  const Eigen::Vector2d target(setpoint_.x_m, setpoint_.y_m);
+  Eigen::Vector2d accel;
+  for (int i = 0; i < 2; ++i) {
+    // Outer PI: position error -> velocity set-point; inner P: velocity error -> accel.
+    const double v_sp = dt > 0.0 ? position_[i].update(target[i] - in.position_m[i], 0.0, dt)
+                                 : position_[i].lastOutput();
+    cmd.velocity_setpoint_mps[i] = v_sp;
+    accel[i] = h.velocity_kp * (v_sp - in.velocity_mps[i]);
+  }
+  const double norm = accel.norm();
+  if (norm > h.max_accel_mps2) accel *= h.max_accel_mps2 / norm;
+  // Small-angle thrust tilt in the paper's frames (WRB = Rx(roll) Ry(pitch) Rz(yaw)):
+  // a_x = -g sin(pitch), a_y = g sin(roll) cos(pitch).
+  const double g = h.gravity_mps2;
+  cmd.pitch_rad = std::max(-h.max_tilt_rad, std::min(h.max_tilt_rad, -std::asin(accel.x() / g)));
+  cmd.roll_rad = std::max(
+      -h.max_tilt_rad,
+      std::min(
+          h.max_tilt_rad,
+          std::asin(std::max(-1.0, std::min(1.0, accel.y() / (g * std::cos(cmd.pitch_rad)))))));
+  return cmd;
+}
+
+}  // namespace control
+}  // namespace pole_quad

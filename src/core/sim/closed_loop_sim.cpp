@@ -1,0 +1,362 @@
+#include "pole_quad/sim/closed_loop_sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <random>
+
+#include "pole_quad/control/hover_thrust_model.h"
+#include "pole_quad/estimation/altitude_kf.h"
+#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/sim/pole_renderer.h"
+#include "pole_quad/sim/quadrotor_plant.h"
+#include "pole_quad/sim/sensor_models.h"
+#include "pole_quad/vision/line_tracker.h"
+
+namespace pole_quad {
+namespace sim {
+
+namespace {
+
+using estimation::HorizontalEkf;
+using estimation::Outcome;
+
+// Frames in flight between exposure and the end of processing.
+struct PendingFrame {
+  double stamp_s = 0.0;                      // exposure
+  double ready_s = 0.0;                      // processing done
+  cv::Mat image;                             // kRendered
+  std::array<geometry::ImageLine, 2> lines;  // kPerturbedLines
+  bool lines_valid = false;
+};
+
+struct PendingCommand {
+  double apply_s = 0.0;
+  StickCommand stick;
+  bool valid = false;
+};
+
+TableVector truthOf(const PlantState& s) {
+  TableVector v;
+  v << s.position_m.x(), s.position_m.y(), s.position_m.z(), s.velocity_mps.x(), s.velocity_mps.y(),
+      s.velocity_mps.z(), s.roll_rad, s.pitch_rad;
+  return v;
+}
+
+control::Setpoint setpointAt(const std::vector<TimedSetpoint>& list, double t) {
+  control::Setpoint sp;
+  for (const auto& s : list) {
+    if (s.t_s <= t) sp = s.setpoint;
+  }
+  return sp;
+}
+
+}  // namespace
+
+const std::array<const char*, 8>& tableStateNames() {
+  static const std::array<const char*, 8> names = {"x_m",    "y_m",    "z_m",      "vx_mps",
+                                                   "vy_mps", "vz_mps", "roll_rad", "pitch_rad"};
+  return names;
+}
+
+estimation::HorizontalEkfParams ClosedLoopConfig::defaultEkfParams() {
+  estimation::HorizontalEkfParams p;
+  p.accel_noise_density = 0.1;  // IMU 0.3 m/s^2 per sample at 70 Hz is 0.036
+  p.euler_rate_noise_density = 0.01;
+  p.line_alpha_sigma_rad = 0.004;  // tracker: ~0.1 deg RMS, margin for blur
+  p.line_beta_sigma_px = 0.4;      // tracker: ~0.15 px RMS
+  p.imu_attitude_sigma_rad = 0.0087;
+  p.yaw_sigma_rad = 0.001;
+  p.gate_probability = 0.9999;
+  return p;
+}
+
+ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
+  ClosedLoopResult res;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+
+  QuadrotorPlant plant(c.plant, seed * 7919u + 1u);
+  plant.reset(c.start_position_m, 0.0);
+  SensorModels sensors(c.imu, c.sonar, c.plant.battery, c.plant.gravity_mps2, seed * 104729u + 3u);
+
+  std::unique_ptr<PoleRenderer> renderer;
+  std::unique_ptr<vision::LineTracker> tracker;
+  if (c.vision == VisionMode::kRendered) {
+    renderer.reset(new PoleRenderer(c.camera, c.pole, c.render, seed));
+    tracker.reset(new vision::LineTracker(c.vision_params, c.camera, c.pole.diameter_m));
+  }
+  estimation::HorizontalEkfParams ekf_params = c.ekf;
+  ekf_params.camera = c.camera;
+  ekf_params.pole = c.pole;
+  HorizontalEkf ekf(ekf_params);
+  estimation::AltitudeKf altitude(c.altitude);
+  control::PoleServoController servo(c.servo);
+  servo.setSetpoint(setpointAt(c.setpoints, 0.0));
+  servo.enable(true);
+  const double stick_per_rad = plant.stickPerRadian();
+
+  const double dt = c.sim_step_s;
+  const long steps = std::lround(c.duration_s / dt);
+  const double frame_dt = 1.0 / c.camera_rate_hz, imu_dt = 1.0 / c.imu.rate_hz,
+               sonar_dt = 1.0 / c.sonar.rate_hz;
+  double next_frame = 0.0, next_imu = 0.0, next_sonar = 0.0;
+  std::deque<PendingFrame> frames;
+  std::deque<std::pair<double, estimation::ImuSample>> imu_queue;        // (delivery, sample)
+  std::deque<std::pair<double, std::pair<double, double>>> sonar_queue;  // (delivery, (stamp, raw))
+  std::deque<PendingCommand> commands;
+  std::vector<TableVector> truth_history;  // truth at every sim step, index = step
+  truth_history.reserve(steps + 1);
+  truth_history.push_back(truthOf(plant.state()));
+
+  estimation::ImuSample latest_imu;
+  bool have_imu = false;
+  double battery_v = c.plant.battery.full_v;
+  StickCommand applied;
+  applied.thrust = control::hoverThrust(c.servo.hover, plant.batteryVoltage(0.0));
+  int consecutive_gated = 0;
+  Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero();
+  int accel_samples = 0;
+
+  TableVector est_sq = TableVector::Zero();
+  Eigen::Matrix<double, 6, 1> ctrl_sq = Eigen::Matrix<double, 6, 1>::Zero();
+  long est_n = 0, ctrl_n = 0;
+  auto truthAt = [&](double t) {
+    const long i = std::max(0L, std::min<long>(truth_history.size() - 1, std::lround(t / dt)));
+    return truth_history[i];
+  };
+
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * dt;
+    const PlantState& s = plant.state();
+
+    // Sensors sample the plant at their own rates; the link delivers them later.
+    if (t + 1e-9 >= next_imu) {
+      // The accelerometer reports the mean acceleration since its last sample (its
+      // anti-aliasing filter), not the instantaneous value of the white disturbance.
+      PlantState averaged = s;
+      if (accel_samples > 0) averaged.accel_mps2 = accel_sum / accel_samples;
+      accel_sum.setZero();
+      accel_samples = 0;
+      imu_queue.push_back({t + c.imu.link_delay_s, sensors.imu(averaged)});
+      battery_v = sensors.batteryVoltage(s);
+      next_imu += imu_dt;
+    }
+    if (t + 1e-9 >= next_sonar) {
+      sonar_queue.push_back({t + c.imu.link_delay_s, {t, sensors.sonarRaw(s)}});
+      next_sonar += sonar_dt;
+    }
+    if (t + 1e-9 >= next_frame) {
+      PendingFrame f;
+      f.stamp_s = t;
+      f.ready_s = t + c.processing_delay_s;
+      const bool blank = t >= c.blackout_start_s && t < c.blackout_end_s;
+      if (c.vision == VisionMode::kRendered) {
+        RenderedFrame rf;
+        const geometry::CameraPose pose = PoleRenderer::cameraPoseFromVehicle(
+            s.position_m.x(), s.position_m.y(), s.position_m.z(), s.roll_rad, s.pitch_rad,
+            s.yaw_rad);
+        renderer->render(pose, rng, &rf);
+        f.image = blank ? cv::Mat::zeros(rf.image.size(), CV_8UC1) : rf.image;
+      } else if (!blank) {
+        geometry::PoleView view;
+        if (geometry::projectPoleEdges(c.camera, c.pole, s.position_m.x(), s.position_m.y(),
+                                       s.roll_rad, s.pitch_rad, s.yaw_rad, &view)) {
+          for (int i = 0; i < 2; ++i) {
+            f.lines[i].alpha = view.lines[i].alpha + c.perturbed_alpha_sigma_rad * n01(rng);
+            f.lines[i].beta = view.lines[i].beta + c.perturbed_beta_sigma_px * n01(rng);
+          }
+          f.lines_valid = true;
+        }
+      }
+      frames.push_back(f);
+      next_frame += frame_dt;
+    }
+
+    // Deliveries: IMU and sonar to the altitude filter, in stamp order.
+    while (!imu_queue.empty() && imu_queue.front().first <= t + 1e-9) {
+      // Sonar readings stamped before this IMU sample go first.
+      while (!sonar_queue.empty() && sonar_queue.front().first <= t + 1e-9 &&
+             sonar_queue.front().second.first <= imu_queue.front().second.stamp_s) {
+        const auto& so = sonar_queue.front().second;
+        const double roll = latest_imu.attitude_rad[0], pitch = latest_imu.attitude_rad[1];
+        if (!altitude.initialized()) {
+          altitude.initializeFromSonar(so.first, so.second, roll, pitch);
+        } else {
+          altitude.updateSonar(so.first, so.second, roll, pitch);
+        }
+        sonar_queue.pop_front();
+      }
+      latest_imu = imu_queue.front().second;
+      have_imu = true;
+      altitude.predict(latest_imu.stamp_s, latest_imu, latest_imu.attitude_rad[0],
+                       latest_imu.attitude_rad[1]);
+      imu_queue.pop_front();
+    }
+
+    // A processed frame: tracker, EKF, controller.
+    while (!frames.empty() && frames.front().ready_s <= t + 1e-9) {
+      PendingFrame f = frames.front();
+      frames.pop_front();
+      ++res.frames;
+      vision::TrackStatus status = vision::TrackStatus::kLost;
+      estimation::LineMeasurement z;
+      z.stamp_s = f.stamp_s;
+      bool have_lines = false;
+      if (c.vision == VisionMode::kRendered) {
+        const vision::TrackResult tr = tracker->update(f.image);
+        status = tr.status;
+        if (tr.valid()) {
+          for (int i = 0; i < 2; ++i) {
+            z.lines[i] = tr.lines[i].line;
+            z.covariance[i] = tr.lines[i].covariance;
+          }
+          have_lines = true;
+        }
+      } else if (f.lines_valid) {
+        z.lines = f.lines;
+        have_lines = true;
+        status = vision::TrackStatus::kTracking;
+      }
+      if (have_lines)
+        ++res.frames_tracked;
+      else
+        ++res.frames_lost;
+
+      bool accepted = false;
+      if (have_imu) {
+        if (!ekf.initialized() && have_lines) {
+          estimation::ImuSample at_frame = latest_imu;
+          ekf.initializeFromLines(z, at_frame);
+          if (ekf.initialized()) ++res.ekf_reinitialisations;
+          accepted = ekf.initialized();
+        } else if (ekf.initialized()) {
+          const auto r = ekf.step(f.stamp_s, latest_imu, have_lines ? &z : nullptr);
+          accepted = r.lines[0] == Outcome::kAccepted || r.lines[1] == Outcome::kAccepted;
+          const bool gated = r.lines[0] == Outcome::kGated && r.lines[1] == Outcome::kGated;
+          consecutive_gated = gated ? consecutive_gated + 1 : 0;
+          // The estimate drifted away from what the camera sees (after a long blackout):
+          // start again from the lines rather than rejecting them forever.
+          if (consecutive_gated >= 10 && ekf.initializeFromLines(z, latest_imu)) {
+            ++res.ekf_reinitialisations;
+            consecutive_gated = 0;
+          }
+        }
+      }
+
+      control::ServoInput in;
+      in.stamp_s = t;
+      in.horizontal_valid = accepted && ekf.initialized();
+      in.position_m = ekf.state().head<2>();
+      in.velocity_mps = ekf.state().segment<2>(2);
+      in.altitude_valid = altitude.initialized();
+      in.height_m = -altitude.state()[0];
+      in.climb_rate_mps = -altitude.state()[1];
+      in.battery_voltage_v = battery_v;
+      servo.setSetpoint(setpointAt(c.setpoints, t));
+      const control::ServoCommand cmd = servo.update(in);
+      if (cmd.mode == control::ServoMode::kHandedBack) ++res.handed_back_cycles;
+      if (cmd.mode == control::ServoMode::kHoldLevel) ++res.hold_level_cycles;
+      PendingCommand pc;
+      pc.apply_s = t + c.command_delay_s;
+      pc.valid = cmd.valid;
+      pc.stick.roll_stick = cmd.roll_rad * stick_per_rad;
+      pc.stick.pitch_stick = cmd.pitch_rad * stick_per_rad;
+      pc.stick.thrust = cmd.thrust;
+      commands.push_back(pc);
+
+      // Tables and trace: the estimate at its own stamp against the truth then.
+      ClosedLoopSample smp;
+      smp.t = t;
+      smp.truth = truthAt(ekf.initialized() ? ekf.time() : t);
+      smp.estimate << ekf.state()[0], ekf.state()[1], altitude.state()[0], ekf.state()[2],
+          ekf.state()[3], altitude.state()[1], ekf.state()[4], ekf.state()[5];
+      const auto& P = ekf.covariance();
+      smp.sigma << std::sqrt(P(0, 0)), std::sqrt(P(1, 1)), std::sqrt(altitude.covariance()(0, 0)),
+          std::sqrt(P(2, 2)), std::sqrt(P(3, 3)), std::sqrt(altitude.covariance()(1, 1)),
+          std::sqrt(P(4, 4)), std::sqrt(P(5, 5));
+      // The altitude filter runs on IMU stamps: compare it with the truth at its own time.
+      const TableVector alt_truth = truthAt(altitude.time());
+      smp.truth[2] = alt_truth[2];
+      smp.truth[5] = alt_truth[5];
+      const control::Setpoint sp = servo.setpoint();
+      smp.setpoint = Eigen::Vector3d(sp.x_m, sp.y_m, -sp.height_m);
+      smp.velocity_setpoint = cmd.velocity_setpoint_mps;
+      smp.mode = cmd.mode;
+      smp.track = status;
+      res.trace.push_back(smp);
+      if (t >= c.metrics_start_s && t < c.metrics_end_s) {
+        if (ekf.initialized() && altitude.initialized()) {
+          est_sq += (smp.estimate - smp.truth).cwiseAbs2();
+          ++est_n;
+        }
+        const TableVector now = truthAt(t);
+        Eigen::Matrix<double, 6, 1> e;
+        e << now[0] - sp.x_m, now[1] - sp.y_m, now[2] + sp.height_m, now[3], now[4], now[5];
+        ctrl_sq += e.cwiseAbs2();
+        ++ctrl_n;
+      }
+    }
+
+    // Commands reach the FlightCtrl after the link delay; an invalid one hands back to the
+    // RC pilot, simulated as a pilot holding level attitude and the hover throttle.
+    while (!commands.empty() && commands.front().apply_s <= t + 1e-9) {
+      const PendingCommand& pc = commands.front();
+      if (pc.valid) {
+        applied = pc.stick;
+      } else {
+        applied.roll_stick = applied.pitch_stick = 0.0;
+        applied.thrust = control::hoverThrust(c.servo.hover, plant.state().battery_v);
+      }
+      commands.pop_front();
+    }
+
+    plant.step(dt, applied);
+    accel_sum += plant.state().accel_mps2;
+    ++accel_samples;
+    truth_history.push_back(truthOf(plant.state()));
+    res.min_distance_to_pole_m =
+        std::min(res.min_distance_to_pole_m, plant.state().position_m.head<2>().norm());
+  }
+
+  if (est_n > 0) res.estimation_rms = (est_sq / est_n).cwiseSqrt();
+  if (ctrl_n > 0) res.control_rms = (ctrl_sq / ctrl_n).cwiseSqrt();
+  res.line_outcomes = ekf.lineCounters();
+  res.sonar_outcomes = altitude.sonarCounters();
+  res.simulated_s = steps * dt;
+  return res;
+}
+
+double riseTime(const std::vector<ClosedLoopSample>& trace, double t_step, double x0, double x1) {
+  const double lo = x0 + 0.1 * (x1 - x0), hi = x0 + 0.9 * (x1 - x0);
+  const double sign = x1 > x0 ? 1.0 : -1.0;
+  double t_lo = -1.0, t_hi = -1.0;
+  for (const auto& s : trace) {
+    if (s.t < t_step) continue;
+    if (t_lo < 0 && sign * (s.truth[0] - lo) >= 0) t_lo = s.t;
+    if (t_hi < 0 && sign * (s.truth[0] - hi) >= 0) {
+      t_hi = s.t;
+      break;
+    }
+  }
+  return (t_lo >= 0 && t_hi >= 0) ? t_hi - t_lo : std::nan("");
+}
+
+double truthStd(const std::vector<ClosedLoopSample>& trace, int state, double t0, double t1) {
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (const auto& s : trace) {
+    if (s.t < t0 || s.t >= t1) continue;
+    sum += s.truth[state];
+    sum2 += s.truth[state] * s.truth[state];
+    ++n;
+  }
+  if (n < 2) return std::nan("");
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+}
+
+}  // namespace sim
+}  // namespace pole_quad
