@@ -92,9 +92,10 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     dp.accepted_commands = mk::kCommandsFromFlightCtrl;
     decoder_ = mk::StreamDecoder(dp);
     decoder_.setFrameHandler([this](const mk::Frame& f, std::size_t bytes) {
-      // The stamp of a frame is when its first byte left the FlightCtrl.
-      const ros::Time rx = ros::Time::now();
-      const double wire = mk::wireTimeS(bytes, params_.link.baud);
+      // The stamp of a frame is when its first byte left the FlightCtrl: the chunk's reception
+      // time minus the wire time of the frame and of the bytes that followed it in the chunk.
+      const ros::Time rx = chunk_rx_;
+      const double wire = mk::wireTimeS(bytes + decoder_.bytesAfterCurrent(), params_.link.baud);
       received_.push_back({f, rx - ros::Duration(std::min(wire, rx.toSec()))});
     });
 
@@ -215,6 +216,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
                              std::vector<Received> frames;
                              {
                                std::lock_guard<std::mutex> lock(mutex_);
+                               chunk_rx_ = ros::Time::now();
                                decoder_.feed(rx_buf_.data(), n);
                                const double t = now();
                                for (const Received& r : received_)
@@ -476,6 +478,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   mk::StreamDecoder decoder_;
   mk::LinkState link_;
   std::vector<Received> received_;
+  ros::Time chunk_rx_;
   std::string last_error_;
   bool writing_ = false;
   uint64_t disconnects_ = 0, short_debug_frames_ = 0, imu_published_ = 0;

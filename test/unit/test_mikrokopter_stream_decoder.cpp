@@ -140,6 +140,16 @@ TEST(MikroKopterStreamDecoder, ChunkingDoesNotMatter) {
   expectCounts(d, m);
 }
 
+TEST(MikroKopterStreamDecoder, BytesAfterCurrentDatesFramesWithinAChunk) {
+  StreamDecoder d;
+  std::vector<std::size_t> after;
+  d.setFrameHandler([&](const Frame&, std::size_t) { after.push_back(d.bytesAfterCurrent()); });
+  d.feed(debugFrame(1) + debugFrame(2) + "xy");
+  ASSERT_EQ(after.size(), 2u);
+  EXPECT_EQ(after[0], 94u + 2u);
+  EXPECT_EQ(after[1], 2u);
+}
+
 TEST(MikroKopterStreamDecoder, ResetCountsAPartialFrameAsTruncated) {
   StreamDecoder d;
   const std::string f = debugFrame(1);

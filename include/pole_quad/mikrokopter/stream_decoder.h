@@ -58,6 +58,10 @@ class StreamDecoder {
   // Forgets a partial frame (e.g. after the port was reopened); it is counted as truncated.
   void reset();
 
+  // Inside a handler: bytes of the current feed() after the frame's final '\r'. They arrived
+  // after the frame, which lets a receiver date a frame within a chunk read at once.
+  std::size_t bytesAfterCurrent() const { return feed_remaining_; }
+
   const StreamDecoderStats& stats() const { return stats_; }
   bool inFrame() const { return state_ == State::kInFrame; }
 
@@ -72,6 +76,7 @@ class StreamDecoder {
   std::string buf_;
   Frame frame_;
   StreamDecoderStats stats_;
+  std::size_t feed_remaining_ = 0;
   FrameHandler on_frame_;
   RejectionHandler on_reject_;
 };

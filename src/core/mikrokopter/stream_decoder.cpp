@@ -65,6 +65,7 @@ void StreamDecoder::feed(const uint8_t* data, std::size_t n) {
   stats_.bytes += n;
   for (std::size_t i = 0; i < n; ++i) {
     const char c = static_cast<char>(data[i]);
+    feed_remaining_ = n - i - 1;
     switch (state_) {
       case State::kIdle:
         if (c == kFrameStart) {
@@ -99,6 +100,7 @@ void StreamDecoder::feed(const uint8_t* data, std::size_t n) {
         break;
     }
   }
+  feed_remaining_ = 0;
 }
 
 }  // namespace mikrokopter
