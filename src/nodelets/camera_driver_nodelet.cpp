@@ -96,7 +96,7 @@ class CameraDriverNodelet : public nodelet::Nodelet {
   uint64_t latency_count_ = 0;
   bool size_mismatch_warned_ = false;
   std::string calibration_note_;
-  ros::WallTime lost_since_;
+  ros::WallTime lost_since_, last_failure_log_;
   bool lost_ = false;
 };
 
@@ -284,10 +284,14 @@ void CameraDriverNodelet::openSource(const CameraDriverConfig& config) {
     ++open_failures_;
     state_ = std::string(camera::toString(e.kind()));
     // The first failure is an error; repeats (waiting for a replug) are throttled.
+    const ros::WallTime now = ros::WallTime::now();
     if (last_error_ != e.what()) {
       NODELET_ERROR("camera: %s (retrying every %.1f s)", e.what(), reconnect_period_s_);
-    } else {
-      NODELET_ERROR_THROTTLE(30.0, "camera: still failing: %s", e.what());
+      last_failure_log_ = now;
+    } else if ((now - last_failure_log_).toSec() > 30.0) {
+      NODELET_ERROR("camera: still failing after %llu attempts: %s",
+                    static_cast<unsigned long long>(open_failures_), e.what());
+      last_failure_log_ = now;
     }
     last_error_ = e.what();
     return;
