@@ -110,16 +110,17 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
   have_time_ = true;
   last_stamp_ = in.stamp_s;
 
-  const bool horizontal_ok =
-      in.horizontal_valid && in.position_m.allFinite() && in.velocity_mps.allFinite();
+  // A fresh vision fix renews the horizontal estimate; between fixes the EKF's IMU-driven
+  // prediction is used for up to lost_hold_after_s, never a non-finite one.
+  const bool estimate_finite = in.position_m.allFinite() && in.velocity_mps.allFinite();
   const bool altitude_ok =
       in.altitude_valid && std::isfinite(in.height_m) && std::isfinite(in.climb_rate_mps);
-  if (horizontal_ok) last_vision_stamp_ = in.stamp_s;
+  if (in.horizontal_valid && estimate_finite) last_vision_stamp_ = in.stamp_s;
   const double lost_for = in.stamp_s - last_vision_stamp_;
 
   if (!altitude_ok || lost_for > params_.lost_handback_after_s) {
     mode_ = ServoMode::kHandedBack;
-  } else if (!horizontal_ok || lost_for > params_.lost_hold_after_s) {
+  } else if (!estimate_finite || lost_for > params_.lost_hold_after_s) {
     mode_ = ServoMode::kHoldLevel;
   } else {
     if (mode_ != ServoMode::kServoing) {
