@@ -438,3 +438,28 @@ TEST(CameraV4l2, GrabBeforeStartFails) {
   FrameInfo info;
   EXPECT_EQ(GrabStatus::kFailed, rig.cap->grab(0.0, &image, &info).status);
 }
+
+// The real system calls, on what every machine has: no such node, and a node that is not V4L2.
+TEST(CameraV4l2SystemCalls, AbsentNodeAndNonCameraNodeAreClearErrors) {
+  CaptureParams p;
+  p.device = "/dev/video_pole_quad_absent";
+  V4l2Capture absent(p);
+  try {
+    absent.start();
+    ADD_FAILURE() << "opened a device that does not exist";
+  } catch (const CameraError& e) {
+    EXPECT_EQ(CameraError::Kind::kDeviceAbsent, e.kind()) << e.what();
+    EXPECT_NE(std::string::npos, std::string(e.what()).find("No such file")) << e.what();
+  }
+  p.device = "/dev/null";  // opens, but VIDIOC_QUERYCAP fails with ENOTTY
+  V4l2Capture not_a_camera(p);
+  try {
+    not_a_camera.start();
+    ADD_FAILURE() << "/dev/null accepted as a camera";
+  } catch (const CameraError& e) {
+    EXPECT_EQ(CameraError::Kind::kNotACamera, e.kind()) << e.what();
+    EXPECT_NE(std::string::npos, std::string(e.what()).find("/dev/null is not a V4L2 device"))
+        << e.what();
+  }
+  EXPECT_FALSE(not_a_camera.running());
+}
