@@ -25,10 +25,11 @@ struct SearchRow {
 struct RansacSettings {
   double threshold_px = 0.3;  // horizontal inlier distance [px]
   int max_iterations = 500;
-  double confidence = 0.999;  // early-stop probability of having drawn a clean pair
+  double confidence = 0.99999;  // early-stop probability of having drawn a clean pair
   // Preference for hypotheses near the search centre: score = inliers * (1 - preference *
   // min(1, |beta - centre_beta| / preference_scale_px)).
-  double centre_beta = 0.0;
+  double centre_beta = 0.0;  // the search centre line u = centre_beta + centre_tan (v - v0)
+  double centre_tan = 0.0;
   double preference = 0.0;
   double preference_scale_px = 12.0;
   double min_sigma_px = 0.02;  // floor of the residual sigma used in the covariance [px]

@@ -47,15 +47,15 @@ struct BootstrapParams {
 };
 
 struct TrackerParams {
-  int samples_per_line = 60;          // paper: 60 samples/line [count]
-  int search_half_length_px = 12;     // paper: 24 px search line, i.e. +-12 px [px]
-  double ransac_threshold_px = 0.3;   // paper: 0.3 px inlier distance [px]
-  int ransac_max_iterations = 500;    // paper: at most 500 iterations [count]
-  double ransac_confidence = 0.999;   // early stop once this probability of an outlier-free
-                                      // sample is reached [-]
-  std::uint32_t ransac_seed = 12345;  // RANSAC's own generator (deterministic runs)
-  double min_gradient = 40.0;         // weakest |Sobel gx| accepted as an edge sample [-]
-  int max_candidates_per_sample = 3;  // local maxima kept per search line [count]
+  int samples_per_line = 60;           // paper: 60 samples/line [count]
+  int search_half_length_px = 12;      // paper: 24 px search line, i.e. +-12 px [px]
+  double ransac_threshold_px = 0.3;    // paper: 0.3 px inlier distance [px]
+  int ransac_max_iterations = 500;     // paper: at most 500 iterations [count]
+  double ransac_confidence = 0.99999;  // early stop once this probability of an outlier-free
+                                       // sample is reached [-]
+  std::uint32_t ransac_seed = 12345;   // RANSAC's own generator (deterministic runs)
+  double min_gradient = 40.0;          // weakest |Sobel gx| accepted as an edge sample [-]
+  int max_candidates_per_sample = 3;   // local maxima kept per search line [count]
   // Hypotheses farther from the search centre are scored down by this factor at the end
   // of the search line (prefers the tracked edge over a parallel look-alike) [-].
   double centre_preference = 0.3;

@@ -83,18 +83,7 @@ LineFit ransacLineFit(const std::vector<SearchRow>& rows_in, double v0, const Ra
   int best_inliers = 0;
   int needed = s.max_iterations;
   const double log_fail = std::log(1.0 - s.confidence);
-  int it = 0;
-  for (; it < std::min(needed, s.max_iterations); ++it) {
-    const int i = pick_row(rng);
-    int j = pick_row(rng);
-    if (j == i) j = (j + 1) % n;
-    const SearchRow& r1 = *rows[i];
-    const SearchRow& r2 = *rows[j];
-    const double u1 = r1.u[std::uniform_int_distribution<int>(0, r1.count - 1)(rng)];
-    const double u2 = r2.u[std::uniform_int_distribution<int>(0, r2.count - 1)(rng)];
-    if (std::abs(r2.v - r1.v) < 1.0) continue;
-    const double b = (u2 - u1) / (r2.v - r1.v);
-    const double a = u1 + b * (v0 - r1.v);
+  auto evaluate = [&](double a, double b) {
     int inliers = 0;
     double dummy;
     for (const SearchRow* r : rows)
@@ -113,6 +102,34 @@ LineFit ransacLineFit(const std::vector<SearchRow>& rows_in, double v0, const Ra
       needed = p_clean > 0.0 ? static_cast<int>(std::ceil(log_fail / std::log(1.0 - p_clean)))
                              : s.max_iterations;
     }
+  };
+  // First hypothesis, not random: the line through each row's candidate nearest to the
+  // search centre. When a parallel look-alike shares the rows, random pairs find the
+  // tracked edge only with probability (1/candidates)^2 each; this one usually is it.
+  {
+    std::vector<Eigen::Vector2d> near;
+    near.reserve(n);
+    for (const SearchRow* r : rows) {
+      double u = 0;
+      closest(*r, s.centre_beta, s.centre_tan, v0, &u);
+      near.emplace_back(u, r->v);
+    }
+    LineFit centre_fit;
+    if (leastSquaresLine(near, v0, s.min_sigma_px, &centre_fit))
+      evaluate(centre_fit.line.beta, std::tan(centre_fit.line.alpha));
+  }
+  int it = 0;
+  for (; it < std::min(needed, s.max_iterations); ++it) {
+    const int i = pick_row(rng);
+    int j = pick_row(rng);
+    if (j == i) j = (j + 1) % n;
+    const SearchRow& r1 = *rows[i];
+    const SearchRow& r2 = *rows[j];
+    const double u1 = r1.u[std::uniform_int_distribution<int>(0, r1.count - 1)(rng)];
+    const double u2 = r2.u[std::uniform_int_distribution<int>(0, r2.count - 1)(rng)];
+    if (std::abs(r2.v - r1.v) < 1.0) continue;
+    const double b = (u2 - u1) / (r2.v - r1.v);
+    evaluate(u1 + b * (v0 - r1.v), b);
   }
   fit.iterations = it;
   if (best_inliers < 2) return fit;

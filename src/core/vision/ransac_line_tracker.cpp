@@ -90,6 +90,7 @@ void RansacLineTracker::track(const cv::Mat& image,
     e = EdgeEstimate();
     const int in_image = searchEdge(image, centres[i], signs_[i], &rows_);
     s.centre_beta = centres[i].beta;
+    s.centre_tan = std::tan(centres[i].alpha);
     const LineFit fit = ransacLineFit(rows_, camera_.v0, s, rng_);
     e.measurement.samples = in_image;
     e.measurement.sign = signs_[i];
