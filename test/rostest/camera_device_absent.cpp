@@ -1,7 +1,7 @@
 // The standalone camera driver with no camera: the absent device is an ERROR diagnostic that
 // names the device and the cause, retries are counted, no image is published, and the node
 // keeps running (diagnostics keep arriving). A source that appears later is picked up by the
-// same retry path that resumes a replugged camera.
+// same retry path that resumes a replugged camera, with its calibration scaled to the image.
 #include <sys/stat.h>
 #include <cstdlib>
 #include <mutex>
@@ -11,6 +11,8 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <ros/topic.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 
 namespace {
@@ -107,6 +109,18 @@ TEST(CameraDeviceAbsent, SourceThatAppearsLaterIsPickedUp) {
                             "'/image.*.pgm '" + late_dir + "'/")
                                .c_str()));
   EXPECT_TRUE(w.waitFor(10.0, [&] { return w.images >= 50; })) << "not resumed";
+  // The 640x480 calibration, scaled to the 320x240 footage: K must describe this image.
+  const auto info = ros::topic::waitForMessage<sensor_msgs::CameraInfo>("late/camera/camera_info",
+                                                                        ros::Duration(5.0));
+  ASSERT_TRUE(info != nullptr);
+  EXPECT_EQ(320u, info->width);
+  EXPECT_EQ(240u, info->height);
+  EXPECT_DOUBLE_EQ(270.0, info->K[0]);
+  EXPECT_DOUBLE_EQ(160.0, info->K[2]);
+  EXPECT_DOUBLE_EQ(270.0, info->K[4]);
+  EXPECT_DOUBLE_EQ(120.0, info->K[5]);
+  EXPECT_DOUBLE_EQ(270.0, info->P[0]);
+  EXPECT_DOUBLE_EQ(120.0, info->P[6]);
   EXPECT_TRUE(w.waitFor(5.0, [&] {
     return w.statuses.back().level == diagnostic_msgs::DiagnosticStatus::OK;
   })) << w.statuses.back().message;
