@@ -11,6 +11,8 @@
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -224,6 +226,13 @@ TEST(MikroKopterBridge, CommandsArriveAfterEnable) {
     EXPECT_EQ(d[3], 128);  // gas: 0.5 of 255
   }
   EXPECT_GE(valid, 95);  // 22-byte frames at 100 Hz fit the wire: all but the last in flight
+  // End to end: after 1 s of commands the FC's eq. 23 model has settled (2% in 0.53 s) at
+  // nick 6 x stick gain 4 x 0.004375 rad = 0.105 rad, roll -3 x 4 x 0.004375 = -0.0525 rad,
+  // and the IMU reports it (0.1 deg quantisation).
+  const auto& o = h->last_imu_.orientation;
+  const Eigen::Matrix3d r = Eigen::Quaterniond(o.w, o.x, o.y, o.z).toRotationMatrix();
+  EXPECT_NEAR(-std::asin(r(2, 0)), 0.105, 0.003);
+  EXPECT_NEAR(std::atan2(r(2, 1), r(2, 2)), -0.0525, 0.002);
   h->last_command_t = t_last;
 }
 
