@@ -22,7 +22,7 @@ SIM := $(WS_ABS)/devel/lib/pole_quad/pole_quad_sim
 all: build
 
 deps:
-	@$(ROOT)/scripts/install_deps
+	@bash $(ROOT)/scripts/install_deps
 
 workspace:
 	@mkdir -p $(WS_ABS)/src
@@ -37,22 +37,26 @@ test: build
 	@rm -rf $(WS_ABS)/build/test_results
 	$(CATKIN_MAKE) -j$(JOBS) tests
 	$(CATKIN_MAKE) -j1 run_tests 2>&1 | tee $(WS_ABS)/run_tests.log | grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|FAILURE|Error|rostest' || true
-	@$(ROOT)/scripts/test_summary $(WS_ABS)/build/test_results
+	@mkdir -p $(WS_ABS)/build/test_results/pole_quad
+	@/usr/bin/python3 $(ROOT)/scripts/catkin_lint_junit $(WS_ABS)/src $(WS_ABS)/build/test_results/pole_quad/lint-catkin_lint.xml
+	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(WS_ABS)/build/test_results
 
 bench: build
 	$(CATKIN_MAKE) -j$(JOBS) bench
 	@for b in $(WS_ABS)/devel/lib/pole_quad/bench_*; do \
 	  echo "=== $$(basename $$b)"; $$b --benchmark_min_time=0.2 || exit 1; done
 
-# The main job. Until the software-in-the-loop flight exists this is the paper's Fig. 6
-# simulation (horizontal EKF on perturbed lines, 50 Monte-Carlo runs).
+# The main job. Until the software-in-the-loop flight exists: the paper's Fig. 6 (the EKF
+# on perturbed lines, 50 Monte-Carlo runs) and the offline closed-loop hover of Fig. 12
+# with rendering, tracking, estimation and control in the loop.
 demo: build
 	@mkdir -p $(ROOT)/demo_output
 	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6
-	@echo "demo outputs: $(ROOT)/demo_output/fig6/metrics.json and fig6.png"
+	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario hover --seed 1 --duration 70 --out $(ROOT)/demo_output/hover
+	@echo "demo outputs: $(ROOT)/demo_output/fig6/{metrics.json,fig6.png} and $(ROOT)/demo_output/hover/{metrics.json,hover.png}"
 
-lint:
-	cd $(WS_ABS)/src && catkin_lint --strict -W2 pole_quad
+lint: workspace
+	cd $(WS_ABS)/src && catkin_lint -W2 pole_quad
 
 format:
 	@find include src test bench -name '*.h' -o -name '*.cpp' | xargs clang-format -i

@@ -297,29 +297,51 @@ int runHoverScenario(const po::variables_map& vm, const std::string& out) {
 
 int runRatesScenario(const po::variables_map& vm, const std::string& out) {
   const std::vector<double> rates = {30.0, 60.0, 100.0, 200.0};
+  // Each column is the mean RMS over --runs seeds (default 3): one flight's noise is
+  // about as large as the difference between 60 and 100 Hz.
+  const int runs = vm["runs"].defaulted() ? 3 : std::max(1, vm["runs"].as<int>());
+  const int seed0 = vm["seed"].as<int>();
   std::vector<sim::ClosedLoopResult> results;
   std::vector<std::string> columns;
   cv::FileStorage fs(out + "/metrics.json", cv::FileStorage::WRITE | cv::FileStorage::FORMAT_JSON);
   fs << "scenario"
      << "rates"
-     << "seed" << vm["seed"].as<int>() << "columns"
+     << "seed" << seed0 << "runs" << runs << "columns"
      << "{";
   for (double rate : rates) {
     sim::ClosedLoopConfig c = hoverConfig(vm);
     c.camera_rate_hz = rate;
     // The processing delay is two frames at every rate, as the paper's budget (Fig. 9).
     c.processing_delay_s = 2.0 / rate;
-    results.push_back(sim::runClosedLoop(c, static_cast<std::uint32_t>(vm["seed"].as<int>())));
+    sim::ClosedLoopResult mean;
+    for (int r = 0; r < runs; ++r) {
+      sim::ClosedLoopResult one = sim::runClosedLoop(c, static_cast<std::uint32_t>(seed0 + r));
+      if (r == 0) {
+        writeTraceFigure(out + "/hover_" + std::to_string(static_cast<int>(rate)) + "hz.png",
+                         "Hover at " + std::to_string(static_cast<int>(rate)) +
+                             " Hz camera rate, fixed gains (seed " + std::to_string(seed0) + ")",
+                         one.trace, true);
+        mean = one;
+        mean.trace.clear();
+        mean.estimation_rms /= runs;
+        mean.control_rms /= runs;
+      } else {
+        mean.estimation_rms += one.estimation_rms / runs;
+        mean.control_rms += one.control_rms / runs;
+        mean.frames_lost += one.frames_lost;
+        mean.min_distance_to_pole_m =
+            std::min(mean.min_distance_to_pole_m, one.min_distance_to_pole_m);
+      }
+    }
+    results.push_back(mean);
     columns.push_back(std::to_string(static_cast<int>(rate)) + " Hz");
     fs << ("hz_" + std::to_string(static_cast<int>(rate))) << "{";
     writeTables(fs, results.back());
     fs << "}";
-    writeTraceFigure(out + "/hover_" + std::to_string(static_cast<int>(rate)) + "hz.png",
-                     "Hover at " + columns.back() + " camera rate, fixed gains",
-                     results.back().trace, true);
   }
   fs << "}";
   fs.release();
+  std::printf("hover at (-1.2, 0, 0.6) m, fixed gains, mean of %d seeds from %d\n", runs, seed0);
   printTables(columns, results);
   std::printf("wrote %s/metrics.json and hover_<rate>hz.png\n", out.c_str());
   return 0;
@@ -333,7 +355,7 @@ int main(int argc, char** argv) {
       ("help,h", "this help")
       ("scenario", po::value<std::string>()->default_value("fig6"), "fig6 | step | hover | rates")
       ("seed", po::value<int>()->default_value(1), "random seed (of the first run)")
-      ("runs", po::value<int>()->default_value(1), "fig6: Monte-Carlo runs")
+      ("runs", po::value<int>()->default_value(1), "Monte-Carlo runs (fig6; rates: seeds per column, default 3)")
       ("duration", po::value<double>()->default_value(10.0),
        "simulated time [s] (defaults: fig6 10, step 30, hover and rates 70)")
       ("rate", po::value<double>()->default_value(100.0), "camera / filter rate [Hz]")

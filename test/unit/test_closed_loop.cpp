@@ -115,3 +115,20 @@ TEST(ClosedLoop, SameSeedSameNumbers) {
   EXPECT_EQ(a.control_rms, b.control_rms);
   EXPECT_EQ(a.estimation_rms, b.estimation_rms);
 }
+
+TEST(ClosedLoop, ThirtyHertzVisionIsWorseThanAHundred) {
+  // The paper's Tables I and II: control and velocity estimation improve with the visual
+  // sampling rate (fixed gains, two frames of processing delay at each rate).
+  sim::ClosedLoopResult r[2];
+  const double rates[2] = {30.0, 100.0};
+  for (int i = 0; i < 2; ++i) {
+    sim::ClosedLoopConfig c;
+    c.duration_s = 20.0;
+    c.metrics_start_s = 5.0;
+    c.camera_rate_hz = rates[i];
+    c.processing_delay_s = 2.0 / rates[i];
+    r[i] = sim::runClosedLoop(c, 4);
+  }
+  EXPECT_GT(r[0].control_rms[0], r[1].control_rms[0]);              // x
+  EXPECT_GT(r[0].estimation_rms[3], 1.3 * r[1].estimation_rms[3]);  // vx
+}
