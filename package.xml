@@ -44,7 +44,6 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>benchmark</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
