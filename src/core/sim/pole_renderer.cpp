@@ -264,7 +264,13 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
             0.0, movingCoverage(u, ea[0], eb[0], ramp) - movingCoverage(u, ea[1], eb[1], ramp));
         if (cov > 0.0) {
           // Lambertian shading: surface normal at angle asin(2s - 1) from the viewing ray.
-          const double s = std::min(1.0, std::max(0.0, (u - mid0) * inv_width));
+          // Shade at the centre of the pixel's covered part: a pixel straddling a limb
+          // averages the radiance of the pole inside it, not the radiance at its centre
+          // (which lies off the pole and would bias the edge outwards).
+          double x = u;
+          if (u - 0.5 < mid0) x = 0.5 * (std::max(mid0, u - 0.5) + u + 0.5);
+          if (u + 0.5 > mid1) x = 0.5 * (u - 0.5 + std::min(mid1, u + 0.5));
+          const double s = std::min(1.0, std::max(0.0, (x - mid0) * inv_width));
           const double pole = shade_table_[static_cast<int>(s * (kShadeBins - 1) + 0.5)];
           val = val * (1.0 - cov) + pole * cov;
         }
