@@ -439,7 +439,25 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     const double wire = mk::wireTimeS(mk::frameBytes(mk::DebugOut::kSize), params_.link.baud);
     st.add("imu_rate_budget_hz", 1.0 / std::max(wire, params_.link.debug_interval_s));
     st.add("firmware", link_.version() ? link_.version()->toString() : std::string("unknown"));
-    for (const auto& l : link_.labels()) st.add("label_" + std::to_string(l.first), l.second);
+    // With query_labels: the FlightCtrl's own name of each channel the map uses, so that a
+    // wrong map (another firmware version) shows at a glance.
+    if (!link_.labels().empty()) {
+      const mk::AnalogMap& m = params_.analog;
+      const std::pair<const char*, const mk::AnalogChannel*> channels[] = {
+          {"angle_nick", &m.angle_nick}, {"angle_roll", &m.angle_roll},
+          {"acc_nick", &m.acc_nick},     {"acc_roll", &m.acc_roll},
+          {"gyro_yaw", &m.gyro_yaw},     {"altitude", &m.altitude},
+          {"acc_z", &m.acc_z},           {"gas", &m.gas},
+          {"compass", &m.compass},       {"voltage", &m.voltage},
+          {"gyro_nick", &m.gyro_nick},   {"gyro_roll", &m.gyro_roll}};
+      for (const auto& c : channels) {
+        if (!c.second->available()) continue;
+        const auto it = link_.labels().find(c.second->index);
+        st.add(std::string("map_") + c.first,
+               std::to_string(c.second->index) + " '" +
+                   (it == link_.labels().end() ? std::string("?") : it->second) + "'");
+      }
+    }
     st.add("frames_sent", link_.counters().frames_sent);
     st.add("debug_requests_sent", link_.counters().debug_requests_sent);
   }

@@ -274,11 +274,19 @@ TEST(MikroKopterBridge, InjectedFaultsAreCountedExactlyAndValidFramesStillDecode
   EXPECT_EQ(h->counter(after, "rejected_garbage") - h->counter(before, "rejected_garbage"), 40);
   EXPECT_EQ(h->counter(after, "rejected_malformed"), 0);
   EXPECT_EQ(h->counter(after, "rejected_oversize"), 0);
-  // Every frame received is one IMU message but the V reply: the faults cost no other frame.
+  // Every frame received is one IMU message but the V and the 32 A replies: the faults cost
+  // no other frame.
   // (The two counters are read at one instant; one frame may be between them.)
-  EXPECT_NEAR(h->counter(after, "frames_received") - h->counter(after, "imu_published"), 1, 1);
+  EXPECT_NEAR(h->counter(after, "frames_received") - h->counter(after, "imu_published"), 33, 1);
   EXPECT_GT(h->imuCount() - imu0, 60u);
   EXPECT_EQ(after.level, diagnostic_msgs::DiagnosticStatus::OK);
+}
+
+TEST(MikroKopterBridge, LabelsShowTheAnalogMapAndTheFirmware) {
+  const Status s = h->freshStatus("MikroKopter link", ros::Time::now());
+  EXPECT_EQ(s.values.count("map_voltage") ? s.values.at("map_voltage") : "", "9 'Voltage [0.1V]'");
+  EXPECT_EQ(s.values.count("map_angle_nick") ? s.values.at("map_angle_nick") : "", "0 'AngleNick'");
+  EXPECT_EQ(s.values.count("firmware") ? s.values.at("firmware") : "", "0.84c (protocol 11.0)");
 }
 
 TEST(MikroKopterBridge, HungFlightCtrlIsReportedStaleThenRecovers) {
