@@ -63,3 +63,17 @@ TEST(TrackImagesTool, ColourImageAndMissingPatternAreClearErrors) {
             0);
   EXPECT_NE(std::system((kTool + " --backend nosuch --images x --out y 2>/dev/null").c_str()), 0);
 }
+
+#ifdef POLE_QUAD_HAVE_VISP
+TEST(TrackImagesTool, VispBackendWithCameraInfo) {
+  const std::string out = "/tmp/pole_quad_test_track_images_visp.csv";
+  const std::string cmd = kTool + " --backend visp --camera-info " +
+                          std::string(POLE_QUAD_SOURCE_DIR) +
+                          "/config/camera_ps3eye_320x240.yaml --images " + kData +
+                          "/seq/image.%04d.pgm --out " + out + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto rows = readCsv(out);
+  ASSERT_EQ(rows.size(), 8u);
+  for (const auto& r : rows) EXPECT_NE(r[1], "LOST");
+}
+#endif
