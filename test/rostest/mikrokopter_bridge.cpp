@@ -2,6 +2,7 @@
 // The tests run in order and share one harness: rate, enable, commands, watchdog, faults,
 // hang, disconnect.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <string>
@@ -317,6 +319,50 @@ TEST(MikroKopterBridge, RecoversAfterTheSimulatorClosesAndReopensItsEnd) {
   EXPECT_EQ(after.message, "streaming");
   EXPECT_EQ(h->counter(after, "disconnects") - h->counter(before, "disconnects"), 1);
   EXPECT_EQ(h->counter(after, "connections") - h->counter(before, "connections"), 1);
+}
+
+TEST(MikroKopterBridge, ReconfiguredScalingAppliesToTheNextCommands) {
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter p;
+  p.name = "nick_units_per_rad";
+  p.value = 100.0;
+  srv.request.config.doubles.push_back(p);
+  ASSERT_TRUE(ros::service::call("/mikrokopter/mikrokopter_bridge/set_parameters", srv));
+  std::size_t n0;
+  {
+    std::lock_guard<std::mutex> l(h->mu_);
+    n0 = h->ext_.size();
+  }
+  for (int i = 0; i < 30; ++i) {
+    h->command(0.1, 0.0, 0.5, true);
+    ros::WallDuration(0.01).sleep();
+  }
+  ros::WallDuration(0.05).sleep();
+  std::lock_guard<std::mutex> l(h->mu_);
+  int valid = 0;
+  for (std::size_t i = n0; i < h->ext_.size(); ++i) {
+    if (h->ext_[i].data[4] != 1) continue;
+    ++valid;
+    EXPECT_EQ(h->ext_[i].data[0], 10);  // 0.1 rad * 100 units/rad
+  }
+  EXPECT_GE(valid, 25);
+}
+
+TEST(MikroKopterBridge, NaNCommandHandsBackAtOnceAndIsCounted) {
+  // Commands are active (previous test, within the 50 ms window if sent right away).
+  h->command(0.1, 0.0, 0.5, true);
+  ros::WallDuration(0.01).sleep();
+  const ros::Time t_nan = ros::Time::now();
+  h->command(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.5, true);
+  ros::WallDuration(0.03).sleep();  // well before the watchdog's 50 ms
+  {
+    std::lock_guard<std::mutex> l(h->mu_);
+    bool released = false;
+    for (const auto& r : h->ext_) released |= (r.rx > t_nan && r.data[4] == 0);
+    EXPECT_TRUE(released) << "no Config = 0 within 30 ms of a NaN command";
+  }
+  const Status s = h->freshStatus("MikroKopter external control", ros::Time::now());
+  EXPECT_EQ(h->counter(s, "non_finite_commands"), 1);
 }
 
 int main(int argc, char** argv) {
