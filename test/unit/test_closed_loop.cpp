@@ -45,9 +45,8 @@ TEST(QuadrotorPlant, DisturbanceDoesNotDependOnTheIntegrationStep) {
 }
 
 TEST(ClosedLoop, StepResponseReproducesFig10) {
-  // Paper: rise time about 5 s (3-7 s accepted), std 0.031 m over 5-30 s. Over seeds 1-5
-  // here: rise 3.9-4.5 s, std 0.019-0.032 m; the std bound carries the paper's figure
-  // with the seed spread (max + 10%).
+  // Paper: rise time about 5 s (3-7 s accepted), std 0.031 m over 5-30 s. Over seeds 1-6
+  // here: rise 3.7-4.3 s, std 0.016-0.027 m.
   for (unsigned seed = 1; seed <= 3; ++seed) {
     sim::ClosedLoopConfig c;
     c.vision = sim::VisionMode::kPerturbedLines;
@@ -58,7 +57,7 @@ TEST(ClosedLoop, StepResponseReproducesFig10) {
     const double rise = sim::riseTime(r.trace, 1.0, -1.5, -1.0);
     EXPECT_GE(rise, 3.0) << "seed " << seed;
     EXPECT_LE(rise, 7.0) << "seed " << seed;
-    EXPECT_LE(sim::truthStd(r.trace, 0, 5.0, 30.0), 0.035) << "seed " << seed;
+    EXPECT_LE(sim::truthStd(r.trace, 0, 5.0, 30.0), 0.031) << "seed " << seed;
     EXPECT_EQ(r.frames_lost, 0u);
   }
 }

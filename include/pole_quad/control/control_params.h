@@ -8,10 +8,10 @@ namespace pole_quad {
 namespace control {
 
 struct HorizontalControlParams {
-  double position_kp = 0.8;                  // position error -> velocity set-point [1/s]
+  double position_kp = 1.0;                  // position error -> velocity set-point [1/s]
   double position_ki = 0.05;                 // integral of position error -> velocity [1/s^2]
   double position_integral_limit_mps = 0.1;  // velocity authority of the integral [m/s]
-  double velocity_kp = 3.0;                  // velocity error -> acceleration [1/s]
+  double velocity_kp = 4.0;                  // velocity error -> acceleration [1/s]
   double max_velocity_mps = 0.1;             // velocity set-point limit [m/s]
   double max_accel_mps2 = 1.5;               // acceleration command limit [m/s^2]
   double max_tilt_rad = 0.2;                 // attitude command limit [rad]
