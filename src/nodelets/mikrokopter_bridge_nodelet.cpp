@@ -54,6 +54,16 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     diag_timer_.stop();
     io_.stop();
     if (io_thread_.joinable()) io_thread_.join();
+    // Unloaded while external control was on: hand back now rather than leaving the FlightCtrl
+    // on the last command until its own 5 s timeout.
+    if (port_ && port_->is_open() && link_.externalControlEnabled()) {
+      boost::system::error_code ec;
+      boost::asio::write(
+          *port_,
+          boost::asio::buffer(mk::encodeFrame(params_.link.fc_address, mk::cmd::kExternControl,
+                                              mk::releaseFrame().pack())),
+          ec);
+    }
   }
 
  private:

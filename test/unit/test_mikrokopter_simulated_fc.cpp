@@ -162,6 +162,25 @@ TEST(MikroKopterSimulatedFc, InjectedFaultsAreCountedExactlyByTheReceiver) {
   EXPECT_GT(h.rx.stats().frames, ok0);
 }
 
+TEST(MikroKopterSimulatedFc, MalformedRequestsChangeNothingAndAreCounted) {
+  Harness h;
+  h.send('d', {});                            // debug request without its interval byte: ignored
+  h.send('b', std::vector<uint8_t>(5));       // ExternControl of 6 bytes (5 + pad): ignored
+  h.send('a', {});                            // label request without index: ignored
+  h.send('Z', {1, 2, 3});                     // not a FlightCtrl command: counted, ignored
+  h.fc.receive(std::string("#bv@y\r"), h.t);  // bad CRC
+  h.fc.receive(std::string("\x01\x02garbage"), h.t);
+  h.runUntil(0.5);
+  EXPECT_FALSE(h.fc.streaming());
+  EXPECT_FALSE(h.fc.externalActive());
+  EXPECT_EQ(h.fc.stats().commands_received, 0u);
+  EXPECT_TRUE(h.frames.empty());  // nothing was answered
+  EXPECT_EQ(h.fc.rxStats().count(Rejection::kUnknownCommand), 1u);
+  EXPECT_EQ(h.fc.rxStats().count(Rejection::kBadCrc), 1u);
+  EXPECT_EQ(h.fc.rxStats().count(Rejection::kGarbage), 9u);
+  EXPECT_EQ(h.fc.rxStats().frames, 3u);
+}
+
 TEST(MikroKopterSimulatedFc, HangIsSilentAndDeaf) {
   Harness h;
   h.send('d', {1});
