@@ -22,7 +22,7 @@ find_package(Threads REQUIRED)
 #   src/nodelets/*.cpp         -> the nodelet plugin library
 #   src/tools/<name>.cpp       -> command-line tool <name>        (rosrun pole_quad <name>)
 #   src/nodes/<name>.cpp       -> standalone node executable <name>
-#   test/unit/test_<x>.cpp     -> gtest test_<x> (no ROS master)
+#   test/unit/test_<x>.cpp     -> gtest test_<x> (no ROS master; test_ros_* may use ROS libraries)
 #   test/rostest/<x>.test      -> rostest; with test/rostest/<x>.cpp as its gtest node
 #   bench/bench_<x>.cpp        -> Google Benchmark target bench_<x> (make bench)
 # Messages and reconfigure files are listed by name so that catkin_lint can follow them.
@@ -101,6 +101,11 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(name ${src} NAME_WE)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     target_link_libraries(${name} ${PROJECT_NAME}_core gtest_main)
+    # test_ros_*: tests of ROS-side tools that need the ROS libraries (bags), not a master.
+    if(name MATCHES "^test_ros_")
+      target_link_libraries(${name} ${catkin_LIBRARIES})
+      add_dependencies(${name} ${POLE_QUAD_GENERATED})
+    endif()
     target_compile_definitions(${name} PRIVATE
       POLE_QUAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       POLE_QUAD_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
