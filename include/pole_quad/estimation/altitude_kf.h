@@ -2,7 +2,7 @@
 // driven by the IMU's z-acceleration rotated into W with the estimated roll and pitch
 // (eq. 12, eq. 21-22) and corrected by the 20 Hz down-facing sonar (H = [1 0]).
 // Sonar echoes outside the sensor's range, at too steep a tilt, non-finite, or beyond the
-// innovation gate are refused and counted. Same time policy as the horizontal EKF:
+// innovation gate are refused and counted. Time policy as in time_policy.h:
 // anything stamped before the filter's time is refused as kStale.
 #pragma once
 

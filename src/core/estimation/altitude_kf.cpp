@@ -4,14 +4,11 @@
 
 #include "pole_quad/estimation/chi_square.h"
 #include "pole_quad/estimation/kalman_update.h"
+#include "pole_quad/estimation/time_policy.h"
 #include "pole_quad/geometry/rotations.h"
 
 namespace pole_quad {
 namespace estimation {
-
-namespace {
-constexpr double kSameTimeS = 1e-6;
-}
 
 AltitudeKf::AltitudeKf(const AltitudeKfParams& params) { setParams(params); }
 
@@ -68,17 +65,9 @@ Outcome AltitudeKf::predict(double t, const ImuSample& imu, double roll, double 
 }
 
 Outcome AltitudeKf::predict(double t, double accel) {
-  Outcome o = Outcome::kAccepted;
   const double dt = t - time_;
-  if (!initialized_) {
-    o = Outcome::kNotInitialized;
-  } else if (!std::isfinite(t) || !std::isfinite(accel)) {
-    o = Outcome::kNonFinite;
-  } else if (dt < -kSameTimeS) {
-    o = Outcome::kStale;
-  } else if (dt > params_.max_predict_dt_s) {
-    o = Outcome::kOutOfRange;
-  }
+  const Outcome o = classifyTimeStep(initialized_, std::isfinite(t) && std::isfinite(accel), dt,
+                                     params_.max_predict_dt_s);
   predict_counters_.add(o);
   if (o != Outcome::kAccepted) return o;
   last_accel_ = accel;

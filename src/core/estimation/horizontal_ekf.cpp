@@ -4,6 +4,7 @@
 
 #include "pole_quad/estimation/chi_square.h"
 #include "pole_quad/estimation/kalman_update.h"
+#include "pole_quad/estimation/time_policy.h"
 #include "pole_quad/geometry/pole_projection.h"
 #include "pole_quad/geometry/rotations.h"
 
@@ -11,9 +12,6 @@ namespace pole_quad {
 namespace estimation {
 
 namespace {
-
-// Time stamps closer than this are the same instant (stamps arrive as ROS times).
-constexpr double kSameTimeS = 1e-6;
 
 double wrapHalfPi(double a) {
   // alpha lives in (-pi/2, pi/2): a line and its reverse are the same line.
@@ -141,15 +139,10 @@ Outcome HorizontalEkf::predict(double t, const Input& b) {
 
 Outcome HorizontalEkf::propagate(double t, const Input& b,
                                  const Eigen::Matrix<double, 4, 6>& db_dx) {
-  Outcome o = Outcome::kAccepted;
   const double dt = t - time_;
-  if (!std::isfinite(t) || !b.allFinite() || !db_dx.allFinite()) {
-    o = Outcome::kNonFinite;
-  } else if (dt < -kSameTimeS) {
-    o = Outcome::kStale;
-  } else if (dt > params_.max_predict_dt_s) {
-    o = Outcome::kOutOfRange;
-  }
+  const Outcome o =
+      classifyTimeStep(initialized_, std::isfinite(t) && b.allFinite() && db_dx.allFinite(), dt,
+                       params_.max_predict_dt_s);
   predict_counters_.add(o);
   if (o != Outcome::kAccepted) return o;
   last_input_ = b;
