@@ -4,10 +4,9 @@
 // projection (eq. 14-18, analytic Jacobian) and the IMU attitude (eq. 19-20).
 //
 // Time policy (time_policy.h, shared with the altitude KF): the filter holds the time of
-// its state. predict(t) moves it
-// forward; an update stamped later than the state first predicts with the last input; a
-// measurement or prediction stamped earlier than the state is refused and counted as
-// kStale, never applied as if current. At 100 Hz a late frame is worth less than the
+// its state. predict(t) moves it forward; an update stamped later than the state first
+// predicts with the last input; a measurement or prediction stamped earlier than the
+// state is refused and counted as kStale, never applied as if current. At 100 Hz a late frame is worth less than the
 // bookkeeping of re-propagation; the counter shows whether the transport reorders.
 #pragma once
 
