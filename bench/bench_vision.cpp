@@ -79,9 +79,11 @@ static void BM_BootstrapFullFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_BootstrapFullFrame)->Unit(benchmark::kMicrosecond);
 
-static void BM_RenderOneFrame(benchmark::State& state) {
+static void BM_RenderOneFrame(benchmark::State& state, bool fast_background) {
   const geometry::CameraIntrinsics cam;
-  sim::PoleRenderer r(cam, geometry::PoleParams(), sim::RenderParams(), 1);
+  sim::RenderParams params;
+  params.fast_background = fast_background;
+  sim::PoleRenderer r(cam, geometry::PoleParams(), params, 1);
   const sim::SinusoidalMotion m;
   std::mt19937 rng(1);
   sim::RenderedFrame f;
@@ -94,6 +96,7 @@ static void BM_RenderOneFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(f.image.data);
   }
 }
-BENCHMARK(BM_RenderOneFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RenderOneFrame, bilinear_background, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RenderOneFrame, fast_background, true)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

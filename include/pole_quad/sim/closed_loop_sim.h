@@ -54,7 +54,7 @@ struct ClosedLoopConfig {
   SonarModelParams sonar;
   geometry::CameraIntrinsics camera;
   geometry::PoleParams pole;
-  RenderParams render;
+  RenderParams render = fastRenderParams();
   vision::VisionParams vision_params;
   estimation::HorizontalEkfParams ekf = defaultEkfParams();
   estimation::AltitudeKfParams altitude;
@@ -63,6 +63,8 @@ struct ClosedLoopConfig {
   // EKF noise matched to the simulated sensors: the IMU's noise at 70 Hz and the tracker's
   // sub-pixel lines, with a margin for the rolling shutter and blur of real frames.
   static estimation::HorizontalEkfParams defaultEkfParams();
+  // The renderer's defaults with the cheaper nearest-neighbour background.
+  static RenderParams fastRenderParams();
 };
 
 // States in the order of the paper's tables: x, y, z, vx, vy, vz, roll, pitch.

@@ -73,6 +73,12 @@ estimation::HorizontalEkfParams ClosedLoopConfig::defaultEkfParams() {
   return p;
 }
 
+RenderParams ClosedLoopConfig::fastRenderParams() {
+  RenderParams p;
+  p.fast_background = true;
+  return p;
+}
+
 ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
   ClosedLoopResult res;
   std::mt19937 rng(seed);

@@ -181,8 +181,10 @@ void PoleRenderer::renderBackground(const geometry::CameraPose& pose, cv::Mat* b
   const cv::Point2f pan[3] = {toPano(camera_.u0, camera_.v0), toPano(camera_.u0 + du, camera_.v0),
                               toPano(camera_.u0, camera_.v0 + dv)};
   const cv::Mat a = cv::getAffineTransform(img, pan);
-  cv::warpAffine(panorama_, *bg, a, cv::Size(camera_.width, camera_.height),
-                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REFLECT);
+  cv::warpAffine(
+      panorama_, *bg, a, cv::Size(camera_.width, camera_.height),
+      (params_.fast_background ? cv::INTER_NEAREST : cv::INTER_LINEAR) | cv::WARP_INVERSE_MAP,
+      cv::BORDER_REFLECT);
 }
 
 bool PoleRenderer::render(const geometry::CameraPose& pose, std::mt19937& rng,
