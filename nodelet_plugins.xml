@@ -11,5 +11,25 @@
         from the debug frame; forwards attitude_thrust_command as ExternControl once
         ~enable_external_control is called, with a 50 ms watchdog.</description>
     </class>
+    <class name="pole_quad/PoleTrackerNodelet" type="pole_quad::PoleTrackerNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>Pole line tracker (Hough bootstrap + RANSAC or ViSP edge tracker): subscribes
+        camera/image_raw, publishes pole/lines with the image's header.</description>
+    </class>
+    <class name="pole_quad/HorizontalEkfNodelet" type="pole_quad::HorizontalEkfNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>Horizontal EKF (x, y, vx, vy, roll, pitch) at each pole/lines message with the
+        latest mikrokopter/imu; publishes estimation/horizontal, odometry and tf.</description>
+    </class>
+    <class name="pole_quad/AltitudeKfNodelet" type="pole_quad::AltitudeKfNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>Altitude KF (z, vz) from mikrokopter/imu and mikrokopter/sonar; publishes
+        estimation/altitude and odometry.</description>
+    </class>
+    <class name="pole_quad/PoleControllerNodelet" type="pole_quad::PoleControllerNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>Pole servo controller: estimates + set-point -> mikrokopter/
+        attitude_thrust_command; off until ~enable; publishes control/mode.</description>
+    </class>
   </library>
 </class_libraries>

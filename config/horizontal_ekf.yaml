@@ -1,0 +1,37 @@
+# pole_quad/HorizontalEkfNodelet (section IV-A, eq. 10-20). The core's defaults
+# (estimation_params.h). The flat noise names are also cfg/HorizontalEkf.cfg's.
+imu_frame: paper_frd       # paper_frd (the MikroKopter bridge) | rep103_flu
+use_imu_yaw: false         # false: yaw 0 in the line update (the paper: yaw held facing the pole)
+reinit_after_lost_s: 1.0   # vision lost this long: restart from the next lines [s]
+pole_frame: pole           # REP-103 z-up pole frame of the odometry and tf
+paper_frame: pole_ned      # the paper's W (z down): frame_id of estimation/horizontal
+base_frame: base_link
+publish_tf: true
+pole_diameter_m: 0.15
+camera:                    # as config/camera_ps3eye_320x240.yaml
+  fx: 270.0
+  fy: 270.0
+  u0: 160.0
+  v0: 120.0
+  width: 320
+  height: 240
+# Noise (reconfigurable)
+accel_noise_density: 0.15
+euler_rate_noise_density: 0.02
+position_random_walk: 0.001
+velocity_random_walk: 0.01
+attitude_random_walk: 0.001
+line_alpha_sigma_rad: 0.0174533
+line_beta_sigma_px: 4.0
+use_tracker_covariance: false
+imu_attitude_sigma_rad: 0.0087
+yaw_sigma_rad: 0.0
+gate_probability: 0.9999
+fuse_imu_attitude: true
+# Start-up and limits
+line_sigma_floor_fraction: 0.05
+max_predict_dt_s: 0.5
+initial_position_sigma_m: 0.05
+initial_velocity_sigma_mps: 0.1
+initial_attitude_sigma_rad: 0.02
+gravity_mps2: 9.81

@@ -1,0 +1,34 @@
+# pole_quad/PoleTrackerNodelet (section III-C). The core's defaults (vision_params.h), the
+# paper's values where it gives them. The flat names are also cfg/PoleTracker.cfg's, so these
+# values are the reconfigure server's start values.
+backend: ransac            # ransac (ours, the paper's) | visp (ViSP vpMeLine)
+polarity: any              # any | darker | brighter (pole vs background)
+pole_diameter_m: 0.15
+prediction_max_age_s: 0.05 # an EKF state older than this is not used for prediction [s]
+camera:                    # as config/camera_ps3eye_320x240.yaml
+  fx: 270.0
+  fy: 270.0
+  u0: 160.0
+  v0: 120.0
+  width: 320
+  height: 240
+# Tracker (reconfigurable)
+samples_per_line: 60
+search_half_length_px: 12
+ransac_threshold_px: 0.3
+ransac_max_iterations: 500
+min_gradient: 40.0
+min_inlier_ratio: 0.4
+min_inliers: 15
+max_pair_angle_deg: 6.0
+max_width_change_px: 2.0
+use_prediction: false
+# Bootstrap (canny_*, min_votes_fraction reconfigurable)
+canny_low: 25.0
+canny_high: 60.0
+min_votes_fraction: 0.35
+max_tilt_deg: 25.0
+min_range_m: 0.4
+max_range_m: 3.0
+min_band_contrast_grey: 15.0
+min_confidence: 0.3

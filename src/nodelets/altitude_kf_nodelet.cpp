@@ -1,0 +1,210 @@
+// Altitude KF nodelet: a thin adapter over estimation::AltitudeKf (section IV-B, eq. 21-22).
+// Each IMU sample predicts (its z specific force rotated by the IMU's roll and pitch); each
+// sonar echo corrects; the filter starts at the first acceptable echo.
+//
+// Topics (node namespace): sub mikrokopter/imu (sensor_msgs/Imu, converted in
+// ros_conventions.h; ~imu_frame as the horizontal EKF's), mikrokopter/sonar (sensor_msgs/Range,
+// raw range along body z; the core applies the calibration); pub estimation/altitude
+// (pole_quad/FilterState [z_m, vz_mps] in the paper's W, z down, stamp = the latest IMU or
+// sonar stamp fused; updates/rejections count sonar echoes) and estimation/altitude/odometry
+// (nav_msgs/Odometry in REP-103: height as +z of ~pole_frame, x and y unknown). Time policy as
+// the core's (time_policy.h): an echo stamped before the filter's time is refused as stale.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "pole_quad/AltitudeKfConfig.h"
+#include "pole_quad/FilterState.h"
+#include "pole_quad/estimation/altitude_kf.h"
+#include "pole_quad/nodelets/altitude_kf_params_ros.h"
+#include "pole_quad/nodelets/ros_conventions.h"
+
+namespace pole_quad {
+
+namespace est = pole_quad::estimation;
+
+class AltitudeKfNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    params_ = nodelets_ros::loadAltitudeKfParams(pnh);
+    kf_.setParams(params_);
+    std::string imu_frame = "paper_frd";
+    pnh.param<std::string>("imu_frame", imu_frame, imu_frame);
+    if (!ros_conventions::parseImuFrame(imu_frame, &imu_frame_)) {
+      NODELET_ERROR(
+          "altitude KF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; "
+          "using paper_frd",
+          imu_frame.c_str());
+    }
+    pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
+    pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
+    pnh.param<std::string>("base_frame", base_frame_, base_frame_);
+
+    state_pub_ = nh.advertise<FilterState>("estimation/altitude", 5);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("estimation/altitude/odometry", 5);
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    imu_sub_ = nh.subscribe("mikrokopter/imu", 10, &AltitudeKfNodelet::imuCallback, this, hints);
+    sonar_sub_ =
+        nh.subscribe("mikrokopter/sonar", 10, &AltitudeKfNodelet::sonarCallback, this, hints);
+
+    reconfigure_ =
+        std::make_unique<dynamic_reconfigure::Server<AltitudeKfConfig>>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback([this](AltitudeKfConfig& c, uint32_t) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      nodelets_ros::applyConfig(c, &params_);
+      params_changed_ = true;  // applied at the next cycle
+    });
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("altitude_kf");
+    updater_->add("Altitude KF", this, &AltitudeKfNodelet::diagnose);
+    diag_timer_ =
+        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+  }
+
+  void applyPendingParams() {
+    if (!params_changed_) return;
+    kf_.setParams(params_);
+    params_changed_ = false;
+  }
+
+  void imuCallback(const sensor_msgs::Imu::ConstPtr& m) {
+    est::ImuSample s;
+    const bool ok = ros_conventions::imuSampleFromMsg(*m, imu_frame_, &s);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++imu_received_;
+    if (!ok) {
+      ++imu_refused_;
+      return;
+    }
+    applyPendingParams();
+    latest_imu_ = s;
+    have_imu_ = true;
+    if (!kf_.initialized()) return;
+    const est::Outcome o = kf_.predict(s.stamp_s, s, s.attitude_rad.x(), s.attitude_rad.y());
+    if (o == est::Outcome::kOutOfRange) {
+      kf_.reset();  // a gap too long to integrate: restart from the next echo
+      ++resets_;
+      return;
+    }
+    if (o == est::Outcome::kAccepted) publish(m->header.stamp);
+  }
+
+  void sonarCallback(const sensor_msgs::Range::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++sonar_received_;
+    applyPendingParams();
+    if (!have_imu_) {
+      ++sonar_without_imu_;  // the tilt correction needs the attitude
+      return;
+    }
+    const double t = m->header.stamp.toSec();
+    const double roll = latest_imu_.attitude_rad.x(), pitch = latest_imu_.attitude_rad.y();
+    if (!kf_.initialized()) {
+      if (kf_.initializeFromSonar(t, m->range, roll, pitch)) {
+        ++inits_;
+        NODELET_INFO("altitude KF: initialised at height %.2f m", -kf_.state()[0]);
+        publish(m->header.stamp);
+      }
+      return;
+    }
+    if (kf_.updateSonar(t, m->range, roll, pitch) == est::Outcome::kAccepted) {
+      publish(m->header.stamp);
+    }
+  }
+
+  void publish(const ros::Time& stamp) {
+    const est::AltitudeKf::State& x = kf_.state();
+    const est::AltitudeKf::Covariance& P = kf_.covariance();
+    FilterStatePtr s(new FilterState);
+    s->header.stamp = stamp;
+    s->header.frame_id = paper_frame_;
+    s->names = {"z_m", "vz_mps"};
+    s->state = {x[0], x[1]};
+    s->covariance = {P(0, 0), P(0, 1), P(1, 0), P(1, 1)};
+    s->updates = static_cast<uint32_t>(kf_.sonarCounters().count(est::Outcome::kAccepted));
+    s->rejections = static_cast<uint32_t>(kf_.sonarCounters().rejected());
+    state_pub_.publish(s);
+    ++published_;
+
+    ros_conventions::PaperPose pose;
+    pose.position_m << 0.0, 0.0, x[0];
+    pose.velocity_mps << 0.0, 0.0, x[1];
+    pose.attitude_rad << latest_imu_.attitude_rad.x(), latest_imu_.attitude_rad.y(), 0.0;
+    pose.position_cov = Eigen::Vector3d(1e6, 1e6, P(0, 0)).asDiagonal();
+    pose.velocity_cov = Eigen::Vector3d(1e6, 1e6, P(1, 1)).asDiagonal();
+    pose.attitude_var << 1e6, 1e6, 1e6;  // this filter does not estimate attitude
+    nav_msgs::OdometryPtr o(new nav_msgs::Odometry);
+    o->header.stamp = stamp;
+    o->header.frame_id = pole_frame_;
+    o->child_frame_id = base_frame_;
+    ros_conventions::fillOdometry(pose, o.get());
+    odom_pub_.publish(o);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::WallTime now = ros::WallTime::now();
+    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
+    const double imu_rate = span > 0.0 ? (imu_received_ - last_imu_) / span : 0.0;
+    const double sonar_rate = span > 0.0 ? (sonar_received_ - last_sonar_) / span : 0.0;
+    st.add("imu_rate_hz", imu_rate);
+    st.add("sonar_rate_hz", sonar_rate);
+    st.add("initialized", kf_.initialized());
+    st.add("initialisations", inits_);
+    st.add("restarts", resets_);
+    st.add("imu_refused", imu_refused_);
+    st.add("sonar_without_imu", sonar_without_imu_);
+    st.add("published", published_);
+    st.add("predict", kf_.predictCounters().summary());
+    st.add("sonar", kf_.sonarCounters().summary());
+    if (kf_.initialized()) st.add("height_m", -kf_.state()[0]);
+    if (!have_imu_) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no IMU");
+    } else if (!kf_.initialized()) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for a sonar echo");
+    } else if (span > 0.0 && sonar_rate == 0.0) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no sonar: IMU-only prediction");
+    } else {
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "height %.2f m", -kf_.state()[0]);
+    }
+    last_diag_ = now;
+    last_imu_ = imu_received_;
+    last_sonar_ = sonar_received_;
+  }
+
+  std::mutex mutex_;  // guards the filter and the state below against the callback threads
+  est::AltitudeKfParams params_;
+  est::AltitudeKf kf_;
+  bool params_changed_ = false;
+  ros_conventions::ImuFrame imu_frame_ = ros_conventions::ImuFrame::kPaperFrd;
+  std::string pole_frame_ = "pole", paper_frame_ = "pole_ned", base_frame_ = "base_link";
+  est::ImuSample latest_imu_;
+  bool have_imu_ = false;
+  uint64_t imu_received_ = 0, imu_refused_ = 0, sonar_received_ = 0, sonar_without_imu_ = 0;
+  uint64_t inits_ = 0, resets_ = 0, published_ = 0, last_imu_ = 0, last_sonar_ = 0;
+  ros::WallTime last_diag_;
+
+  ros::Publisher state_pub_, odom_pub_;
+  ros::Subscriber imu_sub_, sonar_sub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<AltitudeKfConfig>> reconfigure_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::Timer diag_timer_;
+};
+
+}  // namespace pole_quad
+
+PLUGINLIB_EXPORT_CLASS(pole_quad::AltitudeKfNodelet, nodelet::Nodelet)

@@ -1,0 +1,270 @@
+// Horizontal EKF nodelet: a thin adapter over estimation::HorizontalEkf (section IV-A).
+// The paper's synchronous cycle runs at each pole/lines message (one per camera frame): predict
+// to the image's stamp with the latest IMU sample, fuse the two edges (none when the tracker
+// lost the pole: an IMU-only step) and the IMU attitude. The filter starts from the lines
+// (HorizontalEkf::initializeFromLines) and restarts from them after vision has been lost for
+// ~reinit_after_lost_s or a gap too long to predict over.
+//
+// Topics (node namespace): sub pole/lines (pole_quad/PoleLines), mikrokopter/imu
+// (sensor_msgs/Imu, the bridge's paper-frame FRD convention unless ~imu_frame says rep103_flu;
+// converted in ros_conventions.h only), estimation/altitude (FilterState, for the z of the
+// odometry/tf only); pub estimation/horizontal (pole_quad/FilterState in the paper's W,
+// frame ~paper_frame, stamp = the image stamp fused; updates/rejections count LINE updates),
+// estimation/horizontal/odometry (nav_msgs/Odometry, REP-103 ~pole_frame -> ~base_frame) and
+// the same as a tf2 transform. Yaw: the filter does not estimate it; the line update uses 0
+// (the paper's assumption of a yaw held facing the pole) unless ~use_imu_yaw.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "pole_quad/FilterState.h"
+#include "pole_quad/HorizontalEkfConfig.h"
+#include "pole_quad/PoleLines.h"
+#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/nodelets/horizontal_ekf_params_ros.h"
+#include "pole_quad/nodelets/ros_conventions.h"
+
+namespace pole_quad {
+
+namespace est = pole_quad::estimation;
+
+class HorizontalEkfNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    params_ = nodelets_ros::loadHorizontalEkfParams(pnh);
+    ekf_.setParams(params_);
+    std::string imu_frame = "paper_frd";
+    pnh.param<std::string>("imu_frame", imu_frame, imu_frame);
+    if (!ros_conventions::parseImuFrame(imu_frame, &imu_frame_)) {
+      NODELET_ERROR(
+          "horizontal EKF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; "
+          "using paper_frd",
+          imu_frame.c_str());
+    }
+    pnh.param("use_imu_yaw", use_imu_yaw_, use_imu_yaw_);
+    pnh.param("reinit_after_lost_s", reinit_after_lost_s_, reinit_after_lost_s_);
+    pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
+    pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
+    pnh.param<std::string>("base_frame", base_frame_, base_frame_);
+    pnh.param("publish_tf", publish_tf_, publish_tf_);
+    if (publish_tf_) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+
+    state_pub_ = nh.advertise<FilterState>("estimation/horizontal", 5);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("estimation/horizontal/odometry", 5);
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    imu_sub_ = nh.subscribe("mikrokopter/imu", 10, &HorizontalEkfNodelet::imuCallback, this, hints);
+    lines_sub_ = nh.subscribe("pole/lines", 5, &HorizontalEkfNodelet::linesCallback, this, hints);
+    altitude_sub_ = nh.subscribe("estimation/altitude", 2, &HorizontalEkfNodelet::altitudeCallback,
+                                 this, hints);
+
+    reconfigure_ =
+        std::make_unique<dynamic_reconfigure::Server<HorizontalEkfConfig>>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback([this](HorizontalEkfConfig& c, uint32_t) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      nodelets_ros::applyConfig(c, &params_);
+      fuse_imu_attitude_ = c.fuse_imu_attitude;
+      params_changed_ = true;  // applied at the next cycle
+    });
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("horizontal_ekf");
+    updater_->add("Horizontal EKF", this, &HorizontalEkfNodelet::diagnose);
+    diag_timer_ =
+        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+  }
+
+  void imuCallback(const sensor_msgs::Imu::ConstPtr& m) {
+    est::ImuSample s;
+    const bool ok = ros_conventions::imuSampleFromMsg(*m, imu_frame_, &s);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++imu_received_;
+    if (!ok) {
+      ++imu_refused_;
+      return;
+    }
+    if (!use_imu_yaw_) s.attitude_rad.z() = 0.0;
+    latest_imu_ = s;
+    have_imu_ = true;
+  }
+
+  void altitudeCallback(const FilterState::ConstPtr& m) {
+    if (m->state.size() < 2 || m->covariance.size() < 4) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    altitude_z_m_ = m->state[0];
+    altitude_vz_mps_ = m->state[1];
+    altitude_var_ = m->covariance[0];
+    have_altitude_ = true;
+  }
+
+  void linesCallback(const PoleLines::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++cycles_;
+    if (params_changed_) {
+      ekf_.setParams(params_);
+      params_changed_ = false;
+    }
+    if (!have_imu_) {
+      ++skipped_no_imu_;
+      return;
+    }
+    const double t = m->header.stamp.toSec();
+    const bool have_lines = m->status != PoleLines::STATUS_LOST;
+    est::LineMeasurement z;
+    z.stamp_s = t;
+    const PoleLine* edges[2] = {&m->left, &m->right};
+    for (int i = 0; i < 2; ++i) {
+      z.lines[i].alpha = edges[i]->alpha;
+      z.lines[i].beta = edges[i]->beta;
+      for (int k = 0; k < 4; ++k) z.covariance[i](k / 2, k % 2) = edges[i]->covariance[k];
+    }
+    if (have_lines) last_lines_t_ = t;
+    if (ekf_.initialized() && !have_lines && t - last_lines_t_ > reinit_after_lost_s_) {
+      ekf_.reset();
+      ++resets_;
+      NODELET_WARN("horizontal EKF: vision lost for %.2f s; restarting from the next lines",
+                   t - last_lines_t_);
+    }
+    if (!ekf_.initialized()) {
+      if (!have_lines) return;
+      if (!ekf_.initializeFromLines(z, latest_imu_)) {
+        ++init_failures_;
+        return;
+      }
+      ++inits_;
+      NODELET_INFO("horizontal EKF: initialised from the lines at x %.2f m, y %.2f m",
+                   ekf_.state()[0], ekf_.state()[1]);
+    } else {
+      const est::HorizontalEkf::CycleResult r =
+          ekf_.step(t, latest_imu_, have_lines ? &z : nullptr, fuse_imu_attitude_);
+      if (r.predict == est::Outcome::kOutOfRange) {
+        // A gap too long to integrate over: start again from the next lines.
+        ekf_.reset();
+        ++resets_;
+        return;
+      }
+      if (r.predict != est::Outcome::kAccepted) return;  // stale or non-finite: counted by the core
+    }
+    publish(m->header.stamp);
+  }
+
+  void publish(const ros::Time& stamp) {
+    const est::HorizontalEkf::State& x = ekf_.state();
+    const est::HorizontalEkf::Covariance& P = ekf_.covariance();
+    FilterStatePtr s(new FilterState);
+    s->header.stamp = stamp;
+    s->header.frame_id = paper_frame_;
+    s->names = {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"};
+    s->state.assign(x.data(), x.data() + x.size());
+    s->covariance.resize(36);
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) s->covariance[6 * i + j] = P(i, j);
+    }
+    s->updates = static_cast<uint32_t>(ekf_.lineCounters().count(est::Outcome::kAccepted));
+    s->rejections = static_cast<uint32_t>(ekf_.lineCounters().rejected());
+    state_pub_.publish(s);
+    ++published_;
+
+    ros_conventions::PaperPose pose;
+    pose.position_m << x[0], x[1], have_altitude_ ? altitude_z_m_ : 0.0;
+    pose.velocity_mps << x[2], x[3], have_altitude_ ? altitude_vz_mps_ : 0.0;
+    pose.attitude_rad << x[4], x[5], latest_imu_.attitude_rad.z();
+    pose.position_cov.setZero();
+    pose.position_cov.topLeftCorner<2, 2>() = P.topLeftCorner<2, 2>();
+    pose.position_cov(2, 2) = have_altitude_ ? altitude_var_ : 1e6;
+    pose.velocity_cov.setZero();
+    pose.velocity_cov.topLeftCorner<2, 2>() = P.block<2, 2>(2, 2);
+    pose.velocity_cov(2, 2) = 1e6;
+    pose.attitude_var << P(4, 4), P(5, 5), use_imu_yaw_ ? 0.01 : 1e6;
+    nav_msgs::OdometryPtr o(new nav_msgs::Odometry);
+    o->header.stamp = stamp;
+    o->header.frame_id = pole_frame_;
+    o->child_frame_id = base_frame_;
+    ros_conventions::fillOdometry(pose, o.get());
+    odom_pub_.publish(o);
+    if (publish_tf_) {
+      geometry_msgs::TransformStamped tf;
+      tf.header = o->header;
+      tf.child_frame_id = base_frame_;
+      ros_conventions::fillTransform(pose, &tf);
+      tf_broadcaster_->sendTransform(tf);
+    }
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::WallTime now = ros::WallTime::now();
+    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
+    const double cycle_rate = span > 0.0 ? (cycles_ - last_cycles_) / span : 0.0;
+    const double imu_rate = span > 0.0 ? (imu_received_ - last_imu_) / span : 0.0;
+    st.add("cycle_rate_hz", cycle_rate);
+    st.add("imu_rate_hz", imu_rate);
+    st.add("initialized", ekf_.initialized());
+    st.add("initialisations", inits_);
+    st.add("restarts", resets_);
+    st.add("init_failures", init_failures_);
+    st.add("cycles_without_imu", skipped_no_imu_);
+    st.add("imu_refused", imu_refused_);
+    st.add("published", published_);
+    st.add("predict", ekf_.predictCounters().summary());
+    st.add("lines", ekf_.lineCounters().summary());
+    st.add("attitude", ekf_.attitudeCounters().summary());
+    if (ekf_.initialized()) {
+      st.add("x_m", ekf_.state()[0]);
+      st.add("y_m", ekf_.state()[1]);
+    }
+    if (!have_imu_) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no IMU");
+    } else if (!ekf_.initialized()) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for pole lines");
+    } else {
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "running at %.0f Hz", cycle_rate);
+    }
+    last_diag_ = now;
+    last_cycles_ = cycles_;
+    last_imu_ = imu_received_;
+  }
+
+  std::mutex mutex_;  // guards the filter and the state below against the callback threads
+  est::HorizontalEkfParams params_;
+  est::HorizontalEkf ekf_;
+  bool params_changed_ = false;
+  bool fuse_imu_attitude_ = true;
+  ros_conventions::ImuFrame imu_frame_ = ros_conventions::ImuFrame::kPaperFrd;
+  bool use_imu_yaw_ = false;
+  double reinit_after_lost_s_ = 1.0;
+  std::string pole_frame_ = "pole", paper_frame_ = "pole_ned", base_frame_ = "base_link";
+  bool publish_tf_ = true;
+  est::ImuSample latest_imu_;
+  bool have_imu_ = false;
+  bool have_altitude_ = false;
+  double altitude_z_m_ = 0.0, altitude_vz_mps_ = 0.0, altitude_var_ = 1e6;
+  double last_lines_t_ = 0.0;
+  uint64_t cycles_ = 0, imu_received_ = 0, imu_refused_ = 0, skipped_no_imu_ = 0;
+  uint64_t inits_ = 0, resets_ = 0, init_failures_ = 0, published_ = 0;
+  uint64_t last_cycles_ = 0, last_imu_ = 0;
+  ros::WallTime last_diag_;
+
+  ros::Publisher state_pub_, odom_pub_;
+  ros::Subscriber imu_sub_, lines_sub_, altitude_sub_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<HorizontalEkfConfig>> reconfigure_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::Timer diag_timer_;
+};
+
+}  // namespace pole_quad
+
+PLUGINLIB_EXPORT_CLASS(pole_quad::HorizontalEkfNodelet, nodelet::Nodelet)

@@ -1,0 +1,300 @@
+// Pole servo controller nodelet: a thin adapter over control::PoleServoController (section V).
+// A cycle runs at each horizontal estimate (the camera rate); the horizontal estimate counts
+// as a vision fix when its line-update count grew. If the horizontal estimates stop (camera or
+// tracker dead), a 100 Hz watchdog runs the cycle on the altitude estimate alone, so the core's
+// lost-vision policy (hold level, then hand back) still runs; if everything stops, no command
+// is sent and the bridge's own 50 ms watchdog hands back to the pilot.
+//
+// Topics (node namespace): sub estimation/horizontal, estimation/altitude
+// (pole_quad/FilterState), mikrokopter/battery (sensor_msgs/BatteryState), control/setpoint
+// (geometry_msgs/PointStamped in frame "pole" (REP-103, z up: z = height) or "pole_ned" (the
+// paper's W, z down)); pub mikrokopter/attitude_thrust_command (pole_quad/AttitudeThrustCommand,
+// stamped with the stamp of the estimate it was computed from; only while enabled, plus one
+// valid=false on disable), control/mode (std_msgs/String, latched, at every transition).
+// Service ~enable (std_srvs/SetBool): never enabled at start. Bridge's external control is a
+// separate switch (its ~enable_external_control).
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PointStamped.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
+#include <std_msgs/String.h>
+#include <std_srvs/SetBool.h>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "pole_quad/AttitudeThrustCommand.h"
+#include "pole_quad/FilterState.h"
+#include "pole_quad/PoleControllerConfig.h"
+#include "pole_quad/control/pole_servo_controller.h"
+#include "pole_quad/nodelets/pole_controller_params_ros.h"
+#include "pole_quad/nodelets/ros_conventions.h"
+
+namespace pole_quad {
+
+namespace ctl = pole_quad::control;
+
+class PoleControllerNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    params_ = nodelets_ros::loadServoParams(pnh);
+    controller_.setParams(params_);
+    if (controller_.setSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
+      NODELET_WARN("pole controller: initial set-point clipped into the safety envelope");
+    }
+    pnh.param("horizontal_timeout_s", horizontal_timeout_s_, horizontal_timeout_s_);
+    pnh.param("altitude_timeout_s", altitude_timeout_s_, altitude_timeout_s_);
+    pnh.param("watchdog_period_s", watchdog_period_s_, watchdog_period_s_);
+    pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
+    pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
+
+    command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
+    mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);
+    const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+    horizontal_sub_ = nh.subscribe("estimation/horizontal", 5,
+                                   &PoleControllerNodelet::horizontalCallback, this, hints);
+    altitude_sub_ = nh.subscribe("estimation/altitude", 5, &PoleControllerNodelet::altitudeCallback,
+                                 this, hints);
+    battery_sub_ =
+        nh.subscribe("mikrokopter/battery", 2, &PoleControllerNodelet::batteryCallback, this);
+    setpoint_sub_ =
+        nh.subscribe("control/setpoint", 2, &PoleControllerNodelet::setpointCallback, this);
+    enable_srv_ = pnh.advertiseService("enable", &PoleControllerNodelet::enableCallback, this);
+
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<PoleControllerConfig>>(
+        reconfigure_mutex_, pnh);
+    reconfigure_->setCallback([this](PoleControllerConfig& c, uint32_t) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      nodelets_ros::applyConfig(c, &params_);
+      params_changed_ = true;  // applied at the next cycle
+    });
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("pole_controller");
+    updater_->add("Pole controller", this, &PoleControllerNodelet::diagnose);
+    diag_timer_ =
+        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+    watchdog_timer_ =
+        nh.createTimer(ros::Duration(watchdog_period_s_), &PoleControllerNodelet::watchdog, this);
+    publishMode(ctl::ServoMode::kIdle);
+    NODELET_INFO("pole controller: idle; enable with %s", enable_srv_.getService().c_str());
+  }
+
+  void horizontalCallback(const FilterState::ConstPtr& m) {
+    if (m->state.size() < 4) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool fix = have_horizontal_ && m->updates > horizontal_->updates;
+    horizontal_ = m;
+    have_horizontal_ = true;
+    horizontal_rx_ = ros::Time::now();
+    cycle(m->header.stamp, fix);
+  }
+
+  void altitudeCallback(const FilterState::ConstPtr& m) {
+    if (m->state.size() < 2) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    altitude_ = m;
+  }
+
+  void batteryCallback(const sensor_msgs::BatteryState::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (std::isfinite(m->voltage) && m->voltage > 0.0f) battery_v_ = m->voltage;
+  }
+
+  void setpointCallback(const geometry_msgs::PointStamped::ConstPtr& m) {
+    ctl::Setpoint sp;
+    const Eigen::Vector3d p(m->point.x, m->point.y, m->point.z);
+    Eigen::Vector3d w;
+    if (m->header.frame_id == pole_frame_) {
+      w = ros_conventions::vectorToPaper(p);
+    } else if (m->header.frame_id == paper_frame_) {
+      w = p;
+    } else {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++setpoints_refused_;
+      NODELET_WARN("pole controller: set-point in frame '%s' refused (use '%s' or '%s')",
+                   m->header.frame_id.c_str(), pole_frame_.c_str(), paper_frame_.c_str());
+      return;
+    }
+    sp.x_m = w.x();
+    sp.y_m = w.y();
+    sp.height_m = -w.z();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (controller_.setSetpoint(sp)) {
+      NODELET_WARN(
+          "pole controller: set-point (%.2f, %.2f, h %.2f) clipped or refused; now "
+          "(%.2f, %.2f, h %.2f)",
+          sp.x_m, sp.y_m, sp.height_m, controller_.setpoint().x_m, controller_.setpoint().y_m,
+          controller_.setpoint().height_m);
+    }
+  }
+
+  bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    controller_.enable(req.data);
+    NODELET_INFO("pole controller: %s", req.data ? "enabled" : "disabled");
+    if (!req.data) {
+      // Hand back at once rather than waiting for the bridge's watchdog.
+      AttitudeThrustCommandPtr c(new AttitudeThrustCommand);
+      c->header.stamp = last_cycle_stamp_;
+      c->valid = false;
+      command_pub_.publish(c);
+      noteMode(ctl::ServoMode::kIdle);
+    }
+    res.success = true;
+    res.message = req.data ? "enabled" : "disabled";
+    return true;
+  }
+
+  // Horizontal estimates stopped: run the cycle on the altitude estimate (vision lost).
+  void watchdog(const ros::TimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!controller_.enabled() || !altitude_) return;
+    if (have_horizontal_ && (ros::Time::now() - horizontal_rx_).toSec() < horizontal_timeout_s_) {
+      return;
+    }
+    if (altitude_->header.stamp <= last_cycle_stamp_) return;  // nothing new to act on
+    ++watchdog_cycles_;
+    cycle(altitude_->header.stamp, false);
+  }
+
+  void cycle(const ros::Time& stamp, bool vision_fix) {
+    if (params_changed_) {
+      controller_.setParams(params_);
+      params_changed_ = false;
+    }
+    ++cycles_;
+    ctl::ServoInput in;
+    in.stamp_s = stamp.toSec();
+    in.horizontal_valid = vision_fix;
+    if (horizontal_) {
+      const std::vector<double>& x = horizontal_->state;
+      in.position_m << x[0], x[1];
+      in.velocity_mps << x[2], x[3];
+      // A horizontal estimate older than the timeout is not used even between fixes.
+      if (std::fabs((stamp - horizontal_->header.stamp).toSec()) > horizontal_timeout_s_) {
+        in.position_m.setConstant(std::nan(""));
+      }
+    } else {
+      in.position_m.setConstant(std::nan(""));
+    }
+    if (altitude_ && std::fabs((stamp - altitude_->header.stamp).toSec()) <= altitude_timeout_s_) {
+      in.altitude_valid = true;
+      in.height_m = -altitude_->state[0];
+      in.climb_rate_mps = -altitude_->state[1];
+    }
+    in.battery_voltage_v = battery_v_;
+    const ctl::ServoCommand cmd = controller_.update(in);
+    last_cycle_stamp_ = stamp;
+    noteMode(cmd.mode);
+    if (!controller_.enabled()) return;
+    AttitudeThrustCommandPtr c(new AttitudeThrustCommand);
+    c->header.stamp = stamp;  // the estimate's stamp: the bridge measures latency from it
+    c->roll = cmd.roll_rad;
+    c->pitch = cmd.pitch_rad;
+    c->yaw_rate = 0.0;
+    c->thrust = cmd.thrust;
+    c->valid = cmd.valid;
+    last_command_ = *c;
+    command_pub_.publish(c);
+    ++commands_;
+  }
+
+  void noteMode(ctl::ServoMode m) {
+    if (m == mode_) return;
+    const char* from = ctl::servoModeName(mode_);
+    const char* to = ctl::servoModeName(m);
+    if (m == ctl::ServoMode::kHoldLevel || m == ctl::ServoMode::kHandedBack) {
+      NODELET_WARN("pole controller: mode %s -> %s", from, to);
+    } else {
+      NODELET_INFO("pole controller: mode %s -> %s", from, to);
+    }
+    ++transitions_;
+    publishMode(m);
+  }
+
+  void publishMode(ctl::ServoMode m) {
+    mode_ = m;
+    std_msgs::String s;
+    s.data = ctl::servoModeName(m);
+    mode_pub_.publish(s);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::WallTime now = ros::WallTime::now();
+    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
+    const double rate = span > 0.0 ? (cycles_ - last_cycles_) / span : 0.0;
+    st.add("mode", ctl::servoModeName(mode_));
+    st.add("enabled", controller_.enabled());
+    st.add("cycle_rate_hz", rate);
+    st.add("watchdog_cycles", watchdog_cycles_);
+    st.add("commands", commands_);
+    st.add("mode_transitions", transitions_);
+    st.add("setpoint_x_m", controller_.setpoint().x_m);
+    st.add("setpoint_y_m", controller_.setpoint().y_m);
+    st.add("setpoint_height_m", controller_.setpoint().height_m);
+    st.add("setpoints_clipped", controller_.clippedSetpoints());
+    st.add("setpoints_refused_frame", setpoints_refused_);
+    st.add("battery_v", battery_v_);
+    st.add("position_kp", controller_.params().horizontal.position_kp);
+    st.add("last_roll_rad", last_command_.roll);
+    st.add("last_pitch_rad", last_command_.pitch);
+    st.add("last_thrust", last_command_.thrust);
+    using diagnostic_msgs::DiagnosticStatus;
+    switch (mode_) {
+      case ctl::ServoMode::kIdle:
+        st.summary(DiagnosticStatus::OK, "idle (not enabled)");
+        break;
+      case ctl::ServoMode::kServoing:
+        st.summaryf(DiagnosticStatus::OK, "servoing at %.0f Hz", rate);
+        break;
+      case ctl::ServoMode::kHoldLevel:
+        st.summary(DiagnosticStatus::WARN, "vision lost: holding level");
+        break;
+      case ctl::ServoMode::kHandedBack:
+        st.summary(DiagnosticStatus::ERROR, "handed back to the pilot");
+        break;
+    }
+    last_diag_ = now;
+    last_cycles_ = cycles_;
+  }
+
+  std::mutex mutex_;  // guards the controller and the state below against the callback threads
+  ctl::ServoParams params_;
+  ctl::PoleServoController controller_;
+  bool params_changed_ = false;
+  double horizontal_timeout_s_ = 0.05;  // 5 frames at 100 Hz
+  double altitude_timeout_s_ = 0.2;
+  double watchdog_period_s_ = 0.01;
+  std::string pole_frame_ = "pole", paper_frame_ = "pole_ned";
+  FilterState::ConstPtr horizontal_, altitude_;
+  bool have_horizontal_ = false;
+  ros::Time horizontal_rx_, last_cycle_stamp_;
+  double battery_v_ = 12.0;
+  ctl::ServoMode mode_ = ctl::ServoMode::kIdle;
+  AttitudeThrustCommand last_command_;
+  uint64_t cycles_ = 0, last_cycles_ = 0, watchdog_cycles_ = 0, commands_ = 0, transitions_ = 0;
+  uint64_t setpoints_refused_ = 0;
+  ros::WallTime last_diag_;
+
+  ros::Publisher command_pub_, mode_pub_;
+  ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_;
+  ros::ServiceServer enable_srv_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PoleControllerConfig>> reconfigure_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::Timer diag_timer_, watchdog_timer_;
+};
+
+}  // namespace pole_quad
+
+PLUGINLIB_EXPORT_CLASS(pole_quad::PoleControllerNodelet, nodelet::Nodelet)

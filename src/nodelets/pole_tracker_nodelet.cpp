@@ -1,0 +1,209 @@
+// Pole line tracker nodelet: a thin adapter over vision::LineTracker (section III-C).
+// Topics (node namespace): sub camera/image_raw (image_transport, mono8 shared without a copy
+// when the camera publishes mono8), optionally estimation/horizontal (pole_quad/FilterState)
+// for predicted search lines; pub pole/lines (pole_quad/PoleLines) with the IMAGE'S header
+// unchanged, one message per image (status LOST included, so the EKF runs its IMU-only step).
+// Parameters: config/pole_tracker.yaml (backend ransac|visp, camera/*, tracker and bootstrap
+// thresholds); cfg/PoleTracker.cfg tunes the thresholds in flight: the core tracker has no
+// setParams, so a change rebuilds it before the next frame (which then bootstraps).
+#include <cv_bridge/cv_bridge.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
+#include <image_transport/image_transport.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/image_encodings.h>
+#include <boost/thread/recursive_mutex.hpp>
+#include <pluginlib/class_list_macros.hpp>
+
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "pole_quad/FilterState.h"
+#include "pole_quad/PoleLines.h"
+#include "pole_quad/PoleTrackerConfig.h"
+#include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/nodelets/camera_intrinsics_ros.h"
+#include "pole_quad/nodelets/pole_tracker_params_ros.h"
+#include "pole_quad/vision/line_tracker.h"
+
+namespace pole_quad {
+
+class PoleTrackerNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    camera_ = nodelets_ros::loadCameraIntrinsics(pnh);
+    pnh.param("pole_diameter_m", pole_.diameter_m, pole_.diameter_m);
+    pnh.param("prediction_max_age_s", prediction_max_age_s_, prediction_max_age_s_);
+    try {
+      params_ = nodelets_ros::loadVisionParams(pnh);
+      tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
+    } catch (const std::invalid_argument& e) {
+      // A vehicle without ViSP still tracks: fall back to our backend, loudly.
+      NODELET_ERROR("pole tracker: %s; using the ransac backend", e.what());
+      params_.backend = vision::TrackerBackend::kRansac;
+      tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
+    }
+
+    lines_pub_ = nh.advertise<PoleLines>("pole/lines", 5);
+    state_sub_ = nh.subscribe("estimation/horizontal", 2, &PoleTrackerNodelet::stateCallback, this,
+                              ros::TransportHints().tcpNoDelay());
+    it_ = std::make_unique<image_transport::ImageTransport>(nh);
+    // Not lazy: the EKF always listens on the vehicle, so laziness would save nothing.
+    image_sub_ = it_->subscribe("camera/image_raw", 2, &PoleTrackerNodelet::imageCallback, this);
+
+    reconfigure_ =
+        std::make_unique<dynamic_reconfigure::Server<PoleTrackerConfig>>(reconfigure_mutex_, pnh);
+    reconfigure_->setCallback([this](PoleTrackerConfig& c, uint32_t) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      nodelets_ros::applyConfig(c, &params_);
+      use_prediction_ = c.use_prediction;
+      rebuild_ = true;
+    });
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("pole_tracker");
+    updater_->add("Pole tracker", this, &PoleTrackerNodelet::diagnose);
+    diag_timer_ =
+        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+    NODELET_INFO("pole tracker: %s backend, %dx%d camera, fx %.1f", tracker_->backendName().c_str(),
+                 camera_.width, camera_.height, camera_.fx);
+  }
+
+  void stateCallback(const FilterState::ConstPtr& m) {
+    if (m->state.size() < 6) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_state_ = m;
+  }
+
+  void imageCallback(const sensor_msgs::ImageConstPtr& msg) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PoleLinesPtr out(new PoleLines);
+    out->header = msg->header;
+    cv_bridge::CvImageConstPtr cv;
+    try {
+      cv = cv_bridge::toCvShare(msg, sensor_msgs::image_encodings::MONO8);
+    } catch (const cv_bridge::Exception& e) {
+      NODELET_WARN_THROTTLE(5.0, "pole tracker: image not convertible to mono8 (%s)", e.what());
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (rebuild_) {
+      tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
+      ++rebuilds_;
+      rebuild_ = false;
+    }
+    std::array<geometry::ImageLine, 2> predicted;
+    const bool have_prediction = use_prediction_ && predict(msg->header.stamp, &predicted);
+    // A failed conversion is handed to the core as an empty image: it counts it as kBadImage.
+    const vision::TrackResult r =
+        tracker_->update(cv ? cv->image : cv::Mat(), have_prediction ? &predicted : nullptr);
+    out->status = static_cast<uint8_t>(r.status);
+    fillLine(r.lines[0], &out->left);
+    fillLine(r.lines[1], &out->right);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out->processing_time_s = static_cast<float>(dt);
+    processing_sum_s_ += dt;
+    processing_max_s_ = std::max(processing_max_s_, dt);
+    ++frames_since_diag_;
+    if (have_prediction) ++predicted_frames_;
+    last_status_ = r.status;
+    last_reason_ = r.reason;
+    lines_pub_.publish(out);
+  }
+
+  // Lines predicted at the image's stamp from the latest EKF state (constant velocity over the
+  // gap; yaw 0, the paper's assumption). False without a recent state or a valid view.
+  bool predict(const ros::Time& stamp, std::array<geometry::ImageLine, 2>* lines) const {
+    if (!last_state_) return false;
+    const double dt = (stamp - last_state_->header.stamp).toSec();
+    if (dt < 0.0 || dt > prediction_max_age_s_) return false;
+    const std::vector<double>& x = last_state_->state;
+    geometry::PoleView view;
+    if (!geometry::projectPoleEdges(camera_, pole_, x[0] + x[2] * dt, x[1] + x[3] * dt, x[4], x[5],
+                                    0.0, &view)) {
+      return false;
+    }
+    *lines = view.lines;
+    return true;
+  }
+
+  static void fillLine(const vision::LineMeasurement& m, PoleLine* l) {
+    l->alpha = m.line.alpha;
+    l->beta = m.line.beta;
+    for (int i = 0; i < 4; ++i) l->covariance[i] = m.covariance(i / 2, i % 2);
+    l->inliers = static_cast<uint16_t>(std::max(0, std::min(65535, m.inliers)));
+    l->inlier_ratio = static_cast<float>(m.inlier_ratio);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::WallTime now = ros::WallTime::now();
+    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
+    const double rate = span > 0.0 ? frames_since_diag_ / span : 0.0;
+    const vision::TrackerCounters& c = tracker_->counters();
+    st.add("backend", tracker_->backendName());
+    st.add("frame_rate_hz", rate);
+    st.add("mean_processing_ms",
+           frames_since_diag_ > 0 ? 1e3 * processing_sum_s_ / frames_since_diag_ : 0.0);
+    st.add("max_processing_ms", 1e3 * processing_max_s_);
+    st.add("track_status", vision::toString(last_status_));
+    st.add("last_reject_reason", vision::toString(last_reason_));
+    // Counters since the last (re)build of the core tracker (a reconfigure rebuilds it).
+    st.add("frames", c.frames);
+    st.add("tracking", c.tracking);
+    st.add("bootstrapped", c.bootstrapped);
+    st.add("lost", c.lost);
+    st.add("rejected_bad_image", c.rejected_bad_image);
+    st.add("rejected_not_found", c.rejected_not_found);
+    st.add("rejected_few_inliers", c.rejected_few_inliers);
+    st.add("rejected_pair_geometry", c.rejected_pair_geometry);
+    st.add("rejected_backend_error", c.rejected_backend_error);
+    st.add("predicted_frames", predicted_frames_);
+    st.add("tracker_rebuilds", rebuilds_);
+    if (last_diag_.isZero() || frames_since_diag_ == 0) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no images");
+    } else if (last_status_ == vision::TrackStatus::kLost) {
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "pole lost (%s)",
+                  vision::toString(last_reason_));
+    } else {
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%s at %.0f Hz",
+                  vision::toString(last_status_), rate);
+    }
+    last_diag_ = now;
+    frames_since_diag_ = 0;
+    processing_sum_s_ = 0.0;
+    processing_max_s_ = 0.0;
+  }
+
+  std::mutex mutex_;  // guards everything below against the manager's callback threads
+  geometry::CameraIntrinsics camera_;
+  geometry::PoleParams pole_;
+  vision::VisionParams params_;
+  std::unique_ptr<vision::LineTracker> tracker_;
+  bool rebuild_ = false;
+  bool use_prediction_ = false;
+  double prediction_max_age_s_ = 0.05;
+  FilterState::ConstPtr last_state_;
+  vision::TrackStatus last_status_ = vision::TrackStatus::kLost;
+  vision::RejectReason last_reason_ = vision::RejectReason::kNone;
+  uint64_t frames_since_diag_ = 0, predicted_frames_ = 0, rebuilds_ = 0;
+  double processing_sum_s_ = 0.0, processing_max_s_ = 0.0;
+  ros::WallTime last_diag_;
+
+  ros::Publisher lines_pub_;
+  ros::Subscriber state_sub_;
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  image_transport::Subscriber image_sub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PoleTrackerConfig>> reconfigure_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::Timer diag_timer_;
+};
+
+}  // namespace pole_quad
+
+PLUGINLIB_EXPORT_CLASS(pole_quad::PoleTrackerNodelet, nodelet::Nodelet)

@@ -1,0 +1,17 @@
+// Standalone altitude_kf: loads pole_quad/AltitudeKfNodelet into this process, with the node's
+// name, remappings and private parameters, for use without a nodelet manager.
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "altitude_kf");
+  nodelet::Loader loader;
+  const nodelet::M_string remappings(ros::names::getRemappings());
+  const nodelet::V_string my_argv;
+  if (!loader.load(ros::this_node::getName(), "pole_quad/AltitudeKfNodelet", remappings, my_argv)) {
+    ROS_FATAL("altitude_kf: could not load pole_quad/AltitudeKfNodelet");
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,18 @@
+// Standalone horizontal_ekf: loads pole_quad/HorizontalEkfNodelet into this process, with the
+// node's name, remappings and private parameters, for use without a nodelet manager.
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "horizontal_ekf");
+  nodelet::Loader loader;
+  const nodelet::M_string remappings(ros::names::getRemappings());
+  const nodelet::V_string my_argv;
+  if (!loader.load(ros::this_node::getName(), "pole_quad/HorizontalEkfNodelet", remappings,
+                   my_argv)) {
+    ROS_FATAL("horizontal_ekf: could not load pole_quad/HorizontalEkfNodelet");
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,18 @@
+// Standalone pole_controller: loads pole_quad/PoleControllerNodelet into this process, with the
+// node's name, remappings and private parameters, for use without a nodelet manager.
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "pole_controller");
+  nodelet::Loader loader;
+  const nodelet::M_string remappings(ros::names::getRemappings());
+  const nodelet::V_string my_argv;
+  if (!loader.load(ros::this_node::getName(), "pole_quad/PoleControllerNodelet", remappings,
+                   my_argv)) {
+    ROS_FATAL("pole_controller: could not load pole_quad/PoleControllerNodelet");
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}
