@@ -216,6 +216,9 @@ void printTables(const std::vector<std::string>& columns,
     for (const auto& r : results) std::printf(" %10.4f", r.estimation_rms[i] * tableScale(i));
     std::printf("  %s\n", kTableUnits[i]);
   }
+  std::printf("%-10s", "in 3 sigma");
+  for (const auto& r : results) std::printf(" %9.1f%%", 100.0 * r.within_3sigma.minCoeff());
+  std::printf("  (worst state)\n");
   std::printf("\nTable II: RMS error of the control against the set-point\n%-10s", "state");
   for (const auto& c : columns) std::printf(" %10s", c.c_str());
   std::printf("  unit\n");

@@ -76,6 +76,10 @@ TEST(ClosedLoop, HoverWithVisionInTheLoopBeatsThePaperAt100Hz) {
   for (int i = 0; i < 8; ++i) {
     EXPECT_LT(r.estimation_rms[i], table1[i]) << sim::tableStateNames()[i];
   }
+  // The filters are consistent in the loop, not only accurate: the paper's Fig. 12 bands.
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_GE(r.within_3sigma[i], 0.95) << sim::tableStateNames()[i];
+  }
   // Table II, 100 Hz (x, y, vx, vy) and 70 Hz (z, vz).
   const double table2[6] = {0.0444, 0.0232, 0.0613, 0.0522, 0.0180, 0.0278};
   for (int i = 0; i < 6; ++i) {

@@ -63,10 +63,10 @@ const std::array<const char*, 8>& tableStateNames() {
 
 estimation::HorizontalEkfParams ClosedLoopConfig::defaultEkfParams() {
   estimation::HorizontalEkfParams p;
-  p.accel_noise_density = 0.1;  // IMU 0.3 m/s^2 per sample at 70 Hz is 0.036
+  p.accel_noise_density = 0.06;  // IMU 0.3 m/s^2 per sample at 70 Hz is 0.036
   p.euler_rate_noise_density = 0.01;
-  p.line_alpha_sigma_rad = 0.004;  // tracker: ~0.1 deg RMS, margin for blur
-  p.line_beta_sigma_px = 0.4;      // tracker: ~0.15 px RMS
+  p.line_alpha_sigma_rad = 0.002;  // tracker: ~0.02 deg RMS, margin for blur and bias
+  p.line_beta_sigma_px = 0.2;      // tracker: ~0.09 px RMS, -0.11 px edge bias
   p.imu_attitude_sigma_rad = 0.0087;
   p.yaw_sigma_rad = 0.001;
   p.gate_probability = 0.9999;
@@ -295,7 +295,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       res.trace.push_back(smp);
       if (t >= c.metrics_start_s && t < c.metrics_end_s) {
         if (ekf.initialized() && altitude.initialized()) {
-          est_sq += (smp.estimate - smp.truth).cwiseAbs2();
+          const TableVector err = smp.estimate - smp.truth;
+          est_sq += err.cwiseAbs2();
+          for (int i = 0; i < 8; ++i) {
+            if (std::abs(err[i]) <= 3.0 * smp.sigma[i]) res.within_3sigma[i] += 1.0;
+          }
           ++est_n;
         }
         const TableVector now = truthAt(t);
@@ -327,7 +331,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         std::min(res.min_distance_to_pole_m, plant.state().position_m.head<2>().norm());
   }
 
-  if (est_n > 0) res.estimation_rms = (est_sq / est_n).cwiseSqrt();
+  if (est_n > 0) {
+    res.estimation_rms = (est_sq / est_n).cwiseSqrt();
+    res.within_3sigma /= static_cast<double>(est_n);
+  }
   if (ctrl_n > 0) res.control_rms = (ctrl_sq / ctrl_n).cwiseSqrt();
   res.line_outcomes = ekf.lineCounters();
   res.sonar_outcomes = altitude.sonarCounters();
