@@ -1,0 +1,158 @@
+// onboard_reconfigure.test: a dynamic_reconfigure change of a controller gain takes effect at
+// the next cycle, commands are stamped with the estimate's stamp, nothing before ~enable.
+#include <dynamic_reconfigure/Reconfigure.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <std_srvs/SetBool.h>
+
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <vector>
+
+#include "pole_quad/AttitudeThrustCommand.h"
+#include "pole_quad/FilterState.h"
+
+namespace {
+
+class Feeder {
+ public:
+  Feeder() {
+    h_pub_ = nh_.advertise<pole_quad::FilterState>("/estimation/horizontal", 10);
+    a_pub_ = nh_.advertise<pole_quad::FilterState>("/estimation/altitude", 10);
+    cmd_sub_ = nh_.subscribe("/mikrokopter/attitude_thrust_command", 1000, &Feeder::command, this);
+    mode_sub_ = nh_.subscribe("/control/mode", 10, &Feeder::mode, this);
+  }
+
+  // One cycle's estimates: 5 cm short of the set-point x = -1.2 m, at rest, 0.6 m high.
+  ros::Time publish() {
+    const ros::Time stamp = ros::Time::now();
+    pole_quad::FilterState a;
+    a.header.stamp = stamp;
+    a.state = {-0.6, 0.0};
+    a.covariance = {1e-4, 0, 0, 1e-4};
+    a_pub_.publish(a);
+    pole_quad::FilterState h;
+    h.header.stamp = stamp;
+    h.state = {-1.15, 0.0, 0.0, 0.0, 0.0, 0.0};
+    h.covariance.assign(36, 0.0);
+    h.updates = ++updates_;  // a vision fix every cycle
+    h_pub_.publish(h);
+    return stamp;
+  }
+
+  void run(double seconds, std::vector<ros::Time>* stamps) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+    while (ros::WallTime::now() < end) {
+      const ros::Time s = publish();
+      if (stamps) stamps->push_back(s);
+      ros::WallDuration(0.01).sleep();
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+
+  std::map<double, pole_quad::AttitudeThrustCommand> commands() {
+    std::lock_guard<std::mutex> l(mutex_);
+    return commands_;
+  }
+  std::vector<std::string> modes() {
+    std::lock_guard<std::mutex> l(mutex_);
+    return modes_;
+  }
+  ros::NodeHandle nh_;
+  ros::Publisher h_pub_, a_pub_;
+
+ private:
+  void command(const pole_quad::AttitudeThrustCommand::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    commands_[m->header.stamp.toSec()] = *m;
+  }
+  void mode(const std_msgs::String::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    modes_.push_back(m->data);
+  }
+  ros::Subscriber cmd_sub_, mode_sub_;
+  std::mutex mutex_;
+  std::map<double, pole_quad::AttitudeThrustCommand> commands_;
+  std::vector<std::string> modes_;
+  uint32_t updates_ = 0;
+};
+
+bool setGain(const std::string& name, double value) {
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter p;
+  p.name = name;
+  p.value = value;
+  srv.request.config.doubles.push_back(p);
+  if (!ros::service::call("/pole_controller/set_parameters", srv)) return false;
+  for (const auto& d : srv.response.config.doubles) {
+    if (d.name == name) return std::fabs(d.value - value) < 1e-12;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
+  Feeder f;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  ASSERT_TRUE(ros::service::waitForService("/pole_controller/enable", ros::Duration(15.0)));
+  ASSERT_TRUE(ros::service::waitForService("/pole_controller/set_parameters", ros::Duration(5.0)));
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
+  while (f.h_pub_.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.05).sleep();
+  }
+
+  // Not enabled: estimates flow, no command.
+  f.run(0.5, nullptr);
+  EXPECT_TRUE(f.commands().empty()) << "commanded before ~enable";
+
+  std_srvs::SetBool en;
+  en.request.data = true;
+  ASSERT_TRUE(ros::service::call("/pole_controller/enable", en));
+  std::vector<ros::Time> before;
+  f.run(1.0, &before);
+  ASSERT_TRUE(setGain("position_kp", 0.5));
+  std::vector<ros::Time> after;
+  f.run(1.0, &after);
+  spinner.stop();
+
+  // Eq. of the nested loop: v_sp = kp * (-0.05 m), accel = velocity_kp * v_sp,
+  // pitch = -asin(accel / g): 0.0204 rad at kp 1.0, 0.0102 rad at kp 0.5.
+  const double g = 9.81, kv = 4.0;
+  const double pitch_1 = -std::asin(kv * 1.0 * -0.05 / g);
+  const double pitch_05 = -std::asin(kv * 0.5 * -0.05 / g);
+  const auto cmds = f.commands();
+  int n_before = 0, n_after = 0;
+  for (const ros::Time& s : before) {
+    auto it = cmds.find(s.toSec());
+    if (it == cmds.end()) continue;
+    if (++n_before <= 2) continue;  // the first cycle only initialises dt
+    EXPECT_TRUE(it->second.valid);
+    EXPECT_NEAR(it->second.pitch, pitch_1, 1e-6);
+    EXPECT_NEAR(it->second.roll, 0.0, 1e-9);
+  }
+  for (const ros::Time& s : after) {
+    auto it = cmds.find(s.toSec());
+    if (it == cmds.end()) continue;
+    ++n_after;
+    EXPECT_NEAR(it->second.pitch, pitch_05, 1e-6) << "cycle " << n_after << " after the change";
+  }
+  // Every command carries the stamp of an estimate we published.
+  EXPECT_GE(n_before + n_after, static_cast<int>(0.9 * (before.size() + after.size())));
+  EXPECT_EQ(static_cast<size_t>(n_before + n_after), cmds.size());
+  EXPECT_GT(n_after, 50);
+  const auto modes = f.modes();
+  ASSERT_FALSE(modes.empty());
+  EXPECT_EQ(modes.front(), "idle");
+  EXPECT_EQ(modes.back(), "servoing");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "onboard_reconfigure_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
