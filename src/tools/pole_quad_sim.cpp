@@ -327,9 +327,11 @@ int runRatesScenario(const po::variables_map& vm, const std::string& out) {
         mean = one;
         mean.trace.clear();
         mean.estimation_rms /= runs;
+        mean.within_3sigma /= runs;
         mean.control_rms /= runs;
       } else {
         mean.estimation_rms += one.estimation_rms / runs;
+        mean.within_3sigma += one.within_3sigma / runs;
         mean.control_rms += one.control_rms / runs;
         mean.frames_lost += one.frames_lost;
         mean.min_distance_to_pole_m =

@@ -41,8 +41,8 @@ struct RenderParams {
   double second_pole_width_px = 8.0;
   double second_pole_grey = 110.0;
   int horizontal_edges = 4;  // horizontal strips (window sills, a wall's top) [count]
-  // Nearest-neighbour instead of bilinear resampling of the background panorama: about
-  // three times cheaper and blockier. The pole and its truth are unaffected; the
+  // Nearest-neighbour instead of bilinear resampling of the background panorama: several
+  // times cheaper and blockier. The pole and its truth are unaffected; the
   // closed-loop simulator uses it to stay far faster than real time.
   bool fast_background = false;
 
