@@ -84,7 +84,9 @@ struct ClosedLoopResult {
   std::vector<ClosedLoopSample> trace;               // one per processed camera frame
   TableVector estimation_rms = TableVector::Zero();  // Table I, over the metrics interval
   TableVector within_3sigma = TableVector::Zero();   // fraction of estimates inside 3 sigma
-  // Table II: truth against the set-point (positions) and against zero (velocities).
+  // Table II: truth against the set-point: positions against the position set-point,
+  // vx and vy against the position loop's velocity output (the paper's desired velocity,
+  // Fig. 12b), vz against zero.
   Eigen::Matrix<double, 6, 1> control_rms = Eigen::Matrix<double, 6, 1>::Zero();
   double min_distance_to_pole_m = 1e9;  // closest approach of the vehicle to the pole axis
   std::uint64_t frames = 0, frames_tracked = 0, frames_lost = 0;

@@ -304,7 +304,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         }
         const TableVector now = truthAt(t);
         Eigen::Matrix<double, 6, 1> e;
-        e << now[0] - sp.x_m, now[1] - sp.y_m, now[2] + sp.height_m, now[3], now[4], now[5];
+        // Velocities against the position loop's output, the paper's "desired velocity"
+        // (Fig. 12b); vertical velocity against zero (the altitude PID has no velocity
+        // set-point).
+        e << now[0] - sp.x_m, now[1] - sp.y_m, now[2] + sp.height_m,
+            now[3] - cmd.velocity_setpoint_mps.x(), now[4] - cmd.velocity_setpoint_mps.y(), now[5];
         ctrl_sq += e.cwiseAbs2();
         ++ctrl_n;
       }
