@@ -37,6 +37,12 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     camera_ = nodelets_ros::loadCameraIntrinsics(pnh);
+    if (!camera_.valid()) {
+      NODELET_ERROR(
+          "pole tracker: camera/* parameters are not a valid camera; using 320x240, "
+          "fx 270 (the core's defaults)");
+      camera_ = geometry::CameraIntrinsics();
+    }
     pnh.param("pole_diameter_m", pole_.diameter_m, pole_.diameter_m);
     pnh.param("prediction_max_age_s", prediction_max_age_s_, prediction_max_age_s_);
     try {
@@ -92,9 +98,13 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     }
     std::lock_guard<std::mutex> lock(mutex_);
     if (rebuild_) {
-      tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
-      ++rebuilds_;
       rebuild_ = false;
+      try {
+        tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
+        ++rebuilds_;
+      } catch (const std::invalid_argument& e) {
+        NODELET_ERROR("pole tracker: new parameters refused (%s); keeping the old ones", e.what());
+      }
     }
     std::array<geometry::ImageLine, 2> predicted;
     const bool have_prediction = use_prediction_ && predict(msg->header.stamp, &predicted);

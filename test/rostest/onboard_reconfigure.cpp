@@ -1,6 +1,7 @@
 // onboard_reconfigure.test: a dynamic_reconfigure change of a controller gain takes effect at
 // the next cycle, commands are stamped with the estimate's stamp, nothing before ~enable.
 #include <dynamic_reconfigure/Reconfigure.h>
+#include <geometry_msgs/PointStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include "pole_quad/AttitudeThrustCommand.h"
@@ -49,7 +51,6 @@ class Feeder {
       if (stamps) stamps->push_back(s);
       ros::WallDuration(0.01).sleep();
     }
-    ros::WallDuration(0.1).sleep();
   }
 
   std::map<double, pole_quad::AttitudeThrustCommand> commands() {
@@ -117,6 +118,27 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
   ASSERT_TRUE(setGain("position_kp", 0.5));
   std::vector<ros::Time> after;
   f.run(1.0, &after);
+  // A set-point in an unknown frame is refused: the commands stay as they were.
+  ros::Publisher sp_pub =
+      f.nh_.advertise<geometry_msgs::PointStamped>("/control/setpoint", 1, true);
+  geometry_msgs::PointStamped sp;
+  sp.header.frame_id = "map";
+  sp.point.x = -2.0;
+  sp.point.z = 1.0;
+  sp_pub.publish(sp);
+  f.run(0.5, &after);
+  // The REP-103 pole frame (y left, z up): (-1.1, 0.05, 0.6) is the paper's (-1.1, -0.05),
+  // 0.6 m high: the vehicle 5 cm behind and 5 cm to the right of it in W.
+  sp.header.frame_id = "pole";
+  sp.point.x = -1.1;
+  sp.point.y = 0.05;
+  sp.point.z = 0.6;
+  sp_pub.publish(sp);
+  std::vector<ros::Time> landing;
+  f.run(0.3, &landing);  // estimates keep flowing while the set-point lands
+  std::vector<ros::Time> moved;
+  f.run(0.5, &moved);
+  ros::WallDuration(0.1).sleep();  // the last commands
   spinner.stop();
 
   // Eq. of the nested loop: v_sp = kp * (-0.05 m), accel = velocity_kp * v_sp,
@@ -140,9 +162,27 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
     ++n_after;
     EXPECT_NEAR(it->second.pitch, pitch_05, 1e-6) << "cycle " << n_after << " after the change";
   }
+  // Paper W: x error +0.05 m -> pitch forward (negative); y error -0.05 m -> roll negative.
+  const double accel = kv * 0.5 * 0.05;
+  const double pitch_m = -std::asin(accel / g);
+  const double roll_m = std::asin(-accel / (g * std::cos(pitch_m)));
+  int n_moved = 0;
+  for (const ros::Time& s : moved) {
+    auto it = cmds.find(s.toSec());
+    if (it == cmds.end()) continue;
+    ++n_moved;
+    EXPECT_NEAR(it->second.pitch, pitch_m, 1e-6);
+    EXPECT_NEAR(it->second.roll, roll_m, 1e-6);
+  }
+  EXPECT_GT(n_moved, 25);
   // Every command carries the stamp of an estimate we published.
-  EXPECT_GE(n_before + n_after, static_cast<int>(0.9 * (before.size() + after.size())));
-  EXPECT_EQ(static_cast<size_t>(n_before + n_after), cmds.size());
+  std::set<double> stamps;
+  for (const auto* v : {&before, &after, &landing, &moved}) {
+    for (const ros::Time& t : *v) stamps.insert(t.toSec());
+  }
+  for (const auto& c : cmds)
+    EXPECT_TRUE(stamps.count(c.first)) << "a command stamp is no estimate's";
+  EXPECT_GE(cmds.size(), 0.9 * stamps.size());
   EXPECT_GT(n_after, 50);
   const auto modes = f.modes();
   ASSERT_FALSE(modes.empty());

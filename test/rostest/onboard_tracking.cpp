@@ -1,18 +1,31 @@
-// onboard_tracking.test: PoleTrackerNodelet + HorizontalEkfNodelet on rendered images and a
-// consistent IMU stream; the lines keep the image's header and the EKF converges to the truth.
+// onboard_tracking.test: PoleTrackerNodelet + HorizontalEkfNodelet + AltitudeKfNodelet on
+// rendered images, a consistent IMU stream and sonar echoes: the lines keep the image's header,
+// the filters converge to the truth, the predicted search keeps the track, a bad image is
+// answered and counted.
 #include <cv_bridge/cv_bridge.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
 #include <sensor_msgs/image_encodings.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
+#include <std_srvs/SetBool.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/sim/pole_renderer.h"
@@ -20,38 +33,143 @@
 namespace {
 
 constexpr double kX = -1.2, kY = 0.1, kZ = -0.6;  // truth in the paper's W [m]
-constexpr double kImageRateHz = 50.0, kImuRateHz = 70.0, kDurationS = 4.0;
+constexpr double kImageRateHz = 50.0, kImuRateHz = 70.0, kSonarRateHz = 20.0;
 
-struct Collected {
-  std::mutex mutex;
-  std::vector<pole_quad::PoleLines> lines;
-  std::vector<pole_quad::FilterState> states;
-  std::vector<nav_msgs::Odometry> odom;
+class Harness {
+ public:
+  Harness() {
+    lines_sub_ = nh_.subscribe("/pole/lines", 500, &Harness::onLines, this);
+    state_sub_ = nh_.subscribe("/estimation/horizontal", 500, &Harness::onState, this);
+    alt_sub_ = nh_.subscribe("/estimation/altitude", 500, &Harness::onAltitude, this);
+    odom_sub_ = nh_.subscribe("/estimation/horizontal/odometry", 500, &Harness::onOdom, this);
+    diag_sub_ = nh_.subscribe("/diagnostics", 100, &Harness::onDiag, this);
+    cmd_sub_ = nh_.subscribe("/mikrokopter/attitude_thrust_command", 500, &Harness::onCommand, this,
+                             ros::TransportHints().tcpNoDelay());
+    image_pub_ = nh_.advertise<sensor_msgs::Image>("/camera/image_raw", 10);
+    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/mikrokopter/imu", 10);
+    sonar_pub_ = nh_.advertise<sensor_msgs::Range>("/mikrokopter/sonar", 10);
+  }
+
+  bool connected(double timeout_s) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    while (ros::WallTime::now() < end) {
+      if (image_pub_.getNumSubscribers() > 0 && imu_pub_.getNumSubscribers() > 0 &&
+          sonar_pub_.getNumSubscribers() > 0 && lines_sub_.getNumPublishers() > 0 &&
+          state_sub_.getNumPublishers() > 0 && alt_sub_.getNumPublishers() > 0) {
+        return true;
+      }
+      ros::WallDuration(0.05).sleep();
+    }
+    return false;
+  }
+
+  // Streams the sensors for duration_s; images cycle through frames.
+  void stream(const std::vector<cv::Mat>& frames, double duration_s) {
+    const ros::WallTime start = ros::WallTime::now();
+    double next_image = 0.0, next_imu = 0.0, next_sonar = 0.0;
+    while (true) {
+      const double t = (ros::WallTime::now() - start).toSec();
+      if (t > duration_s) break;
+      if (t >= next_imu) {
+        sensor_msgs::Imu m;
+        m.header.stamp = ros::Time::now();
+        m.header.frame_id = "mk_body_frd";
+        m.orientation.w = 1.0;  // level, yaw 0: WRB = I (eq. 1)
+        m.linear_acceleration.z = -9.81;
+        imu_pub_.publish(m);
+        next_imu += 1.0 / kImuRateHz;
+      }
+      if (t >= next_sonar) {
+        sensor_msgs::Range r;
+        r.header.stamp = ros::Time::now();
+        r.range = static_cast<float>(-kZ);
+        sonar_pub_.publish(r);
+        next_sonar += 1.0 / kSonarRateHz;
+      }
+      if (t >= next_image) {
+        publishImage(frames[frame_++ % frames.size()]);
+        next_image += 1.0 / kImageRateHz;
+      }
+      ros::WallDuration(0.0005).sleep();
+    }
+    stream_end_ = ros::Time::now();
+    ros::WallDuration(0.2).sleep();  // let the last messages arrive
+  }
+
+  ros::Time publishImage(const cv::Mat& image) {
+    cv_bridge::CvImage img;
+    img.header.stamp = ros::Time::now();
+    img.header.frame_id = "camera_optical";
+    img.encoding = sensor_msgs::image_encodings::MONO8;
+    img.image = image;
+    std::lock_guard<std::mutex> l(mutex_);
+    image_stamps_.insert(img.header.stamp.toSec());
+    image_pub_.publish(img.toImageMsg());
+    return img.header.stamp;
+  }
+
+  std::mutex mutex_;
+  std::set<double> image_stamps_;
+  std::vector<pole_quad::PoleLines> lines_;
+  std::vector<pole_quad::FilterState> states_, altitude_;
+  std::vector<nav_msgs::Odometry> odom_;
+  std::map<std::string, std::map<std::string, std::string>> diag_;  // status name -> key -> value
+  std::vector<std::pair<ros::Time, ros::Time>> commands_;           // stamp, reception
+  ros::Time stream_end_;
+
+ private:
+  void onLines(const pole_quad::PoleLines::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    lines_.push_back(*m);
+  }
+  void onState(const pole_quad::FilterState::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    states_.push_back(*m);
+  }
+  void onAltitude(const pole_quad::FilterState::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    altitude_.push_back(*m);
+  }
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    odom_.push_back(*m);
+  }
+  void onCommand(const pole_quad::AttitudeThrustCommand::ConstPtr& m) {
+    const ros::Time rx = ros::Time::now();
+    std::lock_guard<std::mutex> l(mutex_);
+    commands_.emplace_back(m->header.stamp, rx);
+  }
+  void onDiag(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    for (const auto& s : m->status) {
+      auto& kv = diag_[s.name];
+      kv["_message"] = s.message;
+      for (const auto& v : s.values) kv[v.key] = v.value;
+    }
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber lines_sub_, state_sub_, alt_sub_, odom_sub_, diag_sub_, cmd_sub_;
+  ros::Publisher image_pub_, imu_pub_, sonar_pub_;
+  size_t frame_ = 0;
 };
+
+// The first diagnostic status whose name contains part, or null.
+const std::map<std::string, std::string>* findStatus(
+    const std::map<std::string, std::map<std::string, std::string>>& d, const std::string& part) {
+  for (const auto& s : d) {
+    if (s.first.find(part) != std::string::npos) return &s.second;
+  }
+  return nullptr;
+}
 
 }  // namespace
 
-TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheEkfFindsThePose) {
-  ros::NodeHandle nh;
-  Collected c;
-  ros::Subscriber lines_sub = nh.subscribe<pole_quad::PoleLines>(
-      "/pole/lines", 500, [&c](const pole_quad::PoleLines::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(c.mutex);
-        c.lines.push_back(*m);
-      });
-  ros::Subscriber state_sub = nh.subscribe<pole_quad::FilterState>(
-      "/estimation/horizontal", 500, [&c](const pole_quad::FilterState::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(c.mutex);
-        c.states.push_back(*m);
-      });
-  ros::Subscriber odom_sub = nh.subscribe<nav_msgs::Odometry>(
-      "/estimation/horizontal/odometry", 500, [&c](const nav_msgs::Odometry::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(c.mutex);
-        c.odom.push_back(*m);
-      });
-  ros::Publisher image_pub = nh.advertise<sensor_msgs::Image>("/camera/image_raw", 10);
-  ros::Publisher imu_pub = nh.advertise<sensor_msgs::Imu>("/mikrokopter/imu", 10);
-  ros::AsyncSpinner spinner(1);
+TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
+  Harness h;
+  tf2_ros::Buffer tf_buffer;
+  tf2_ros::TransformListener tf_listener(tf_buffer);
+  ros::AsyncSpinner spinner(2);
   spinner.start();
 
   // A few noisy frames of the hover, rendered once and cycled.
@@ -60,78 +178,71 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheEkfFindsThePose) {
                                         pole_quad::sim::RenderParams(), 3);
   const auto pose = pole_quad::sim::PoleRenderer::cameraPoseFromVehicle(kX, kY, kZ, 0, 0, 0);
   std::mt19937 rng(7);
-  std::vector<pole_quad::sim::RenderedFrame> frames(8);
-  for (auto& f : frames) ASSERT_TRUE(renderer.render(pose, rng, &f));
-  ASSERT_TRUE(frames[0].pole_in_view);
-
-  const ros::WallTime subscribers_deadline = ros::WallTime::now() + ros::WallDuration(15.0);
-  while ((image_pub.getNumSubscribers() == 0 || imu_pub.getNumSubscribers() == 0 ||
-          lines_sub.getNumPublishers() == 0 || state_sub.getNumPublishers() == 0) &&
-         ros::WallTime::now() < subscribers_deadline) {
-    ros::WallDuration(0.05).sleep();
+  std::vector<cv::Mat> frames;
+  pole_quad::sim::RenderedFrame f;
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(renderer.render(pose, rng, &f));
+    frames.push_back(f.image.clone());
   }
-  ASSERT_GT(image_pub.getNumSubscribers(), 0u);
-  ASSERT_GT(imu_pub.getNumSubscribers(), 0u);
+  ASSERT_TRUE(f.pole_in_view);
+  const std::array<pole_quad::geometry::ImageLine, 2> truth = f.truth;  // same pose every frame
+  ASSERT_TRUE(h.connected(15.0));
 
-  std::set<double> image_stamps;
-  const ros::WallTime start = ros::WallTime::now();
-  double next_image = 0.0, next_imu = 0.0;
-  size_t frame = 0;
-  uint32_t seq = 0;
-  while (true) {
-    const double t = (ros::WallTime::now() - start).toSec();
-    if (t > kDurationS) break;
-    if (t >= next_imu) {
-      sensor_msgs::Imu m;
-      m.header.stamp = ros::Time::now();
-      m.header.frame_id = "mk_body_frd";
-      m.orientation.w = 1.0;  // level, yaw 0: WRB = I (eq. 1)
-      m.linear_acceleration.z = -9.81;
-      imu_pub.publish(m);
-      next_imu += 1.0 / kImuRateHz;
-    }
-    if (t >= next_image) {
-      cv_bridge::CvImage img;
-      img.header.stamp = ros::Time::now();
-      img.header.frame_id = "camera_optical";
-      img.header.seq = ++seq;
-      img.encoding = sensor_msgs::image_encodings::MONO8;
-      img.image = frames[frame++ % frames.size()].image;
-      image_stamps.insert(img.header.stamp.toSec());
-      image_pub.publish(img.toImageMsg());
-      next_image += 1.0 / kImageRateHz;
-    }
-    ros::WallDuration(0.0005).sleep();
-  }
-  ros::WallDuration(0.3).sleep();  // let the last messages arrive
+  const double phase1_s = 2.5, phase2_s = 1.5;
+  h.stream(frames, phase1_s);
+  // Switch the tracker to the EKF-predicted search (rebuilds the core tracker).
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::BoolParameter b;
+  b.name = "use_prediction";
+  b.value = true;
+  srv.request.config.bools.push_back(b);
+  ASSERT_TRUE(ros::service::call("/pole_tracker/set_parameters", srv));
+  // And the controller on: its commands must carry the stamps of the images they come from.
+  std_srvs::SetBool enable;
+  enable.request.data = true;
+  ASSERT_TRUE(ros::service::call("/pole_controller/enable", enable));
+  h.stream(frames, phase2_s);
+
+  // A wrong-size image: answered LOST with the image's own stamp, counted as a bad image.
+  const ros::Time bad_stamp = h.publishImage(cv::Mat(120, 160, CV_8UC1, cv::Scalar(128)));
+  ros::WallDuration(1.2).sleep();  // two diagnostics periods
   spinner.stop();
 
-  std::lock_guard<std::mutex> l(c.mutex);
-  const double published = static_cast<double>(image_stamps.size());
-  ASSERT_GT(published, 0.8 * kImageRateHz * kDurationS);
-  EXPECT_GE(c.lines.size(), 0.9 * published) << "pole/lines per image";
-  int valid = 0;
+  std::lock_guard<std::mutex> l(h.mutex_);
+  const double published = static_cast<double>(h.image_stamps_.size());
+  ASSERT_GT(published, 0.8 * kImageRateHz * (phase1_s + phase2_s));
+  EXPECT_GE(h.lines_.size(), 0.9 * published) << "pole/lines per image";
+  int valid = 0, bad_answered = 0;
+  std::vector<double> processing_s;
   double max_beta_err = 0.0, max_alpha_err = 0.0;
-  for (const auto& m : c.lines) {
+  for (const auto& m : h.lines_) {
     EXPECT_EQ(m.header.frame_id, "camera_optical");
-    EXPECT_TRUE(image_stamps.count(m.header.stamp.toSec())) << "a lines stamp is no image's";
+    EXPECT_TRUE(h.image_stamps_.count(m.header.stamp.toSec())) << "a lines stamp is no image's";
+    if (m.header.stamp == bad_stamp) {
+      ++bad_answered;
+      EXPECT_EQ(m.status, pole_quad::PoleLines::STATUS_LOST);
+      continue;
+    }
     if (m.status == pole_quad::PoleLines::STATUS_LOST) continue;
     ++valid;
-    const auto& truth = frames[0].truth;  // the same pose in every frame
+    processing_s.push_back(m.processing_time_s);
     max_beta_err = std::max({max_beta_err, std::fabs(m.left.beta - truth[0].beta),
                              std::fabs(m.right.beta - truth[1].beta)});
     max_alpha_err = std::max({max_alpha_err, std::fabs(m.left.alpha - truth[0].alpha),
                               std::fabs(m.right.alpha - truth[1].alpha)});
   }
-  EXPECT_GE(valid, 0.95 * c.lines.size()) << "frames with the pole tracked";
+  EXPECT_EQ(bad_answered, 1);
+  ASSERT_FALSE(processing_s.empty());
+  std::sort(processing_s.begin(), processing_s.end());
+  EXPECT_GE(valid, 0.95 * (h.lines_.size() - 1)) << "frames with the pole tracked";
   EXPECT_LT(max_beta_err, 1.0) << "px";
   EXPECT_LT(max_alpha_err, 0.02) << "rad";
 
-  ASSERT_GT(c.states.size(), 0.8 * published);
-  for (const auto& s : c.states) {
-    EXPECT_TRUE(image_stamps.count(s.header.stamp.toSec())) << "a state stamp is no image's";
+  ASSERT_GT(h.states_.size(), 0.8 * published);
+  for (const auto& s : h.states_) {
+    EXPECT_TRUE(h.image_stamps_.count(s.header.stamp.toSec())) << "a state stamp is no image's";
   }
-  const pole_quad::FilterState& last = c.states.back();
+  const pole_quad::FilterState& last = h.states_.back();
   ASSERT_EQ(last.state.size(), 6u);
   EXPECT_EQ(last.header.frame_id, "pole_ned");
   EXPECT_NEAR(last.state[0], kX, 0.03);
@@ -139,20 +250,66 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheEkfFindsThePose) {
   EXPECT_NEAR(last.state[2], 0.0, 0.05);  // at rest
   EXPECT_NEAR(last.state[3], 0.0, 0.05);
   EXPECT_GT(last.updates, 0u);
-  std::printf(
-      "EKF after %.1f s: x %.4f m (truth %.2f), y %.4f m (truth %.2f), sigma_x %.4f m, "
-      "%zu states, %zu lines messages, %d tracked, max line error %.3f px / %.4f rad\n",
-      kDurationS, last.state[0], kX, last.state[1], kY, std::sqrt(last.covariance[0]),
-      c.states.size(), c.lines.size(), valid, max_beta_err, max_alpha_err);
 
-  // The same state as REP-103 odometry: y flips (pole frame y left), level attitude.
-  ASSERT_FALSE(c.odom.empty());
-  const nav_msgs::Odometry& o = c.odom.back();
+  ASSERT_FALSE(h.altitude_.empty());
+  const pole_quad::FilterState& alt = h.altitude_.back();
+  ASSERT_EQ(alt.state.size(), 2u);
+  EXPECT_NEAR(alt.state[0], kZ, 0.02);
+  EXPECT_NEAR(alt.state[1], 0.0, 0.05);
+  EXPECT_GT(alt.updates, 0u);
+
+  // The same state as REP-103 odometry: y flips (pole frame y left), z up, level attitude.
+  ASSERT_FALSE(h.odom_.empty());
+  const nav_msgs::Odometry& o = h.odom_.back();
   EXPECT_EQ(o.header.frame_id, "pole");
   EXPECT_EQ(o.child_frame_id, "base_link");
   EXPECT_NEAR(o.pose.pose.position.x, kX, 0.03);
   EXPECT_NEAR(o.pose.pose.position.y, -kY, 0.03);
+  EXPECT_NEAR(o.pose.pose.position.z, -kZ, 0.02);
   EXPECT_NEAR(o.pose.pose.orientation.w, 1.0, 1e-3);
+
+  // Image -> lines -> state -> command: the stamp survives every stage.
+  ASSERT_GT(h.commands_.size(), 0.8 * kImageRateHz * phase2_s);
+  std::vector<double> latency_ms;
+  for (const auto& c : h.commands_) {
+    // Once the images stop, the controller's watchdog cycles on the altitude estimate (its
+    // lost-vision policy) horizontal_timeout_s (0.5 s here) later: those commands carry an
+    // IMU stamp, by design.
+    if (c.second > h.stream_end_ + ros::Duration(0.45)) continue;
+    EXPECT_TRUE(h.image_stamps_.count(c.first.toSec())) << "a command stamp is no image's";
+    latency_ms.push_back(1e3 * (c.second - c.first).toSec());
+  }
+  std::sort(latency_ms.begin(), latency_ms.end());
+  std::printf(
+      "image stamp -> command received by the test: median %.2f ms, p99 %.2f ms over %zu "
+      "commands (tracker + EKF + controller in one manager, test node over TCP)\n",
+      latency_ms[latency_ms.size() / 2], latency_ms[latency_ms.size() * 99 / 100],
+      latency_ms.size());
+
+  // The tf the EKF broadcasts is the odometry's pose.
+  geometry_msgs::TransformStamped tf;
+  ASSERT_NO_THROW(tf = tf_buffer.lookupTransform("pole", "base_link", ros::Time(0)));
+  EXPECT_NEAR(tf.transform.translation.x, kX, 0.03);
+  EXPECT_NEAR(tf.transform.translation.y, -kY, 0.03);
+  EXPECT_NEAR(tf.transform.translation.z, -kZ, 0.02);
+
+  const auto* tracker = findStatus(h.diag_, "Pole tracker");
+  ASSERT_NE(tracker, nullptr);
+  EXPECT_EQ(tracker->at("rejected_bad_image"), "1");
+  EXPECT_GT(std::stoi(tracker->at("predicted_frames")), 0);
+  const auto* ekf = findStatus(h.diag_, "Horizontal EKF");
+  ASSERT_NE(ekf, nullptr);
+  EXPECT_EQ(ekf->at("initialized"), "True");
+  ASSERT_NE(findStatus(h.diag_, "Altitude KF"), nullptr);
+  std::printf(
+      "after %.1f s: EKF x %.4f m (truth %.2f), y %.4f m (truth %.2f), sigma_x %.4f m, "
+      "sigma_y %.4f m; altitude z %.4f m (truth %.2f); %zu states, %zu lines messages, "
+      "%d tracked, max line error %.3f px / %.4f rad; tracker median %.2f ms, max %.2f ms per "
+      "frame; predicted frames %s\n",
+      phase1_s + phase2_s, last.state[0], kX, last.state[1], kY, std::sqrt(last.covariance[0]),
+      std::sqrt(last.covariance[7]), alt.state[0], kZ, h.states_.size(), h.lines_.size(), valid,
+      max_beta_err, max_alpha_err, 1e3 * processing_s[processing_s.size() / 2],
+      1e3 * processing_s.back(), tracker->at("predicted_frames").c_str());
 }
 
 int main(int argc, char** argv) {
