@@ -23,7 +23,7 @@
   <depend>pluginlib</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>std_msgs</depend>
-  <build_depend>std_srvs</build_depend>  <!-- only the bridge nodelet uses it; not exported -->
+  <build_depend>std_srvs</build_depend>  <!-- the bridge and controller nodelets use it; not exported -->
   <exec_depend>std_srvs</exec_depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
