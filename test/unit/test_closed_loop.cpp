@@ -86,8 +86,9 @@ TEST(ClosedLoop, HoverWithVisionInTheLoopBeatsThePaperAt100Hz) {
     if (i == 4) continue;  // vy: see below
     EXPECT_LT(r.control_rms[i], table2[i]) << sim::tableStateNames()[i];
   }
-  // The paper's vy control RMS (0.018 m/s) is below what its own 0.5 m/s^2 disturbance
-  // allows this controller; it is held to within 60% of it and noted.
+  // The paper's vy control RMS (0.018 m/s) is what an ideal, lag-free P velocity loop of
+  // gain 4 /s would leave under the white disturbance of section V-A (sqrt(q / 2k) with
+  // q = 0.0025 m^2/s^3): not reachable with attitude lag and delays. Held within 60%.
   EXPECT_LT(r.control_rms[4], 1.6 * table2[4]);
 }
 
