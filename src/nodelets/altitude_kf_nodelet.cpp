@@ -71,7 +71,7 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     updater_->setHardwareID("altitude_kf");
     updater_->add("Altitude KF", this, &AltitudeKfNodelet::diagnose);
     diag_timer_ =
-        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
   }
 
   void applyPendingParams() {

@@ -82,7 +82,7 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     updater_->setHardwareID("horizontal_ekf");
     updater_->add("Horizontal EKF", this, &HorizontalEkfNodelet::diagnose);
     diag_timer_ =
-        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
   }
 
   void imuCallback(const sensor_msgs::Imu::ConstPtr& m) {

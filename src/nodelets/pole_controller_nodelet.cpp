@@ -81,7 +81,7 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     updater_->setHardwareID("pole_controller");
     updater_->add("Pole controller", this, &PoleControllerNodelet::diagnose);
     diag_timer_ =
-        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
     watchdog_timer_ =
         nh.createTimer(ros::Duration(watchdog_period_s_), &PoleControllerNodelet::watchdog, this);
     publishMode(ctl::ServoMode::kIdle);

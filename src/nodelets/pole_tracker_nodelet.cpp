@@ -75,7 +75,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     updater_->setHardwareID("pole_tracker");
     updater_->add("Pole tracker", this, &PoleTrackerNodelet::diagnose);
     diag_timer_ =
-        nh.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_->update(); });
+        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
     NODELET_INFO("pole tracker: %s backend, %dx%d camera, fx %.1f", tracker_->backendName().c_str(),
                  camera_.width, camera_.height, camera_.fx);
   }
