@@ -35,11 +35,13 @@ class Feeder {
     a.state = {-0.6, 0.0};
     a.covariance = {1e-4, 0, 0, 1e-4};
     a_pub_.publish(a);
+    if (!horizontal_) return stamp;
     pole_quad::FilterState h;
     h.header.stamp = stamp;
     h.state = {-1.15, 0.0, 0.0, 0.0, 0.0, 0.0};
     h.covariance.assign(36, 0.0);
-    h.updates = ++updates_;  // a vision fix every cycle
+    if (fix_) ++updates_;  // a vision fix: the EKF's line-update count grows
+    h.updates = updates_;
     h_pub_.publish(h);
     return stamp;
   }
@@ -63,6 +65,7 @@ class Feeder {
   }
   ros::NodeHandle nh_;
   ros::Publisher h_pub_, a_pub_;
+  bool fix_ = true, horizontal_ = true;
 
  private:
   void command(const pole_quad::AttitudeThrustCommand::ConstPtr& m) {
@@ -79,6 +82,12 @@ class Feeder {
   std::vector<std::string> modes_;
   uint32_t updates_ = 0;
 };
+
+bool enable(bool on) {
+  std_srvs::SetBool en;
+  en.request.data = on;
+  return ros::service::call("/pole_controller/enable", en) && en.response.success;
+}
 
 bool setGain(const std::string& name, double value) {
   dynamic_reconfigure::Reconfigure srv;
@@ -188,6 +197,65 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
   ASSERT_FALSE(modes.empty());
   EXPECT_EQ(modes.front(), "idle");
   EXPECT_EQ(modes.back(), "servoing");
+}
+
+// Runs after GainChangeTakesEffectAtTheNextCycle (same controller, still enabled; the pause
+// between the tests is itself a vision loss, so it starts from handed_back and recovers).
+TEST(OnboardReconfigure, LostVisionHoldsLevelThenHandsBackAndDisableIsImmediate) {
+  Feeder f;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  ASSERT_TRUE(ros::service::waitForService("/pole_controller/enable", ros::Duration(15.0)));
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
+  while (f.h_pub_.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_TRUE(setGain("lost_handback_after_s", 0.6));  // hold 0.1 s .. 0.6 s, then hand back
+  ASSERT_TRUE(enable(true));
+  f.run(0.5, nullptr);  // servoing on fresh fixes
+  // Estimates keep coming (the EKF's IMU-only prediction) but no line update is accepted.
+  f.fix_ = false;
+  std::vector<ros::Time> lost;
+  f.run(1.0, &lost);
+  // The EKF stops altogether: the controller's watchdog cycles on the altitude estimate.
+  f.horizontal_ = false;
+  std::vector<ros::Time> silent;
+  f.run(1.0, &silent);  // horizontal_timeout_s is 0.5 s in this test: ~50 watchdog cycles
+  ASSERT_TRUE(enable(false));
+  ros::WallDuration(0.2).sleep();
+  spinner.stop();
+
+  ASSERT_FALSE(lost.empty());
+  const double t0 = lost.front().toSec();
+  const auto cmds = f.commands();
+  int hold = 0, back = 0, watchdog = 0;
+  for (const auto& c : cmds) {
+    const double since = c.first - t0;
+    if (since > 0.15 && since < 0.55) {
+      ++hold;
+      EXPECT_TRUE(c.second.valid) << since << " s after the last fix: hold level";
+      EXPECT_DOUBLE_EQ(c.second.pitch, 0.0);
+      EXPECT_DOUBLE_EQ(c.second.roll, 0.0);
+      EXPECT_GT(c.second.thrust, 0.1);
+    } else if (since > 0.65) {
+      ++back;
+      EXPECT_FALSE(c.second.valid) << since << " s after the last fix: handed back";
+    }
+    if (c.first >= silent.front().toSec()) ++watchdog;
+  }
+  EXPECT_GT(hold, 25);
+  EXPECT_GT(back, 50);
+  EXPECT_GT(watchdog, 30) << "watchdog cycles without horizontal estimates";
+  // Disabling sends one invalid command at once and goes idle.
+  EXPECT_FALSE(cmds.rbegin()->second.valid);
+  const auto modes = f.modes();
+  const std::vector<std::string> expected = {"servoing", "hold_level", "handed_back", "idle"};
+  size_t k = 0;
+  for (const auto& m : modes) {
+    if (k < expected.size() && m == expected[k]) ++k;
+  }
+  EXPECT_EQ(k, expected.size()) << "mode sequence";
+  EXPECT_EQ(modes.back(), "idle");
 }
 
 int main(int argc, char** argv) {
