@@ -17,7 +17,7 @@ CATKIN_MAKE := cd $(WS_ABS) && catkin_make -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPY
 DEVEL := source $(WS_ABS)/devel/setup.bash
 SIM := $(WS_ABS)/devel/lib/pole_quad/pole_quad_sim
 
-.PHONY: all deps workspace build test bench demo lint format clean
+.PHONY: all deps workspace build test bench demo lint format clean sanitize
 
 all: build
 
@@ -54,6 +54,23 @@ demo: build
 	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6
 	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario hover --seed 1 --duration 70 --out $(ROOT)/demo_output/hover
 	@echo "demo outputs: $(ROOT)/demo_output/fig6/{metrics.json,fig6.png} and $(ROOT)/demo_output/hover/{metrics.json,hover.png}"
+
+# The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer in its own
+# workspace (.ws_sanitize); any report fails the run.
+SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+sanitize: deps
+	@mkdir -p $(ROOT)/.ws_sanitize/src
+	@[ -L $(ROOT)/.ws_sanitize/src/pole_quad ] || ln -sfn $(ROOT) $(ROOT)/.ws_sanitize/src/pole_quad
+	@rm -rf $(ROOT)/.ws_sanitize/build/test_results
+	cd $(ROOT)/.ws_sanitize && catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SANITIZE_FLAGS)" -j$(JOBS) all tests
+	# The nodelet manager (/usr/lib/nodelet/nodelet) is not instrumented: preload the
+	# sanitizer runtimes so that it can load the instrumented plugin library.
+	cd $(ROOT)/.ws_sanitize && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	  LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libubsan.so)" \
+	  catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo -j1 run_tests > $(ROOT)/.ws_sanitize/run_tests.log 2>&1 || true
+	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(ROOT)/.ws_sanitize/build/test_results
 
 lint: workspace
 	cd $(WS_ABS)/src && catkin_lint -W2 pole_quad

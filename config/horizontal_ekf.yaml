@@ -15,17 +15,21 @@ camera:                    # as config/camera_ps3eye_320x240.yaml
   v0: 120.0
   width: 320
   height: 240
-# Noise (reconfigurable)
-accel_noise_density: 0.15
-euler_rate_noise_density: 0.02
+# Noise (reconfigurable). Matched to the tracker's measured accuracy (0.09 px, 0.02 deg
+# RMS on rendered frames) and the 70 Hz IMU, as tuned in the offline closed loop
+# (pole_quad_sim --scenario hover: worst state inside 3 sigma 97.6%); the core's own
+# defaults are the paper's simulated 1 deg / 4 px. yaw_sigma_rad: the heading is not
+# estimated, so a yaw loop holding it within ~0.3 deg is budgeted in each edge's beta.
+accel_noise_density: 0.06
+euler_rate_noise_density: 0.01
 position_random_walk: 0.001
 velocity_random_walk: 0.01
 attitude_random_walk: 0.001
-line_alpha_sigma_rad: 0.0174533
-line_beta_sigma_px: 4.0
+line_alpha_sigma_rad: 0.002
+line_beta_sigma_px: 0.2
 use_tracker_covariance: false
 imu_attitude_sigma_rad: 0.0087
-yaw_sigma_rad: 0.0
+yaw_sigma_rad: 0.005
 gate_probability: 0.9999
 fuse_imu_attitude: true
 # Start-up and limits
