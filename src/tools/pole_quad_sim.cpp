@@ -194,6 +194,10 @@ void writeTables(cv::FileStorage& fs, const sim::ClosedLoopResult& r) {
      << "{";
   for (int i = 0; i < 8; ++i) fs << sim::tableStateNames()[i] << r.estimation_rms[i];
   fs << "}"
+     << "within_3sigma"
+     << "{";
+  for (int i = 0; i < 8; ++i) fs << sim::tableStateNames()[i] << r.within_3sigma[i];
+  fs << "}"
      << "control_rms"
      << "{";
   for (int i = 0; i < 6; ++i) fs << sim::tableStateNames()[i] << r.control_rms[i];

@@ -2,7 +2,13 @@
 // hover of Fig. 12 against the paper's Tables I and II, and a camera blackout mid-hover.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
 
 #include "pole_quad/sim/closed_loop_sim.h"
 #include "pole_quad/sim/quadrotor_plant.h"
@@ -135,4 +141,25 @@ TEST(ClosedLoop, ThirtyHertzVisionIsWorseThanAHundred) {
   }
   EXPECT_GT(r[0].control_rms[0], r[1].control_rms[0]);              // x
   EXPECT_GT(r[0].estimation_rms[3], 1.3 * r[1].estimation_rms[3]);  // vx
+}
+
+TEST(ClosedLoopTool, HoverWritesTheTablesAndTheirConsistency) {
+  const std::string out = "/tmp/pole_quad_test_hover_" + std::to_string(::getpid());
+  const std::string cmd = std::string(POLE_QUAD_TOOL_DIR) +
+                          "/pole_quad_sim --scenario hover --duration 12 --seed 2 --out " + out +
+                          " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  cv::FileStorage fs(out + "/metrics.json", cv::FileStorage::READ);
+  ASSERT_TRUE(fs.isOpened());
+  EXPECT_EQ(static_cast<std::string>(fs["scenario"]), "hover");
+  const double rms_y = fs["estimation_rms"]["y_m"];
+  EXPECT_GT(rms_y, 0.0);
+  EXPECT_LT(rms_y, 0.0071);  // the paper's Table I, 100 Hz
+  const double inside = fs["within_3sigma"]["x_m"];
+  EXPECT_GE(inside, 0.9);
+  const double ctrl_x = fs["control_rms"]["x_m"];
+  EXPECT_LT(ctrl_x, 0.0444);  // the paper's Table II, 100 Hz
+  EXPECT_EQ(static_cast<int>(fs["frames_lost"]), 0);
+  EXPECT_FALSE(cv::imread(out + "/hover.png").empty());
+  std::system(("rm -rf " + out).c_str());
 }
