@@ -27,6 +27,7 @@
 #include "pole_quad/FilterState.h"
 #include "pole_quad/estimation/altitude_kf.h"
 #include "pole_quad/nodelets/altitude_kf_params_ros.h"
+#include "pole_quad/nodelets/filter_state_msg.h"
 #include "pole_quad/nodelets/ros_conventions.h"
 
 namespace pole_quad {
@@ -40,12 +41,10 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     params_ = nodelets_ros::loadAltitudeKfParams(pnh);
     kf_.setParams(params_);
-    std::string imu_frame = "paper_frd";
-    pnh.param<std::string>("imu_frame", imu_frame, imu_frame);
-    if (!ros_conventions::parseImuFrame(imu_frame, &imu_frame_)) {
+    std::string imu_frame;
+    if (!ros_conventions::readImuFrameParam(pnh, &imu_frame_, &imu_frame)) {
       NODELET_ERROR(
-          "altitude KF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; "
-          "using paper_frd",
+          "altitude KF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
           imu_frame.c_str());
     }
     pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
@@ -128,14 +127,8 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
   void publish(const ros::Time& stamp) {
     const est::AltitudeKf::State& x = kf_.state();
     const est::AltitudeKf::Covariance& P = kf_.covariance();
-    FilterStatePtr s(new FilterState);
-    s->header.stamp = stamp;
-    s->header.frame_id = paper_frame_;
-    s->names = {"z_m", "vz_mps"};
-    s->state = {x[0], x[1]};
-    s->covariance = {P(0, 0), P(0, 1), P(1, 0), P(1, 1)};
-    s->updates = static_cast<uint32_t>(kf_.sonarCounters().count(est::Outcome::kAccepted));
-    s->rejections = static_cast<uint32_t>(kf_.sonarCounters().rejected());
+    const FilterStatePtr s = nodelets_ros::makeFilterState(stamp, paper_frame_, {"z_m", "vz_mps"},
+                                                           x, P, kf_.sonarCounters());
     state_pub_.publish(s);
     ++published_;
 

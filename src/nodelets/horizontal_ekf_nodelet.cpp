@@ -31,6 +31,7 @@
 #include "pole_quad/HorizontalEkfConfig.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/nodelets/filter_state_msg.h"
 #include "pole_quad/nodelets/horizontal_ekf_params_ros.h"
 #include "pole_quad/nodelets/ros_conventions.h"
 
@@ -45,12 +46,10 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     params_ = nodelets_ros::loadHorizontalEkfParams(pnh);
     ekf_.setParams(params_);
-    std::string imu_frame = "paper_frd";
-    pnh.param<std::string>("imu_frame", imu_frame, imu_frame);
-    if (!ros_conventions::parseImuFrame(imu_frame, &imu_frame_)) {
+    std::string imu_frame;
+    if (!ros_conventions::readImuFrameParam(pnh, &imu_frame_, &imu_frame)) {
       NODELET_ERROR(
-          "horizontal EKF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; "
-          "using paper_frd",
+          "horizontal EKF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
           imu_frame.c_str());
     }
     pnh.param("use_imu_yaw", use_imu_yaw_, use_imu_yaw_);
@@ -162,17 +161,9 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
   void publish(const ros::Time& stamp) {
     const est::HorizontalEkf::State& x = ekf_.state();
     const est::HorizontalEkf::Covariance& P = ekf_.covariance();
-    FilterStatePtr s(new FilterState);
-    s->header.stamp = stamp;
-    s->header.frame_id = paper_frame_;
-    s->names = {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"};
-    s->state.assign(x.data(), x.data() + x.size());
-    s->covariance.resize(36);
-    for (int i = 0; i < 6; ++i) {
-      for (int j = 0; j < 6; ++j) s->covariance[6 * i + j] = P(i, j);
-    }
-    s->updates = static_cast<uint32_t>(ekf_.lineCounters().count(est::Outcome::kAccepted));
-    s->rejections = static_cast<uint32_t>(ekf_.lineCounters().rejected());
+    const FilterStatePtr s = nodelets_ros::makeFilterState(
+        stamp, paper_frame_, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"}, x, P,
+        ekf_.lineCounters());
     state_pub_.publish(s);
     ++published_;
 

@@ -10,6 +10,7 @@
 
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <ros/node_handle.h>
 #include <sensor_msgs/Imu.h>
 
 #include <Eigen/Geometry>
@@ -40,6 +41,15 @@ inline bool parseImuFrame(const std::string& name, ImuFrame* out) {
     return true;
   }
   return false;
+}
+
+// Reads ~imu_frame (default paper_frd). False, with *frame left at paper_frd and *name
+// holding the refused value, when it is neither convention.
+inline bool readImuFrameParam(const ros::NodeHandle& pnh, ImuFrame* frame, std::string* name) {
+  *frame = ImuFrame::kPaperFrd;
+  *name = "paper_frd";
+  pnh.param<std::string>("imu_frame", *name, *name);
+  return parseImuFrame(*name, frame);
 }
 
 // S = Rx(pi), exact (no cos(pi) round-off).
