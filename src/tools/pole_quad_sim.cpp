@@ -1,7 +1,7 @@
 // pole_quad_sim: the offline simulator (no ROS master). Runs a named scenario of the
 // paper on the ROS-free core and writes DIR/metrics.json and figures.
 //   pole_quad_sim --scenario fig6 --seed 1 --runs 50 --out DIR
-#include <sys/stat.h>
+#include <boost/filesystem.hpp>
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
@@ -20,15 +20,9 @@ using namespace pole_quad;
 namespace {
 
 bool makeDirs(const std::string& dir) {
-  std::string partial;
-  for (size_t i = 0; i <= dir.size(); ++i) {
-    if (i == dir.size() || dir[i] == '/') {
-      if (!partial.empty()) mkdir(partial.c_str(), 0755);
-    }
-    if (i < dir.size()) partial += dir[i];
-  }
-  struct stat st;
-  return stat(dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+  boost::system::error_code ec;
+  boost::filesystem::create_directories(dir, ec);
+  return boost::filesystem::is_directory(dir, ec);
 }
 
 // Paper's units for the figures and tables: metres, m/s and degrees.

@@ -54,6 +54,10 @@ TEST(Rotations, EulerRatesIdentityWhenLevelAndCouplingWhenBanked) {
   // Banked 90 deg in roll, a body-z rate turns into pitch rate (eq. 4, row 2: -sin(roll)).
   const Eigen::Vector3d banked = eulerRatesFromBodyRates(M_PI / 2, 0, Eigen::Vector3d(0, 0, 1));
   EXPECT_NEAR(banked[1], -1.0, 1e-12);
+  // The inverse map (the simulators' gyro model) undoes it at a general attitude.
+  const Eigen::Vector3d w2(0.3, -0.1, 0.2);
+  EXPECT_TRUE(bodyRatesFromEulerRates(0.2, -0.3, eulerRatesFromBodyRates(0.2, -0.3, w2))
+                  .isApprox(w2, 1e-12));
 }
 
 TEST(CameraModel, DefaultsAreAValid320x240Camera) {

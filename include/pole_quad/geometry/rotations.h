@@ -26,10 +26,18 @@ Eigen::Matrix3d bodyFromCamera();
 // Eq. 3: WRC = WRB BRC.
 Eigen::Matrix3d worldFromCamera(double roll_rad, double pitch_rad, double yaw_rad);
 
-// Eq. 4: Euler angle rates from the body angular velocity. Singular at pitch = +-90 deg,
-// far outside the flight envelope; the caller guards |pitch| < 80 deg.
+// Eq. 4: the matrix mapping the body angular velocity to Euler angle rates. Singular at
+// pitch = +-90 deg, far outside the flight envelope; the caller guards |pitch| < 80 deg.
+Eigen::Matrix3d eulerRateMatrix(double roll_rad, double pitch_rad);
+
+// Eq. 4: Euler angle rates from the body angular velocity.
 Eigen::Vector3d eulerRatesFromBodyRates(double roll_rad, double pitch_rad,
                                         const Eigen::Vector3d& body_rates_radps);
+
+// Eq. 4 inverted: the body angular velocity that produces the given Euler rates (what a
+// gyro reads; the simulators' IMU models).
+Eigen::Vector3d bodyRatesFromEulerRates(double roll_rad, double pitch_rad,
+                                        const Eigen::Vector3d& euler_rates_radps);
 
 }  // namespace geometry
 }  // namespace pole_quad

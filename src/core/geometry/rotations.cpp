@@ -55,12 +55,20 @@ Eigen::Matrix3d worldFromCamera(double roll, double pitch, double yaw) {
   return worldFromBody(roll, pitch, yaw) * bodyFromCamera();
 }
 
-Eigen::Vector3d eulerRatesFromBodyRates(double roll, double pitch, const Eigen::Vector3d& w) {
+Eigen::Matrix3d eulerRateMatrix(double roll, double pitch) {
   const double sr = std::sin(roll), cr = std::cos(roll);
   const double tp = std::tan(pitch), cp = std::cos(pitch);
   Eigen::Matrix3d m;
   m << 1, sr * tp, cr * tp, 0, cr, -sr, 0, sr / cp, cr / cp;
-  return m * w;
+  return m;
+}
+
+Eigen::Vector3d eulerRatesFromBodyRates(double roll, double pitch, const Eigen::Vector3d& w) {
+  return eulerRateMatrix(roll, pitch) * w;
+}
+
+Eigen::Vector3d bodyRatesFromEulerRates(double roll, double pitch, const Eigen::Vector3d& rates) {
+  return eulerRateMatrix(roll, pitch).inverse() * rates;
 }
 
 }  // namespace geometry

@@ -33,14 +33,6 @@ Motion motionAt(const Fig6Config& c, double t) {
   return m;
 }
 
-// Body rates that produce the given Euler rates (eq. 4 inverted, yaw rate zero).
-Eigen::Vector3d bodyRates(double roll, double pitch, double roll_rate, double pitch_rate) {
-  Eigen::Matrix3d e;
-  const double sr = std::sin(roll), cr = std::cos(roll), tp = std::tan(pitch), cp = std::cos(pitch);
-  e << 1, sr * tp, cr * tp, 0, cr, -sr, 0, sr / cp, cr / cp;
-  return e.inverse() * Eigen::Vector3d(roll_rate, pitch_rate, 0.0);
-}
-
 }  // namespace
 
 const std::array<const char*, 6>& horizontalStateNames() {
@@ -97,7 +89,8 @@ Fig6Summary runFig6(const Fig6Config& c, int runs, std::uint32_t seed, Fig6Trace
       const Eigen::Matrix3d wrb = geometry::worldFromBody(roll_p, pitch_p, 0.0);
       const Eigen::Vector3d a(mp.accel[0], mp.accel[1], 0.0);
       imu.specific_force_mps2 = wrb.transpose() * (a - Eigen::Vector3d(0, 0, g));
-      imu.body_rates_radps = bodyRates(roll_p, pitch_p, mp.rate[2], mp.rate[3]);
+      imu.body_rates_radps = geometry::bodyRatesFromEulerRates(
+          roll_p, pitch_p, Eigen::Vector3d(mp.rate[2], mp.rate[3], 0.0));
       for (int i = 0; i < 3; ++i) {
         imu.specific_force_mps2[i] += sa * n01(rng);
         imu.body_rates_radps[i] += sr * n01(rng);

@@ -20,11 +20,8 @@ estimation::ImuSample SensorModels::imu(const PlantState& s) {
                                    s.pitch_rad + imu_.attitude_sigma_rad * n01_(rng_),
                                    s.yaw_rad + imu_.yaw_sigma_rad * n01_(rng_));
   // Body rates from the Euler rates (eq. 4 inverted; yaw rate zero).
-  const double sr = std::sin(s.roll_rad), cr = std::cos(s.roll_rad);
-  const double tp = std::tan(s.pitch_rad), cp = std::cos(s.pitch_rad);
-  Eigen::Matrix3d e;
-  e << 1, sr * tp, cr * tp, 0, cr, -sr, 0, sr / cp, cr / cp;
-  m.body_rates_radps = e.inverse() * Eigen::Vector3d(s.roll_rate_radps, s.pitch_rate_radps, 0.0);
+  m.body_rates_radps = geometry::bodyRatesFromEulerRates(
+      s.roll_rad, s.pitch_rad, Eigen::Vector3d(s.roll_rate_radps, s.pitch_rate_radps, 0.0));
   const Eigen::Matrix3d wrb = geometry::worldFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad);
   m.specific_force_mps2 =
       wrb.transpose() * (s.accel_mps2 - Eigen::Vector3d(0, 0, gravity_)) + accel_bias_;
