@@ -1,0 +1,214 @@
+// Flies a scripted mission (control::MissionPlan, e.g. config/missions/demo.yaml) through the
+// onboard stack's public interface, as an operator would: waits until the stack is ready
+// (pole tracked, horizontal estimates arriving), lets the pilot's hover settle, enables the
+// controller and then the bridge's external control, publishes the plan's set-points on
+// control/setpoint (geometry_msgs/PointStamped in ~frame_id) at ~rate_hz, and at ~end_s hands
+// back (disables both) and exits. Phases go out on mission/phase (std_msgs/String, latched)
+// and, with ~result_file, into a YAML file with their start stamps for the evaluation.
+// Exit status: 0 flown to the end, 1 stack not ready or a service refused, 2 invalid plan.
+#include <geometry_msgs/PointStamped.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <std_srvs/SetBool.h>
+#include <xmlrpcpp/XmlRpcException.h>
+
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pole_quad/FilterState.h"
+#include "pole_quad/PoleLines.h"
+#include "pole_quad/control/mission_plan.h"
+
+namespace {
+
+using pole_quad::control::MissionPlan;
+using pole_quad::control::MissionStep;
+
+double number(XmlRpc::XmlRpcValue& v) {
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
+  throw std::invalid_argument("not a number");
+}
+
+// ~steps: a list of {t, x, y, z, label}.
+std::vector<MissionStep> loadSteps(const ros::NodeHandle& pnh) {
+  XmlRpc::XmlRpcValue list;
+  std::vector<MissionStep> steps;
+  if (!pnh.getParam("steps", list) || list.getType() != XmlRpc::XmlRpcValue::TypeArray) {
+    throw std::invalid_argument(pnh.resolveName("steps") + " is missing or not a list");
+  }
+  for (int i = 0; i < list.size(); ++i) {
+    XmlRpc::XmlRpcValue& s = list[i];
+    MissionStep step;
+    try {
+      step.t_s = number(s["t"]);
+      step.point_m = Eigen::Vector3d(number(s["x"]), number(s["y"]), number(s["z"]));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("step " + std::to_string(i) + " needs numbers t, x, y and z");
+    } catch (const XmlRpc::XmlRpcException& e) {
+      throw std::invalid_argument("step " + std::to_string(i) + ": " + e.getMessage());
+    }
+    step.label =
+        s.hasMember("label") ? static_cast<std::string>(s["label"]) : "step_" + std::to_string(i);
+    steps.push_back(step);
+  }
+  return steps;
+}
+
+class MissionNode {
+ public:
+  MissionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, MissionPlan plan)
+      : nh_(nh), plan_(std::move(plan)) {
+    pnh.param<std::string>("frame_id", frame_id_, "pole");
+    pnh.param("settle_s", settle_s_, 3.0);
+    pnh.param("ready_timeout_s", ready_timeout_s_, 30.0);
+    pnh.param("rate_hz", rate_hz_, 20.0);
+    pnh.param<std::string>("result_file", result_file_, "");
+    pnh.param<std::string>("controller_enable_service", controller_srv_, "pole_controller/enable");
+    pnh.param<std::string>("bridge_enable_service", bridge_srv_,
+                           "mikrokopter/mikrokopter_bridge/enable_external_control");
+    setpoint_pub_ = nh.advertise<geometry_msgs::PointStamped>("control/setpoint", 5);
+    phase_pub_ = nh.advertise<std_msgs::String>("mission/phase", 5, true);
+    lines_sub_ = nh.subscribe("pole/lines", 5, &MissionNode::linesCallback, this);
+    state_sub_ = nh.subscribe("estimation/horizontal", 5, &MissionNode::stateCallback, this);
+  }
+
+  int run() {
+    ros::Rate rate(rate_hz_);
+    publishPhase("waiting_for_stack");
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(ready_timeout_s_);
+    while (ros::ok() && !ready()) {
+      if (ros::WallTime::now() > deadline) {
+        ROS_FATAL("mission: the stack is not ready after %.0f s (%s); not flying", ready_timeout_s_,
+                  readiness().c_str());
+        return 1;
+      }
+      ros::spinOnce();
+      rate.sleep();
+    }
+    publishPhase("settling");
+    ros::Duration(settle_s_).sleep();
+    if (!call(controller_srv_, true) || !call(bridge_srv_, true)) {
+      call(controller_srv_, false);
+      return 1;
+    }
+    const ros::Time t0 = ros::Time::now();
+    enable_stamp_ = t0;
+    int active = -2;
+    while (ros::ok()) {
+      ros::spinOnce();
+      const double t = (ros::Time::now() - t0).toSec();
+      if (plan_.finished(t)) break;
+      const int now = plan_.activeStep(t);
+      if (now != active && now >= 0) {
+        active = now;
+        publishPhase(plan_.steps()[now].label);
+      }
+      if (now >= 0) publishSetpoint(plan_.steps()[now]);
+      rate.sleep();
+    }
+    if (!ros::ok()) return 1;
+    publishPhase("handed_back");
+    // Both switches go off even if the first call fails.
+    const bool controller_off = call(controller_srv_, false);
+    const bool bridge_off = call(bridge_srv_, false);
+    const bool ok = controller_off && bridge_off;
+    writeResult();
+    ROS_INFO("mission: flown to the end (%.1f s), handed back to the pilot", plan_.endS());
+    ros::Duration(0.5).sleep();  // let the latched phase reach the recorder
+    return ok ? 0 : 1;
+  }
+
+ private:
+  void linesCallback(const pole_quad::PoleLines::ConstPtr& m) {
+    tracking_ = m->status == pole_quad::PoleLines::STATUS_TRACKING;
+  }
+  void stateCallback(const pole_quad::FilterState::ConstPtr&) { last_state_ = ros::Time::now(); }
+
+  bool ready() const {
+    return tracking_ && !last_state_.isZero() && (ros::Time::now() - last_state_).toSec() < 0.5;
+  }
+  std::string readiness() const {
+    return std::string(tracking_ ? "pole tracked" : "pole not tracked on pole/lines") + ", " +
+           (last_state_.isZero() ? "no estimation/horizontal" : "estimation/horizontal seen");
+  }
+
+  bool call(const std::string& name, bool on) {
+    std_srvs::SetBool srv;
+    srv.request.data = on;
+    if (!ros::service::waitForService(name, ros::Duration(5.0)) || !ros::service::call(name, srv)) {
+      ROS_ERROR("mission: service %s is not available", name.c_str());
+      return false;
+    }
+    if (!srv.response.success) {
+      ROS_ERROR("mission: %s(%s) refused: %s", name.c_str(), on ? "true" : "false",
+                srv.response.message.c_str());
+      return false;
+    }
+    ROS_INFO("mission: %s(%s): %s", name.c_str(), on ? "true" : "false",
+             srv.response.message.c_str());
+    return true;
+  }
+
+  void publishSetpoint(const MissionStep& s) {
+    geometry_msgs::PointStamped p;
+    p.header.stamp = ros::Time::now();
+    p.header.frame_id = frame_id_;
+    p.point.x = s.point_m.x();
+    p.point.y = s.point_m.y();
+    p.point.z = s.point_m.z();
+    setpoint_pub_.publish(p);
+  }
+
+  void publishPhase(const std::string& label) {
+    std_msgs::String m;
+    m.data = label;
+    phase_pub_.publish(m);
+    phases_.emplace_back(label, ros::Time::now());
+    ROS_INFO("mission: phase %s", label.c_str());
+  }
+
+  // The phases with their start stamps [s since the epoch], for the evaluation's intervals.
+  void writeResult() const {
+    if (result_file_.empty()) return;
+    std::ofstream f(result_file_);
+    f << std::fixed << std::setprecision(3) << "enable_stamp: " << enable_stamp_.toSec()
+      << "\nend_s: " << plan_.endS() << "\nphases:\n";
+    for (const auto& p : phases_) {
+      f << "  - {label: " << p.first << ", stamp: " << p.second.toSec() << "}\n";
+    }
+    if (!f) ROS_ERROR("mission: cannot write %s", result_file_.c_str());
+  }
+
+  ros::NodeHandle nh_;
+  MissionPlan plan_;
+  std::string frame_id_, result_file_, controller_srv_, bridge_srv_;
+  double settle_s_, ready_timeout_s_, rate_hz_;
+  ros::Publisher setpoint_pub_, phase_pub_;
+  ros::Subscriber lines_sub_, state_sub_;
+  bool tracking_ = false;
+  ros::Time last_state_, enable_stamp_;
+  std::vector<std::pair<std::string, ros::Time>> phases_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "mission");
+  ros::NodeHandle nh, pnh("~");
+  std::vector<MissionStep> steps;
+  double end_s = 0.0;
+  try {
+    steps = loadSteps(pnh);
+    if (!pnh.getParam("end_s", end_s)) throw std::invalid_argument("~end_s is missing");
+    MissionPlan plan(steps, end_s);
+    MissionNode node(nh, pnh, std::move(plan));
+    return node.run();
+  } catch (const std::invalid_argument& e) {
+    ROS_FATAL("mission: invalid plan: %s", e.what());
+    return 2;
+  }
+}
