@@ -81,17 +81,52 @@ format:
 clean:
 	rm -rf $(WS_ABS) $(ROOT)/demo_output
 
-# ---------------------------------------------------------------- fuzzing (MikroKopter)
-# libFuzzer on the MikroKopter stream decoder, with ASan and UBSan: needs clang and
-# libclang-rt-14-dev (in scripts/install_deps); not part of `make test` (which replays the
-# seed corpus through the decoder with gcc). New inputs go to $(WS)/fuzz/corpus_mk.
+# ---------------------------------------------------------------- fuzzing (libFuzzer)
+# libFuzzer targets (test/fuzz/, README "Fuzzing") with ASan and UBSan: test/fuzz/CMakeLists.txt
+# builds them with clang (libclang-rt-14-dev, in scripts/install_deps) in $(WS)/fuzz/build. The
+# bag target needs the generated message headers, so `make fuzz` builds the workspace first.
+# Each target runs FUZZ_SECONDS from its committed seeds (test/fuzz/corpus/<target>/, only
+# read); new inputs and crash artifacts go to $(WS)/fuzz/<target>/; FUZZ_TARGETS picks some.
+# `make fuzz-merge` minimises the new inputs into the committed corpora (-merge=1);
+# `make fuzz-seeds` rewrites the seeds. `make fuzz-mk` (the decoder alone, FUZZ_TIME seconds)
+# needs no workspace. `make test` runs each target for 15 s (the fuzz section of CMakeLists.txt).
+FUZZ_SECONDS ?= 20
 FUZZ_TIME ?= 60
-FUZZ_MK := $(WS_ABS)/fuzz/fuzz_mikrokopter_stream_decoder
-.PHONY: fuzz-mk
+FUZZ_ALL := mikrokopter_stream_decoder tracker_image config_yaml bag
+FUZZ_TARGETS ?= $(FUZZ_ALL)
+FUZZ_BUILD := $(WS_ABS)/fuzz/build
+FUZZ_CMAKE := cmake -S $(ROOT)/test/fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++
+# Longest input: 4 kB, 32 kB for the bag target (its seeds are about 17 kB).
+.PHONY: fuzz fuzz-build fuzz-mk fuzz-merge fuzz-seeds
+fuzz-build: build
+	@mkdir -p $(WS_ABS)/fuzz
+	$(FUZZ_CMAKE) -DPOLE_QUAD_MSG_INCLUDE=$(WS_ABS)/devel/include > $(WS_ABS)/fuzz/cmake.log
+	nice -n 19 cmake --build $(FUZZ_BUILD) -j$(JOBS)
+
+fuzz: fuzz-build
+	@rc=0; for t in $(FUZZ_TARGETS); do \
+	  $(ROOT)/test/fuzz/run_fuzz $(FUZZ_BUILD)/fuzz_$$t --seeds $(ROOT)/test/fuzz/corpus/$$t \
+	    --work $(WS_ABS)/fuzz/$$t --seconds $(FUZZ_SECONDS) \
+	    --max-len $$([ $$t = bag ] && echo 32768 || echo 4096) || rc=1; \
+	done; exit $$rc
+
+fuzz-merge: fuzz-build
+	@for t in $(FUZZ_TARGETS); do \
+	  rm -rf $(WS_ABS)/fuzz/merge_$$t && mkdir -p $(WS_ABS)/fuzz/merge_$$t $(WS_ABS)/fuzz/$$t/corpus; \
+	  $(FUZZ_BUILD)/fuzz_$$t -merge=1 -max_len=$$([ $$t = bag ] && echo 32768 || echo 4096) \
+	    $(WS_ABS)/fuzz/merge_$$t $(ROOT)/test/fuzz/corpus/$$t $(WS_ABS)/fuzz/$$t/corpus 2>&1 | tail -1; \
+	  rm -f $(ROOT)/test/fuzz/corpus/$$t/* && cp $(WS_ABS)/fuzz/merge_$$t/* $(ROOT)/test/fuzz/corpus/$$t/; \
+	  echo "$$t: $$(ls $(ROOT)/test/fuzz/corpus/$$t | wc -l) files, $$(du -sh $(ROOT)/test/fuzz/corpus/$$t | cut -f1)"; \
+	done
+
+fuzz-seeds: fuzz-build
+	/usr/bin/python3 $(ROOT)/test/fuzz/make_corpus.py
+	ASAN_OPTIONS=detect_leaks=0 $(FUZZ_BUILD)/make_bag_seeds $(ROOT)/test/fuzz/corpus/bag
+
 fuzz-mk: deps
-	@mkdir -p $(WS_ABS)/fuzz/corpus_mk
-	clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -I$(ROOT)/include \
-	  $(ROOT)/test/fuzz/fuzz_mikrokopter_stream_decoder.cpp $(ROOT)/src/core/mikrokopter/*.cpp \
-	  -o $(FUZZ_MK)
-	$(FUZZ_MK) -max_total_time=$(FUZZ_TIME) -max_len=4096 $(WS_ABS)/fuzz/corpus_mk \
-	  $(ROOT)/test/fuzz/corpus_mikrokopter
+	@mkdir -p $(WS_ABS)/fuzz
+	$(FUZZ_CMAKE) > $(WS_ABS)/fuzz/cmake.log
+	nice -n 19 cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_mikrokopter_stream_decoder
+	$(ROOT)/test/fuzz/run_fuzz $(FUZZ_BUILD)/fuzz_mikrokopter_stream_decoder \
+	  --seeds $(ROOT)/test/fuzz/corpus/mikrokopter_stream_decoder \
+	  --work $(WS_ABS)/fuzz/mikrokopter_stream_decoder --seconds $(FUZZ_TIME)

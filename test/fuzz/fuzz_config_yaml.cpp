@@ -1,0 +1,329 @@
+// libFuzzer target for configuration and calibration files (make fuzz). The first byte picks
+// what the rest of the input is read as:
+//   0  a camera calibration in camera_calibration_parsers' YAML (what camera_info_manager
+//      reads from the camera driver's camera_info_url, config/camera_ps3eye_*.yaml),
+//   1  the same in its INI format (the other format a camera_info_url may name),
+//   2  config/pole_tracker.yaml's shape -> vision::VisionParams + camera + pole diameter,
+//   3  config/horizontal_ekf.yaml's shape -> estimation::HorizontalEkfParams,
+//   4  config/altitude_kf.yaml's shape -> estimation::AltitudeKfParams,
+// the config shapes parsed with yaml-cpp into the core's structs under the nodelet loaders'
+// key names. The core has no validate() on its parameter structs yet, so this harness holds
+// the ranges a loader must enforce (kRanges below: finite, positive where a sigma or a size,
+// probabilities in (0, 1)); a document outside them counts as rejected. What must hold: no
+// crash, no UB, no exception other than yaml-cpp's (the clear rejection of a malformed or
+// mistyped document); a calibration that parses has a K the camera driver can scale without
+// producing NaN for a positive image size; a config inside the ranges builds the component,
+// and one step with nominal inputs leaves its outputs finite.
+#include <camera_calibration_parsers/parse_ini.h>
+#include <camera_calibration_parsers/parse_yml.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pole_quad/estimation/altitude_kf.h"
+#include "pole_quad/estimation/estimation_params.h"
+#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/vision/line_tracker.h"
+
+namespace est = pole_quad::estimation;
+namespace geometry = pole_quad::geometry;
+namespace vision = pole_quad::vision;
+
+namespace {
+
+void fail(const char* what) {
+  std::fprintf(stderr, "fuzz_config_yaml: invariant violated: %s\n", what);
+  std::abort();
+}
+
+// One key of a config file: where it goes and the range a loader must accept it in.
+struct Key {
+  const char* path;  // "a/b" for nested maps, as the nodelets' pnh.param names
+  std::function<bool(const YAML::Node&)> assign;  // throws YAML::Exception on a type mismatch
+};
+
+template <typename T>
+Key bind(const char* path, T* field, T lo, T hi) {
+  return Key{path, [field, lo, hi](const YAML::Node& n) {
+               const T v = n.as<T>();
+               if (!(v >= lo && v <= hi)) return false;  // NaN fails too
+               *field = v;
+               return true;
+             }};
+}
+Key bindBool(const char* path, bool* field) {
+  return Key{path, [field](const YAML::Node& n) {
+               *field = n.as<bool>();
+               return true;
+             }};
+}
+
+// A node that is not there (IsDefined() false), for keys absent from the document.
+YAML::Node missing() {
+  const YAML::Node empty(YAML::NodeType::Map);
+  return empty["-"];
+}
+
+// The node at "a/b" without modifying the document (const operator[], reset() to rebind:
+// assigning a yaml-cpp Node would overwrite the node it refers to).
+YAML::Node lookup(const YAML::Node& root, const std::string& path) {
+  YAML::Node n;
+  n.reset(root);
+  std::size_t start = 0;
+  for (;;) {
+    if (!n.IsMap()) return missing();
+    const std::size_t slash = path.find('/', start);
+    const YAML::Node& map = n;
+    YAML::Node child =
+        map[path.substr(start, slash == std::string::npos ? std::string::npos : slash - start)];
+    if (slash == std::string::npos) return child;
+    n.reset(child);
+    start = slash + 1;
+  }
+}
+
+// Applies every key present in the document; false if one is out of its range (a loader
+// must refuse to start). A key of the wrong type throws YAML::BadConversion.
+bool applyKeys(const YAML::Node& root, const std::vector<Key>& keys) {
+  if (!root.IsMap()) return !root.IsDefined() || root.IsNull();  // empty file: all defaults
+  bool ok = true;
+  for (const Key& k : keys) {
+    const YAML::Node n = lookup(root, k.path);
+    if (n.IsDefined() && !n.IsNull()) ok = k.assign(n) && ok;
+  }
+  return ok;
+}
+
+void cameraKeys(geometry::CameraIntrinsics* c, std::vector<Key>* keys) {
+  keys->push_back(bind("camera/fx", &c->fx, 1e-3, 1e5));
+  keys->push_back(bind("camera/fy", &c->fy, 1e-3, 1e5));
+  keys->push_back(bind("camera/u0", &c->u0, 0.0, 1e5));
+  keys->push_back(bind("camera/v0", &c->v0, 0.0, 1e5));
+  keys->push_back(bind("camera/width", &c->width, 1, 8192));
+  keys->push_back(bind("camera/height", &c->height, 1, 8192));
+}
+
+// --- 0, 1: calibration files -----------------------------------------------------------------
+// FINDING (upstream, camera_calibration_parsers 1.12 as Debian ships it): readCalibrationYml
+// assert()s that each matrix's rows/cols are the expected ones (abort: the camera driver's
+// whole nodelet manager goes down on a calibration file with "rows: 2"), and sizes D from
+// rows * cols without a bound (a std::length_error / bad_alloc that its catch of
+// YAML::Exception does not stop). Reproducers: test/fuzz/findings/. This pre-check refuses
+// such files first; the camera driver needs the same check before camera_info_manager reads
+// the file (reported to the lead). With it in place the parser is fuzzed for everything else.
+bool calibrationShapeOk(const std::string& text) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    return true;  // malformed YAML: the parser's own catch refuses it
+  }
+  if (!doc.IsMap()) return true;
+  struct Shape {
+    const char* key;
+    int rows, max_cols;
+    bool exact_cols;
+  };
+  const Shape shapes[] = {{"camera_matrix", 3, 3, true},
+                          {"rectification_matrix", 3, 3, true},
+                          {"projection_matrix", 3, 4, true},
+                          {"distortion_coefficients", 1, 16, false}};
+  try {
+    for (const Shape& sh : shapes) {
+      const YAML::Node& d = doc;
+      const YAML::Node m = d[sh.key];
+      if (!m.IsDefined() || m.IsNull()) continue;
+      if (!m.IsMap()) return false;
+      const int rows = m["rows"].as<int>(), cols = m["cols"].as<int>();
+      if (rows != sh.rows || cols < 0 || cols > sh.max_cols) return false;
+      if (sh.exact_cols && cols != sh.max_cols) return false;
+    }
+  } catch (const YAML::Exception&) {
+    return false;  // rows or cols missing or not an integer
+  }
+  return true;
+}
+
+void calibration(const std::string& text, bool ini) {
+  if (!ini && !calibrationShapeOk(text)) return;
+  std::istringstream in(text);
+  std::string name;
+  sensor_msgs::CameraInfo info;
+  const bool ok = ini ? camera_calibration_parsers::readCalibrationIni(in, name, info)
+                      : camera_calibration_parsers::readCalibrationYml(in, name, info);
+  if (!ok) return;  // the parser's rejection: camera_info_manager reports "not calibrated"
+  // What the camera driver does with it (cameraInfoFor): scale K and P to the image size.
+  if (info.width > 0 && info.height > 0) {
+    const double sx = 320.0 / info.width, sy = 240.0 / info.height;
+    if (!std::isfinite(sx) || !std::isfinite(sy)) fail("scale of a positive size not finite");
+  }
+  // A calibration whose K is not finite must not become intrinsics that look valid.
+  geometry::CameraIntrinsics c;
+  c.fx = info.K[0];
+  c.fy = info.K[4];
+  c.u0 = info.K[2];
+  c.v0 = info.K[5];
+  c.width = static_cast<int>(std::min<uint32_t>(info.width, 1u << 30));
+  c.height = static_cast<int>(std::min<uint32_t>(info.height, 1u << 30));
+  if (c.valid() && !(std::isfinite(c.u0) && std::isfinite(c.v0)))
+    fail("intrinsics with a non-finite principal point are valid()");
+}
+
+// --- 2: the tracker ---------------------------------------------------------------------------
+void tracker(const YAML::Node& root) {
+  vision::VisionParams p;
+  geometry::CameraIntrinsics camera;
+  double diameter_m = 0.15;
+  std::vector<Key> keys;
+  cameraKeys(&camera, &keys);
+  vision::BootstrapParams& b = p.bootstrap;
+  vision::TrackerParams& t = p.tracker;
+  keys.push_back(bind("pole_diameter_m", &diameter_m, 1e-3, 10.0));
+  keys.push_back(bind("canny_low", &b.canny_low, 0.0, 1e4));
+  keys.push_back(bind("canny_high", &b.canny_high, 0.0, 1e4));
+  keys.push_back(bind("min_votes_fraction", &b.min_votes_fraction, 0.0, 1.0));
+  keys.push_back(bind("max_tilt_deg", &b.max_tilt_deg, 0.0, 80.0));
+  keys.push_back(bind("min_range_m", &b.min_range_m, 1e-3, 100.0));
+  keys.push_back(bind("max_range_m", &b.max_range_m, 1e-3, 100.0));
+  keys.push_back(bind("min_band_contrast_grey", &b.min_band_contrast_grey, 0.0, 255.0));
+  keys.push_back(bind("min_confidence", &b.min_confidence, 0.0, 1.0));
+  keys.push_back(bind("samples_per_line", &t.samples_per_line, 2, 1000));
+  keys.push_back(bind("search_half_length_px", &t.search_half_length_px, 1, 200));
+  keys.push_back(bind("ransac_threshold_px", &t.ransac_threshold_px, 1e-3, 100.0));
+  keys.push_back(bind("ransac_max_iterations", &t.ransac_max_iterations, 1, 5000));
+  keys.push_back(bind("min_gradient", &t.min_gradient, 0.0, 1e4));
+  keys.push_back(bind("min_inlier_ratio", &t.min_inlier_ratio, 0.0, 1.0));
+  keys.push_back(bind("min_inliers", &t.min_inliers, 2, 1000));
+  keys.push_back(bind("max_pair_angle_deg", &t.max_pair_angle_deg, 0.0, 90.0));
+  keys.push_back(bind("max_width_change_px", &t.max_width_change_px, 0.0, 1e4));
+  if (!applyKeys(root, keys)) return;
+  if (!(camera.u0 <= camera.width && camera.v0 <= camera.height)) return;
+  if (b.min_range_m > b.max_range_m || b.canny_low > b.canny_high) return;
+  // Inside the ranges: the tracker builds and one frame (a drawn pole at the centre, the size
+  // the config names, capped) gives a valid result or a LOST with a reason.
+  if (std::int64_t(camera.width) * camera.height > (1 << 20)) return;  // time, not validity
+  vision::LineTracker tr(p, camera, diameter_m);
+  cv::Mat img(camera.height, camera.width, CV_8UC1, cv::Scalar(200));
+  const int w = std::max(1, camera.width / 10), u = camera.width / 2 - w / 2;
+  img(cv::Rect(std::max(0, u), 0, std::min(w, camera.width - std::max(0, u)), camera.height)) = 40;
+  for (int f = 0; f < 2; ++f) {
+    const vision::TrackResult r = tr.update(img);
+    if (r.status == vision::TrackStatus::kLost) {
+      if (r.reason == vision::RejectReason::kNone) fail("tracker LOST without a reason");
+    } else {
+      for (const vision::LineMeasurement& m : r.lines)
+        if (!std::isfinite(m.line.alpha + m.line.beta) || !m.covariance.allFinite())
+          fail("tracker: non-finite line from a config inside the ranges");
+    }
+  }
+}
+
+// --- 3: the horizontal EKF --------------------------------------------------------------------
+void horizontalEkf(const YAML::Node& root) {
+  est::HorizontalEkfParams p;
+  std::vector<Key> keys;
+  cameraKeys(&p.camera, &keys);
+  keys.push_back(bind("pole_diameter_m", &p.pole.diameter_m, 1e-3, 10.0));
+  keys.push_back(bind("accel_noise_density", &p.accel_noise_density, 1e-6, 100.0));
+  keys.push_back(bind("euler_rate_noise_density", &p.euler_rate_noise_density, 1e-6, 100.0));
+  keys.push_back(bind("position_random_walk", &p.position_random_walk, 0.0, 100.0));
+  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk, 0.0, 100.0));
+  keys.push_back(bind("attitude_random_walk", &p.attitude_random_walk, 0.0, 100.0));
+  keys.push_back(bind("line_alpha_sigma_rad", &p.line_alpha_sigma_rad, 1e-6, 10.0));
+  keys.push_back(bind("line_beta_sigma_px", &p.line_beta_sigma_px, 1e-4, 1e4));
+  keys.push_back(bindBool("use_tracker_covariance", &p.use_tracker_covariance));
+  keys.push_back(bind("line_sigma_floor_fraction", &p.line_sigma_floor_fraction, 0.0, 1.0));
+  keys.push_back(bind("imu_attitude_sigma_rad", &p.imu_attitude_sigma_rad, 1e-6, 10.0));
+  keys.push_back(bind("yaw_sigma_rad", &p.yaw_sigma_rad, 0.0, 10.0));
+  keys.push_back(bind("gate_probability", &p.gate_probability, 1e-6, 1.0 - 1e-12));
+  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s, 1e-4, 60.0));
+  keys.push_back(bind("initial_position_sigma_m", &p.initial_position_sigma_m, 1e-6, 100.0));
+  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps, 1e-6, 100.0));
+  keys.push_back(bind("initial_attitude_sigma_rad", &p.initial_attitude_sigma_rad, 1e-6, 10.0));
+  keys.push_back(bind("gravity_mps2", &p.gravity_mps2, 0.0, 100.0));
+  if (!applyKeys(root, keys)) return;
+  if (!(p.camera.u0 <= p.camera.width && p.camera.v0 <= p.camera.height)) return;
+  est::HorizontalEkf ekf(p);
+  est::HorizontalEkf::State x = est::HorizontalEkf::State::Zero();
+  x(0) = -1.0;  // 1 m in front of the pole, level, at rest
+  ekf.initialize(0.0, x, 0.01 * est::HorizontalEkf::Covariance::Identity());
+  est::ImuSample imu;
+  imu.specific_force_mps2 << 0.0, 0.0, -p.gravity_mps2;
+  geometry::PoleView view;
+  const bool seen = geometry::projectPoleEdges(p.camera, p.pole, -1.0, 0.0, 0.0, 0.0, 0.0, &view);
+  for (int k = 1; k <= 5; ++k) {
+    imu.stamp_s = 0.01 * k;
+    est::LineMeasurement z;
+    z.stamp_s = imu.stamp_s;
+    z.lines = view.lines;
+    ekf.step(imu.stamp_s, imu, seen ? &z : nullptr);
+    if (!ekf.state().allFinite() || !ekf.covariance().allFinite())
+      fail("EKF: non-finite state or covariance from a config inside the ranges");
+  }
+}
+
+// --- 4: the altitude KF -----------------------------------------------------------------------
+void altitudeKf(const YAML::Node& root) {
+  est::AltitudeKfParams p;
+  std::vector<Key> keys;
+  keys.push_back(bind("accel_noise_density", &p.accel_noise_density, 1e-6, 100.0));
+  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk, 0.0, 100.0));
+  keys.push_back(bind("sonar_sigma_m", &p.sonar_sigma_m, 1e-6, 10.0));
+  keys.push_back(bind("sonar_min_range_m", &p.sonar_min_range_m, 0.0, 100.0));
+  keys.push_back(bind("sonar_max_range_m", &p.sonar_max_range_m, 0.0, 100.0));
+  keys.push_back(bind("max_tilt_rad", &p.max_tilt_rad, 0.0, 1.5));
+  keys.push_back(bind("gate_probability", &p.gate_probability, 1e-6, 1.0 - 1e-12));
+  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s, 1e-4, 60.0));
+  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps, 1e-6, 100.0));
+  keys.push_back(bind("gravity_mps2", &p.gravity_mps2, 0.0, 100.0));
+  keys.push_back(bind("sonar_scale", &p.sonar_scale, 1e-3, 1e3));
+  keys.push_back(bind("sonar_offset_m", &p.sonar_offset_m, -10.0, 10.0));
+  if (!applyKeys(root, keys)) return;
+  est::AltitudeKf kf(p);
+  const double range = 0.5 * (p.sonar_min_range_m + p.sonar_max_range_m);
+  kf.initializeFromSonar(0.0, range, 0.0, 0.0);
+  for (int k = 1; k <= 5; ++k) {
+    kf.predict(0.01 * k, 0.0);
+    kf.updateSonar(0.01 * k, range, 0.0, 0.0);
+    if (!kf.state().allFinite() || !kf.covariance().allFinite())
+      fail("altitude KF: non-finite state or covariance from a config inside the ranges");
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  const int what = data[0] % 5;
+  const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
+  if (what <= 1) {
+    // camera_calibration_parsers reports its own errors (returns false); an exception out of
+    // it would reach the camera driver's onInit.
+    calibration(text, what == 1);
+    return 0;
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    return 0;  // malformed document: the clear rejection
+  }
+  try {
+    if (what == 2) tracker(root);
+    if (what == 3) horizontalEkf(root);
+    if (what == 4) altitudeKf(root);
+  } catch (const YAML::Exception&) {
+    // a key of the wrong type (a map where a number belongs, "abc" for a gain)
+  }
+  return 0;
+}
