@@ -3,7 +3,9 @@
 // simulated time. Streams 'D' at the requested interval but never faster than the baud rate
 // allows (so the IMU rate is set by the link budget, Sec. VI-A), answers 'v' and 'a', applies
 // ExternControl to the eq. 23 attitude model, falls back to the RC input on Config = 0 or 5 s
-// without 'b', and injects faults on request (garbage, bad CRCs, truncated frames, a hang).
+// without 'b', and injects faults on request (garbage, bad CRCs, truncated frames, a hang,
+// corrupted bytes). A sample source (the software-in-the-loop world) may supply what the D
+// frames report; without one the FC's own eq. 23 model of a hovering vehicle does.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <random>
 #include <string>
 
+#include "pole_quad/mikrokopter/flight_ctrl_sample.h"
 #include "pole_quad/mikrokopter/messages.h"
 #include "pole_quad/mikrokopter/stream_decoder.h"
 #include "pole_quad/sim/attitude_model.h"
@@ -27,12 +30,16 @@ struct SimulatedFlightCtrlStats {
   uint64_t garbage_bytes_sent = 0;
   uint64_t bad_crc_frames_sent = 0;
   uint64_t truncated_frames_sent = 0;
-  uint64_t rx_discarded_bytes = 0;  // input dropped while hung
+  uint64_t rx_discarded_bytes = 0;    // input dropped while hung
+  uint64_t corrupted_bytes_sent = 0;  // bytes altered by the byte-corruption fault
 };
 
 class SimulatedFlightCtrl {
  public:
   using CommandHandler = std::function<void(const mikrokopter::ExternControl&, double t_s)>;
+  // Called when a D frame starts on the wire (t_s its start): what the frame reports. The
+  // status byte (external control active) stays the FC's own.
+  using SampleSource = std::function<mikrokopter::FlightCtrlSample(double t_s)>;
 
   explicit SimulatedFlightCtrl(const SimulatedFlightCtrlParams& params = {});
   // The decoder's handler refers to this object: not copyable or movable.
@@ -51,6 +58,8 @@ class SimulatedFlightCtrl {
   // The RC pilot's sticks (used whenever external control is not active).
   void setRcInput(const mikrokopter::ExternControl& rc) { rc_ = rc; }
   void setCommandHandler(CommandHandler h) { on_command_ = std::move(h); }
+  // With a source set, D frames report its samples instead of the FC's own attitude model.
+  void setSampleSource(SampleSource s) { sample_source_ = std::move(s); }
   // A new wire (e.g. the pseudo-terminal was reopened): forgets half-received input and the
   // debug subscription (the onboard computer has to ask again).
   void resetLink();
@@ -60,6 +69,10 @@ class SimulatedFlightCtrl {
   void injectBadCrc(int n_frames);          // next n D frames with a wrong CRC
   void injectTruncated(int n_frames);       // next n D frames cut in half (no '\r')
   void hang(double until_s);                // silent and deaf until then
+  // Every byte put on the wire from now on is altered (XOR with a random non-zero value) with
+  // this probability; 0 = off (the default). Values outside [0, 1] are clamped.
+  void setByteCorruption(double probability);
+  double byteCorruption() const { return corrupt_probability_; }
 
   bool externalActive() const { return external_active_; }
   bool streaming() const { return debug_interval_s_ > 0.0; }
@@ -75,7 +88,9 @@ class SimulatedFlightCtrl {
  private:
   void onFrame(const mikrokopter::Frame& f, double t_s);
   void advanceModel(double t_s);
-  std::string debugFrame();
+  std::string debugFrame(double t_s);
+  void corrupt(std::string& out, std::size_t from);
+  void stepWire(double t_s, std::string& out);
   std::string labelFor(int index) const;
 
   SimulatedFlightCtrlParams params_;
@@ -101,6 +116,8 @@ class SimulatedFlightCtrl {
   int truncated_pending_ = 0;
   std::mt19937_64 rng_;
   CommandHandler on_command_;
+  SampleSource sample_source_;
+  double corrupt_probability_ = 0.0;
   SimulatedFlightCtrlStats stats_;
 };
 

@@ -43,6 +43,21 @@ void SimulatedFlightCtrl::injectGarbage(std::size_t n) {
 void SimulatedFlightCtrl::injectBadCrc(int n) { bad_crc_pending_ += std::max(0, n); }
 void SimulatedFlightCtrl::injectTruncated(int n) { truncated_pending_ += std::max(0, n); }
 void SimulatedFlightCtrl::hang(double until_s) { hang_until_s_ = until_s; }
+void SimulatedFlightCtrl::setByteCorruption(double p) {
+  corrupt_probability_ = std::isfinite(p) ? std::max(0.0, std::min(1.0, p)) : 0.0;
+}
+
+void SimulatedFlightCtrl::corrupt(std::string& out, std::size_t from) {
+  if (!(corrupt_probability_ > 0.0)) return;  // no draws: the RNG sequence stays as before
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::uniform_int_distribution<int> mask(1, 255);
+  for (std::size_t i = from; i < out.size(); ++i) {
+    if (u01(rng_) < corrupt_probability_) {
+      out[i] = static_cast<char>(static_cast<uint8_t>(out[i]) ^ static_cast<uint8_t>(mask(rng_)));
+      ++stats_.corrupted_bytes_sent;
+    }
+  }
+}
 
 void SimulatedFlightCtrl::advanceModel(double t) {
   if (!started_) {
@@ -136,7 +151,12 @@ void SimulatedFlightCtrl::onFrame(const mk::Frame& f, double t) {
   }
 }
 
-std::string SimulatedFlightCtrl::debugFrame() {
+std::string SimulatedFlightCtrl::debugFrame(double t) {
+  if (sample_source_) {
+    mk::DebugOut d = mk::debugFromSample(sample_source_(t), params_.analog);
+    d.status[0] = external_active_ ? 0x01 : 0x00;
+    return mk::encodeFrame(params_.address, mk::cmd::kDebug, d.pack());
+  }
   mk::FlightCtrlSample s;
   const AttitudeOutput r = roll_.output();
   const AttitudeOutput p = pitch_.output();
@@ -162,6 +182,12 @@ std::string SimulatedFlightCtrl::debugFrame() {
 }
 
 void SimulatedFlightCtrl::step(double t, std::string& out) {
+  const std::size_t first_new = out.size();
+  stepWire(t, out);
+  corrupt(out, first_new);
+}
+
+void SimulatedFlightCtrl::stepWire(double t, std::string& out) {
   advanceModel(t);
   if (t < hang_until_s_) {
     // Nothing leaves a hung FC; afterwards the wire and the D schedule restart from now.
@@ -208,7 +234,7 @@ void SimulatedFlightCtrl::step(double t, std::string& out) {
       const std::size_t n = mk::frameBytes(mk::DebugOut::kSize);
       const double end = start + mk::wireTimeS(n, baud);
       if (end > t) break;
-      std::string f = debugFrame();
+      std::string f = debugFrame(start);
       if (truncated_pending_ > 0) {
         f.resize(f.size() / 2);
         --truncated_pending_;

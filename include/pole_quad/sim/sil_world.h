@@ -1,0 +1,124 @@
+// One coherent simulated world for the software-in-the-loop flight (launch/sim.launch): the
+// quadrotor plant (eq. 23 attitude, white disturbance, battery), the FlightCtrl's IMU and the
+// sonar (sensor_models.h), the front camera (pole_renderer.h) at the true pose, the RC pilot
+// (sil_pilot.h) who flies whenever external control is off, and the Vicon system (sil_vicon.h);
+// plus the camera and IMU faults of issue 9. No ROS, no clock: time is passed in as seconds.
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <random>
+
+#include "pole_quad/geometry/image_line.h"
+#include "pole_quad/mikrokopter/flight_ctrl_sample.h"
+#include "pole_quad/mikrokopter/messages.h"
+#include "pole_quad/sim/pole_renderer.h"
+#include "pole_quad/sim/quadrotor_plant.h"
+#include "pole_quad/sim/sensor_models.h"
+#include "pole_quad/sim/sil_params.h"
+#include "pole_quad/sim/sil_pilot.h"
+#include "pole_quad/sim/sil_vicon.h"
+
+namespace pole_quad {
+namespace sim {
+
+struct SilImage {
+  double stamp_s = 0.0;                      // exposure instant [s]
+  cv::Mat image;                             // CV_8UC1, the camera's size
+  std::array<geometry::ImageLine, 2> truth;  // exact edges at the exposure (if pole_visible)
+  bool pole_visible = false;                 // the pole was rendered and both edges cross the image
+  bool blanked = false;                      // a black frame (fault "blank_camera")
+  bool occluded = false;                     // rendered without the pole (fault "occlude")
+};
+
+struct SilWorldStats {
+  std::uint64_t steps = 0;
+  std::uint64_t images = 0, images_blanked = 0, images_occluded = 0;
+  std::uint64_t frames_dropped = 0, frames_delayed = 0;  // decisions taken by the caller's asks
+  std::uint64_t samples = 0, absurd_samples = 0;
+  std::uint64_t hand_backs = 0;         // external -> pilot transitions
+  std::uint64_t non_finite_inputs = 0;  // ExternControl values refused (none expected)
+};
+
+class SilWorld {
+ public:
+  SilWorld(const SilWorldParams& params, std::uint32_t seed);
+
+  // Hover at position_m (paper's W, z down) at time t_s; the pilot holds it there.
+  void reset(const Eigen::Vector3d& position_m, double t_s);
+
+  // The FlightCtrl's latest ExternControl frame (applied while external control is active).
+  void setExternControl(const mikrokopter::ExternControl& e);
+  // Advances to t_s (non-decreasing) in steps of at most params.step_s. external_active: the
+  // FlightCtrl applies the ExternControl (else the pilot's sticks).
+  void step(double t_s, bool external_active);
+
+  // What the FlightCtrl reports in its D frame now: the IMU model's attitude, rates and
+  // specific force (mean acceleration since the previous sample, like the accelerometer's
+  // anti-aliasing filter), the last sonar reading (20 Hz, 0 = no echo), battery, throttle.
+  mikrokopter::FlightCtrlSample flightCtrlSample();
+  // The camera frame exposed now, at the true pose (with the camera faults applied).
+  SilImage renderImage();
+  // The next Vicon sample deliverable by now, if any.
+  bool pollVicon(ViconPose* out) { return vicon_.poll(t_, out); }
+
+  // --- faults (issue 9); times are world seconds
+  void blankCamera(double duration_s) { blank_until_s_ = t_ + duration_s; }
+  void occludePole(double duration_s) { occlude_until_s_ = t_ + duration_s; }
+  void setFrameDropFraction(double f) { drop_fraction_ = clamp01(f); }
+  void setFrameDelayMax(double max_s) { delay_max_s_ = max_s > 0.0 ? max_s : 0.0; }
+  void injectAbsurdImu(int n_samples) { absurd_pending_ += n_samples > 0 ? n_samples : 0; }
+  // Draws whether the next frame is dropped, and its delivery delay [s] (0 when off).
+  bool drawFrameDropped();
+  double drawFrameDelayS();
+  bool cameraBlanked() const { return t_ < blank_until_s_; }
+  bool poleOccluded() const { return t_ < occlude_until_s_; }
+  double frameDropFraction() const { return drop_fraction_; }
+  double frameDelayMaxS() const { return delay_max_s_; }
+  int absurdImuPending() const { return absurd_pending_; }
+
+  double time() const { return t_; }
+  const PlantState& truth() const { return plant_.state(); }
+  bool externalActive() const { return external_active_; }
+  const StickCommand& appliedSticks() const { return applied_; }
+  const SilPilot& pilot() const { return pilot_; }
+  const SilVicon& vicon() const { return vicon_; }
+  const PoleRenderer& renderer() const { return renderer_; }
+  const SilWorldStats& stats() const { return stats_; }
+  const SilWorldParams& params() const { return p_; }
+  double stickPerRadian() const { return plant_.stickPerRadian(); }
+
+ private:
+  static double clamp01(double f) { return f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f); }
+  StickCommand externSticks() const;
+
+  SilWorldParams p_;
+  QuadrotorPlant plant_;
+  SensorModels sensors_;
+  PoleRenderer renderer_;
+  SilPilot pilot_;
+  SilVicon vicon_;
+  std::mt19937 rng_;
+  std::uniform_real_distribution<double> u01_{0.0, 1.0};
+  double t_ = 0.0;
+  bool external_active_ = false;
+  mikrokopter::ExternControl extern_;
+  StickCommand applied_;
+  Eigen::Vector3d accel_integral_ = Eigen::Vector3d::Zero();  // sum of a dt since the sample
+  double accel_time_s_ = 0.0;
+  Eigen::Vector3d attitude_error_ = Eigen::Vector3d::Zero();  // roll, pitch, yaw [rad]
+  double attitude_error_t_ = 0.0;
+  std::normal_distribution<double> n01_{0.0, 1.0};
+  double next_sonar_s_ = 0.0;
+  double sonar_raw_m_ = 0.0;
+  double blank_until_s_ = -1e9, occlude_until_s_ = -1e9;
+  double drop_fraction_ = 0.0, delay_max_s_ = 0.0;
+  int absurd_pending_ = 0;
+  SilWorldStats stats_;
+};
+
+}  // namespace sim
+}  // namespace pole_quad

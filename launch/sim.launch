@@ -1,0 +1,43 @@
+<!-- The software-in-the-loop flight: sil_simulator (camera images from the simulated state,
+     the simulated FlightCtrl on a pseudo-terminal linked at $(arg link_path), Vicon-style truth
+     on /vicon/pole_quad/pole_quad, exact truth on sim/ground_truth) and the onboard stack of
+     launch/onboard.launch UNCHANGED, its bridge opening the PTY as its serial device.
+     The vehicle starts in RC hover (a simulated pilot) at (start_x, start_y, start_height) in
+     the pole frame. To fly:
+       rostopic pub -1 /control/setpoint geometry_msgs/PointStamped \
+         '{header: {frame_id: pole}, point: {x: -1.2, y: 0.0, z: 1.0}}'
+       rosservice call /pole_controller/enable true
+       rosservice call /mikrokopter/mikrokopter_bridge/enable_external_control true
+     Faults: rostopic pub -1 /sil_simulator/inject_fault std_msgs/String "blank_camera 1"
+     (see src/nodes/sil_simulator.cpp for the list). Headless unless rviz:=true. -->
+<launch>
+  <arg name="rviz" default="false"/>
+  <arg name="record" default="false"/>
+  <arg name="link_path" default="/tmp/pole_quad_sil_tty"/>
+  <arg name="start_x" default="-2.0"/>
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_height" default="1.0"/>
+  <arg name="camera_rate" default="100.0"/>
+  <arg name="seed" default="1"/>
+  <arg name="tracker_backend" default="ransac"/>
+
+  <node pkg="pole_quad" type="sil_simulator" name="sil_simulator" output="screen" required="true">
+    <rosparam file="$(find pole_quad)/config/mikrokopter.yaml" command="load"/>
+    <rosparam file="$(find pole_quad)/config/sil_simulator.yaml" command="load"/>
+    <param name="link_path" value="$(arg link_path)"/>
+    <param name="start_x_m" value="$(arg start_x)"/>
+    <param name="start_y_m" value="$(arg start_y)"/>
+    <param name="start_height_m" value="$(arg start_height)"/>
+    <param name="camera_rate_hz" value="$(arg camera_rate)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+
+  <include file="$(find pole_quad)/launch/onboard.launch">
+    <arg name="serial_device" value="$(arg link_path)"/>
+    <arg name="tracker_backend" value="$(arg tracker_backend)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find pole_quad)/rviz/pole_quad.rviz"/>
+  <include if="$(arg record)" file="$(find pole_quad)/launch/record.launch"/>
+</launch>

@@ -1,0 +1,470 @@
+// Software-in-the-loop simulator (launch/sim.launch): one node that IS the vehicle's sensors
+// and flight controller for the unchanged onboard stack. A ROS shell around the core's
+// sim::SilWorld (plant, IMU, sonar, camera, RC pilot, Vicon) and sim::SimulatedFlightCtrl on a
+// pseudo-terminal (sim::SilPtyLink) that the MikroKopter bridge opens as its serial port,
+// stepped at ~tick_s (1 kHz) in real time on the steady clock.
+//
+// Topics (node namespace unless ~):
+//   pub camera/image_raw + camera/camera_info (image_transport; mono8, ~frame_id, stamp = the
+//       frame's exposure instant; intrinsics from ~camera_info_url, the driver's calibration)
+//   pub /vicon/<~vicon_subject>/<~vicon_segment> (geometry_msgs/TransformStamped, frame
+//       vicon_world -> vicon/<subject>/<segment>, stamp lagging the pose by the latency)
+//   pub sim/ground_truth (nav_msgs/Odometry, pole -> base_link, REP-103, exact)
+//   pub /diagnostics; sub ~inject_fault (std_msgs/String, one command per message):
+//     blank_camera S | occlude S | drop_frames FRACTION | delay_frames MAX_S |
+//     corrupt_serial FRACTION | disconnect S | imu_absurd N | garbage N | bad_crc N |
+//     truncated N | hang S      (fractions and delays 0 = off)
+#include <camera_info_manager/camera_info_manager.h>
+#include <cv_bridge/cv_bridge.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <image_transport/image_transport.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "pole_quad/nodelets/mikrokopter_params_ros.h"
+#include "pole_quad/nodelets/ros_conventions.h"
+#include "pole_quad/sim/sil_pty_link.h"
+#include "pole_quad/sim/sil_world.h"
+#include "pole_quad/sim/simulated_flight_ctrl.h"
+
+namespace {
+
+namespace mk = pole_quad::mikrokopter;
+namespace sim = pole_quad::sim;
+using Clock = std::chrono::steady_clock;
+
+Eigen::Vector3d readVector(const ros::NodeHandle& pnh, const std::string& name,
+                           const Eigen::Vector3d& def) {
+  Eigen::Vector3d v = def;
+  pnh.param(name + "/x", v.x(), v.x());
+  pnh.param(name + "/y", v.y(), v.y());
+  pnh.param(name + "/z", v.z(), v.z());
+  return v;
+}
+
+struct PendingImage {
+  double release_s = 0.0;
+  sensor_msgs::ImagePtr image;
+};
+
+class SilSimulator {
+ public:
+  SilSimulator(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh), it_(nh) {}
+
+  // Reads the parameters and builds the world; false (with the reason logged) if one is wrong.
+  bool init() {
+    sim::SilWorldParams wp;
+    int seed = 1;
+    pnh_.param("seed", seed, seed);
+    pnh_.param("tick_s", tick_s_, tick_s_);
+    pnh_.param("camera_rate_hz", camera_rate_hz_, camera_rate_hz_);
+    pnh_.param("truth_rate_hz", truth_rate_hz_, truth_rate_hz_);
+    pnh_.param<std::string>("frame_id", frame_id_, "camera_optical");
+    if (!(tick_s_ > 0.0 && tick_s_ <= 0.01) || !(camera_rate_hz_ > 0.0 && camera_rate_hz_ <= 500) ||
+        !(truth_rate_hz_ > 0.0)) {
+      ROS_FATAL(
+          "sil_simulator: ~tick_s (%g, want (0, 0.01]), ~camera_rate_hz (%g, want (0, 500])"
+          " or ~truth_rate_hz (%g, want > 0) out of range",
+          tick_s_, camera_rate_hz_, truth_rate_hz_);
+      return false;
+    }
+    // Start pose in the pole frame (REP-103: y left, z = height) -> the paper's W (z down).
+    double sx = -2.0, sy = 0.0, sh = 1.0;
+    pnh_.param("start_x_m", sx, sx);
+    pnh_.param("start_y_m", sy, sy);
+    pnh_.param("start_height_m", sh, sh);
+    if (!(std::hypot(sx, sy) > 0.3) || !(sh > 0.1 && sh < 1.9)) {
+      ROS_FATAL(
+          "sil_simulator: start pose (%g, %g, height %g) refused: want > 0.3 m from the pole"
+          " axis and a height in (0.1, 1.9) m (the sonar reaches 2 m)",
+          sx, sy, sh);
+      return false;
+    }
+    wp.start_position_m = pole_quad::ros_conventions::vectorToPaper(Eigen::Vector3d(sx, sy, sh));
+
+    // The camera: the calibration the driver would publish (the tracker and EKF load the same
+    // numbers from their YAML; a mismatch is reported, not fixed).
+    std::string url, name;
+    pnh_.param<std::string>("camera_info_url", url,
+                            "package://pole_quad/config/camera_ps3eye_320x240.yaml");
+    pnh_.param<std::string>("camera_name", name, "ps3eye");
+    ros::NodeHandle cam_nh(nh_, "camera");
+    cinfo_ = std::make_unique<camera_info_manager::CameraInfoManager>(cam_nh, name, url);
+    if (!cinfo_->isCalibrated()) {
+      ROS_FATAL("sil_simulator: ~camera_info_url '%s' gives no calibration", url.c_str());
+      return false;
+    }
+    info_ = cinfo_->getCameraInfo();
+    wp.camera.fx = info_.K[0];
+    wp.camera.fy = info_.K[4];
+    wp.camera.u0 = info_.K[2];
+    wp.camera.v0 = info_.K[5];
+    wp.camera.width = static_cast<int>(info_.width);
+    wp.camera.height = static_cast<int>(info_.height);
+    if (!wp.camera.valid()) {
+      ROS_FATAL("sil_simulator: camera calibration from '%s' is not a valid pinhole camera",
+                url.c_str());
+      return false;
+    }
+    pnh_.param("pole_diameter_m", wp.pole.diameter_m, wp.pole.diameter_m);
+    if (!(wp.pole.diameter_m > 0.0)) {
+      ROS_FATAL("sil_simulator: ~pole_diameter_m = %g, must be > 0", wp.pole.diameter_m);
+      return false;
+    }
+    pnh_.param("render/noise_sigma_grey", wp.render.noise_sigma_grey, wp.render.noise_sigma_grey);
+    pnh_.param("plant/accel_noise_density", wp.plant.accel_noise_density,
+               wp.plant.accel_noise_density);
+    pnh_.param("plant/gust_sigma_mps2", wp.plant.gust_sigma_mps2, wp.plant.gust_sigma_mps2);
+    pnh_.param("pilot/reaction_time_s", wp.pilot.reaction_time_s, wp.pilot.reaction_time_s);
+
+    // Vicon.
+    sim::ViconParams& v = wp.vicon;
+    pnh_.param("vicon/rate_hz", v.rate_hz, v.rate_hz);
+    pnh_.param("vicon/latency_s", v.latency_s, v.latency_s);
+    pnh_.param("vicon/position_sigma_m", v.position_sigma_m, v.position_sigma_m);
+    double rot_deg = v.rotation_sigma_rad * 180.0 / M_PI,
+           yaw_deg = v.pole_yaw_in_vicon_rad * 180.0 / M_PI;
+    pnh_.param("vicon/rotation_sigma_deg", rot_deg, rot_deg);
+    pnh_.param("vicon/pole_yaw_in_vicon_deg", yaw_deg, yaw_deg);
+    v.rotation_sigma_rad = rot_deg * M_PI / 180.0;
+    v.pole_yaw_in_vicon_rad = yaw_deg * M_PI / 180.0;
+    v.pole_in_vicon_m = readVector(pnh_, "vicon/pole_in_vicon_m", v.pole_in_vicon_m);
+    v.marker_in_body_m = readVector(pnh_, "vicon/marker_in_body_m", v.marker_in_body_m);
+    std::string subject = "pole_quad", segment = "pole_quad";
+    pnh_.param("vicon/subject", subject, subject);
+    pnh_.param("vicon/segment", segment, segment);
+    vicon_child_ = "vicon/" + subject + "/" + segment;
+    if (!(v.rate_hz > 0.0) || !(v.latency_s >= 0.0)) {
+      ROS_FATAL("sil_simulator: ~vicon/rate_hz (%g) must be > 0, ~vicon/latency_s (%g) >= 0",
+                v.rate_hz, v.latency_s);
+      return false;
+    }
+
+    // The FlightCtrl: the same Analog map and command scaling as the bridge (mikrokopter.yaml).
+    sim::SimulatedFlightCtrlParams fp;
+    pnh_.param("baud", fp.baud, fp.baud);
+    pnh_.param("extern_timeout_s", fp.extern_timeout_s, fp.extern_timeout_s);
+    pnh_.param("debug_subscription_s", fp.debug_subscription_s, fp.debug_subscription_s);
+    fp.seed = static_cast<uint64_t>(seed);
+    fp.analog = pole_quad::mikrokopter_ros::loadAnalogMap(pnh_);
+    wp.command = pole_quad::mikrokopter_ros::loadCommandScaling(pnh_);
+
+    world_ = std::make_unique<sim::SilWorld>(wp, static_cast<std::uint32_t>(seed));
+    fc_ = std::make_unique<sim::SimulatedFlightCtrl>(fp);
+    fc_->setCommandHandler([this](const mk::ExternControl& e, double) {
+      world_->setExternControl(e);
+      ++commands_;
+    });
+    fc_->setSampleSource([this](double) { return world_->flightCtrlSample(); });
+    std::string link_path;
+    pnh_.param<std::string>("link_path", link_path, "/tmp/pole_quad_mk_sim_tty");
+    pty_ = std::make_unique<sim::SilPtyLink>(link_path);
+    if (!pty_->open()) {
+      ROS_FATAL("sil_simulator: %s", pty_->error().c_str());
+      return false;
+    }
+    pnh_.setParam("slave_path", pty_->slavePath());
+    // The Vicon world -> pole transform, for tools and tests that check against it (the
+    // evaluator is meant to estimate it, not read it).
+    const Eigen::Isometry3d vp = world_->vicon().viconFromPole();
+    const Eigen::Quaterniond q(vp.linear());
+    pnh_.setParam("truth/vicon_from_pole",
+                  std::vector<double>{vp.translation().x(), vp.translation().y(),
+                                      vp.translation().z(), q.x(), q.y(), q.z(), q.w()});
+
+    camera_pub_ = it_.advertiseCamera("camera/image_raw", 4);
+    vicon_pub_ = nh_.advertise<geometry_msgs::TransformStamped>("/" + vicon_child_, 20);
+    truth_pub_ = nh_.advertise<nav_msgs::Odometry>("sim/ground_truth", 20);
+    fault_sub_ = pnh_.subscribe("inject_fault", 20, &SilSimulator::faultCallback, this);
+
+    diag_.setHardwareID("sil_simulator");  // period: ~diagnostic_period (diagnostic_updater's)
+    diag_.add("sil_simulator", this, &SilSimulator::diagnose);
+
+    ROS_INFO(
+        "sil_simulator: FlightCtrl on %s (link %s), camera %dx%d at %.0f Hz, start "
+        "(%.2f, %.2f) m, height %.2f m, seed %d",
+        pty_->slavePath().c_str(), link_path.c_str(), wp.camera.width, wp.camera.height,
+        camera_rate_hz_, sx, sy, sh, seed);
+    return true;
+  }
+
+  void run() {
+    const auto tick =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(tick_s_));
+    start_ = Clock::now();
+    ros_start_ = ros::Time::now();
+    Clock::time_point next = start_;
+    std::vector<uint8_t> rx(4096);
+    std::string tx;
+    double next_frame_s = 0.0, next_truth_s = 0.0, last_release_s = 0.0;
+    while (ros::ok()) {
+      next += tick;
+      std::this_thread::sleep_until(next);
+      const Clock::time_point now = Clock::now();
+      if (now - next > 5 * tick) {
+        ++late_ticks_;
+        next = now;  // do not try to catch up in a burst: the world integrates the gap
+      }
+      const double t = std::chrono::duration<double>(now - start_).count();
+      std::vector<sensor_msgs::ImagePtr> images;
+      std::vector<geometry_msgs::TransformStamped> vicon;
+      nav_msgs::Odometry truth;
+      bool publish_truth = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        t_ = t;
+        if (!pty_->isOpen() && reopen_at_s_ >= 0.0 && t >= reopen_at_s_) {
+          reopen_at_s_ = -1.0;
+          if (pty_->open()) {
+            fc_->resetLink();
+            pnh_.setParam("slave_path", pty_->slavePath());
+            ROS_WARN("sil_simulator: serial link back on %s", pty_->slavePath().c_str());
+          } else {
+            ROS_ERROR("sil_simulator: %s; retrying in 0.5 s", pty_->error().c_str());
+            reopen_at_s_ = t + 0.5;
+          }
+        }
+        const std::size_t n = pty_->read(rx.data(), rx.size());
+        if (n > 0) fc_->receive(rx.data(), n, t);
+        world_->step(t, fc_->externalActive());
+        tx.clear();
+        fc_->step(t, tx);
+        pty_->write(tx);
+
+        if (t + 1e-9 >= next_frame_s) {
+          next_frame_s += 1.0 / camera_rate_hz_;
+          if (next_frame_s < t) next_frame_s = t + 1.0 / camera_rate_hz_;  // after a stall
+          renderFrame(t, &last_release_s);
+        }
+        while (!pending_.empty() && pending_.front().release_s <= t) {
+          images.push_back(pending_.front().image);
+          pending_.pop_front();
+        }
+        sim::ViconPose vp;
+        while (world_->pollVicon(&vp)) vicon.push_back(viconMsg(vp));
+        if (t + 1e-9 >= next_truth_s) {
+          next_truth_s += 1.0 / truth_rate_hz_;
+          if (next_truth_s < t) next_truth_s = t + 1.0 / truth_rate_hz_;
+          truth = truthMsg();
+          publish_truth = true;
+        }
+      }
+      for (const auto& im : images) {
+        sensor_msgs::CameraInfoPtr info(new sensor_msgs::CameraInfo(info_));
+        info->header = im->header;
+        camera_pub_.publish(im, info);
+        ++images_published_;
+      }
+      for (const auto& m : vicon) {
+        vicon_pub_.publish(m);
+        ++vicon_published_;
+      }
+      if (publish_truth) truth_pub_.publish(truth);
+      diag_.update();
+    }
+  }
+
+ private:
+  ros::Time rosTime(double t_s) const { return ros_start_ + ros::Duration(t_s); }
+
+  // Called with mutex_ held, at the exposure instant t.
+  void renderFrame(double t, double* last_release_s) {
+    sim::SilImage f = world_->renderImage();
+    if (world_->drawFrameDropped()) return;
+    std_msgs::Header h;
+    h.stamp = rosTime(f.stamp_s);
+    h.frame_id = frame_id_;
+    PendingImage p;
+    p.image = cv_bridge::CvImage(h, "mono8", f.image).toImageMsg();
+    // A random transfer delay, but first in first out (a USB camera does not reorder frames).
+    p.release_s = std::max(t + world_->drawFrameDelayS(), *last_release_s);
+    *last_release_s = p.release_s;
+    pending_.push_back(p);
+    if (pending_.size() > 100) pending_.pop_front();
+  }
+
+  geometry_msgs::TransformStamped viconMsg(const sim::ViconPose& vp) const {
+    geometry_msgs::TransformStamped m;
+    m.header.stamp = rosTime(vp.stamp_s);
+    m.header.frame_id = "vicon_world";
+    m.child_frame_id = vicon_child_;
+    const Eigen::Quaterniond q(vp.vicon_from_marker.linear());
+    m.transform.translation.x = vp.vicon_from_marker.translation().x();
+    m.transform.translation.y = vp.vicon_from_marker.translation().y();
+    m.transform.translation.z = vp.vicon_from_marker.translation().z();
+    m.transform.rotation.x = q.x();
+    m.transform.rotation.y = q.y();
+    m.transform.rotation.z = q.z();
+    m.transform.rotation.w = q.w();
+    return m;
+  }
+
+  nav_msgs::Odometry truthMsg() const {
+    const sim::PlantState& s = world_->truth();
+    pole_quad::ros_conventions::PaperPose p;
+    p.position_m = s.position_m;
+    p.velocity_mps = s.velocity_mps;
+    p.attitude_rad = Eigen::Vector3d(s.roll_rad, s.pitch_rad, s.yaw_rad);
+    p.position_cov.setZero();
+    p.velocity_cov.setZero();
+    p.attitude_var.setZero();
+    nav_msgs::Odometry o;
+    o.header.stamp = rosTime(s.t);
+    o.header.frame_id = "pole";
+    o.child_frame_id = "base_link";
+    pole_quad::ros_conventions::fillOdometry(p, &o);
+    return o;
+  }
+
+  void faultCallback(const std_msgs::String::ConstPtr& msg) {
+    std::istringstream in(msg->data);
+    std::string what;
+    double value = 0.0;
+    if (!(in >> what >> value) || !std::isfinite(value) || value < 0.0) {
+      ROS_ERROR("sil_simulator: fault '%s' refused: want '<name> <non-negative number>'",
+                msg->data.c_str());
+      ++faults_refused_;
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (what == "blank_camera") {
+      world_->blankCamera(value);
+    } else if (what == "occlude") {
+      world_->occludePole(value);
+    } else if (what == "drop_frames" && value <= 1.0) {
+      world_->setFrameDropFraction(value);
+    } else if (what == "delay_frames" && value <= 1.0) {
+      world_->setFrameDelayMax(value);
+    } else if (what == "corrupt_serial" && value <= 1.0) {
+      fc_->setByteCorruption(value);
+    } else if (what == "disconnect") {
+      pty_->close();
+      reopen_at_s_ = t_ + value;
+    } else if (what == "imu_absurd") {
+      world_->injectAbsurdImu(static_cast<int>(value));
+    } else if (what == "garbage") {
+      fc_->injectGarbage(static_cast<std::size_t>(value));
+    } else if (what == "bad_crc") {
+      fc_->injectBadCrc(static_cast<int>(value));
+    } else if (what == "truncated") {
+      fc_->injectTruncated(static_cast<int>(value));
+    } else if (what == "hang") {
+      fc_->hang(t_ + value);
+    } else {
+      ROS_ERROR("sil_simulator: unknown or out-of-range fault '%s' refused", msg->data.c_str());
+      ++faults_refused_;
+      return;
+    }
+    ++faults_injected_;
+    last_fault_ = msg->data;
+    last_fault_t_ = t_;
+    ROS_WARN("sil_simulator: fault injected at t = %.3f s: '%s'", t_, msg->data.c_str());
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double span = t_ - diag_t_;
+    auto rate = [span](uint64_t now, uint64_t before) {
+      return span > 0.0 ? static_cast<double>(now - before) / span : 0.0;
+    };
+    const sim::SilWorldStats& w = world_->stats();
+    const sim::SimulatedFlightCtrlStats& f = fc_->stats();
+    st.add("sim_time_s", t_);
+    st.add("step_rate_hz", rate(w.steps, diag_steps_));
+    st.add("late_ticks", late_ticks_);
+    st.add("camera_rate_hz", rate(images_published_, diag_images_));
+    st.add("vicon_rate_hz", rate(vicon_published_, diag_vicon_));
+    st.add("debug_frame_rate_hz", rate(f.debug_frames_sent, diag_d_));
+    st.add("commands_received", f.commands_received);
+    st.add("external_control_active", fc_->externalActive());
+    st.add("hand_backs_to_pilot", w.hand_backs);
+    st.add("serial_link", pty_->isOpen() ? (pty_->peerSeen() ? "open, bridge talking"
+                                                             : "open, "
+                                                               "silent")
+                                         : "closed (fault disconnect)");
+    st.add("serial_opens", pty_->opens());
+    st.add("fc_rx_rejected_frames", fc_->rxStats().totalRejectedFrames());
+    st.add("images_blanked", w.images_blanked);
+    st.add("images_occluded", w.images_occluded);
+    st.add("frames_dropped", w.frames_dropped);
+    st.add("frames_delayed", w.frames_delayed);
+    st.add("absurd_imu_samples", w.absurd_samples);
+    st.add("corrupted_bytes_sent", f.corrupted_bytes_sent);
+    st.add("garbage_bytes_sent", f.garbage_bytes_sent);
+    st.add("bad_crc_frames_sent", f.bad_crc_frames_sent);
+    st.add("truncated_frames_sent", f.truncated_frames_sent);
+    st.add("faults_injected", faults_injected_);
+    st.add("faults_refused", faults_refused_);
+    st.add("last_fault", last_fault_.empty()
+                             ? "none"
+                             : last_fault_ + " at t = " + std::to_string(last_fault_t_) + " s");
+    const sim::PlantState& s = world_->truth();
+    st.add("truth_distance_to_pole_m", s.position_m.head<2>().norm());
+    st.add("truth_height_m", -s.position_m.z());
+    std::string active;
+    if (world_->cameraBlanked()) active += "blank_camera ";
+    if (world_->poleOccluded()) active += "occlude ";
+    if (world_->frameDropFraction() > 0.0) active += "drop_frames ";
+    if (world_->frameDelayMaxS() > 0.0) active += "delay_frames ";
+    if (fc_->byteCorruption() > 0.0) active += "corrupt_serial ";
+    if (!pty_->isOpen()) active += "disconnect ";
+    if (world_->absurdImuPending() > 0) active += "imu_absurd ";
+    st.add("faults_active", active.empty() ? "none" : active);
+    if (!active.empty()) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "faults active: " + active);
+    } else {
+      st.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                 fc_->externalActive() ? "flying, external control" : "flying, RC pilot");
+    }
+    diag_t_ = t_;
+    diag_steps_ = w.steps;
+    diag_images_ = images_published_;
+    diag_vicon_ = vicon_published_;
+    diag_d_ = f.debug_frames_sent;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  image_transport::ImageTransport it_;
+  image_transport::CameraPublisher camera_pub_;
+  ros::Publisher vicon_pub_, truth_pub_;
+  ros::Subscriber fault_sub_;
+  diagnostic_updater::Updater diag_;
+  std::unique_ptr<camera_info_manager::CameraInfoManager> cinfo_;
+  sensor_msgs::CameraInfo info_;
+  std::unique_ptr<sim::SilWorld> world_;
+  std::unique_ptr<sim::SimulatedFlightCtrl> fc_;
+  std::unique_ptr<sim::SilPtyLink> pty_;
+  std::deque<PendingImage> pending_;
+  std::mutex mutex_;  // world_, fc_, pty_ and the counters between the loop and callbacks
+  std::string frame_id_, vicon_child_, last_fault_;
+  double tick_s_ = 0.001, camera_rate_hz_ = 100.0, truth_rate_hz_ = 100.0;
+  double t_ = 0.0, reopen_at_s_ = -1.0, last_fault_t_ = 0.0, diag_t_ = 0.0;
+  Clock::time_point start_;
+  ros::Time ros_start_;
+  uint64_t commands_ = 0, late_ticks_ = 0, images_published_ = 0, vicon_published_ = 0;
+  uint64_t faults_injected_ = 0, faults_refused_ = 0;
+  uint64_t diag_steps_ = 0, diag_images_ = 0, diag_vicon_ = 0, diag_d_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "sil_simulator");
+  ros::NodeHandle nh, pnh("~");
+  SilSimulator sim(nh, pnh);
+  if (!sim.init()) return 1;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  sim.run();
+  return 0;
+}
