@@ -27,3 +27,30 @@ max_thrust: 0.9
 hover: {c0: 4.7072045, c1: -0.82124947, c2: 0.053656861, c3: -0.0012447778,
         min_voltage_v: 10.4, max_voltage_v: 12.6}
 envelope: {min_standoff_m: 0.6, max_standoff_m: 3.0, min_height_m: 0.2, max_height_m: 1.8}
+# Shared autonomy (sensor_msgs/Joy on joy): "topic" = control/setpoint messages; "joystick" =
+# the pad moves the set-point (also switchable: rosservice call pole_controller/joystick_mode true)
+setpoint_source: topic
+joystick_buttons_enable: true  # in joystick mode: Start (with the dead-man) enables, Back disables
+# Logitech F710 (switch on the back at X, XInput) or Xbox pad under the Linux xpad driver, as
+# joy_node reports it:  axes 0 left stick (left +), 1 left stick (up +), 2 LT (1 released, -1
+# pressed), 3 right stick (left +), 4 right stick (up +), 5 RT, 6 d-pad (left +), 7 d-pad (up +);
+# buttons 0 A, 1 B, 2 X, 3 Y, 4 LB, 5 RB, 6 Back, 7 Start, 8 Logitech/Guide, 9 L3, 10 R3.
+# (The F710's D mode (DirectInput) numbers differently: axes 0/1 left, 2/3 right stick,
+# buttons 4 LB, 8 Back, 9 Start - remap here.) An index of -1 switches an input off.
+joystick:
+  axis_height: 1             # left stick up/down: climb/descend along the pole
+  height_sign: 1.0
+  axis_lateral: 3            # right stick left/right: sideways around the pole (y of W)
+  lateral_sign: -1.0         # the driver reports left as +; W's y points right
+  axis_standoff: -1          # off: the controller keeps the stand-off (4 = right stick up/down)
+  standoff_sign: 1.0         # stick up = towards the pole (never inside envelope/min_standoff_m)
+  button_deadman: 4          # LB must be held for the stick to move anything
+  button_enable: 7           # Start (+ LB)
+  button_disable: 6          # Back
+  deadband: 0.1              # [fraction of full travel]
+  max_height_rate_mps: 0.2   # [m/s] at full stick
+  max_lateral_rate_mps: 0.2  # [m/s]
+  max_standoff_rate_mps: 0.1 # [m/s]
+  max_rate_change_mps2: 0.5  # slew of the set-point rate [m/s^2]
+  timeout_s: 0.5             # no Joy for this long: the set-point freezes [s]
+  max_dt_s: 0.1              # [s]

@@ -21,6 +21,8 @@
   <arg name="baud" default="57600"/>
   <arg name="tracker_backend" default="ransac"/>
   <arg name="worker_threads" default="4"/>
+  <!-- topic (control/setpoint) or joystick (sensor_msgs/Joy on joy, shared autonomy) -->
+  <arg name="setpoint_source" default="topic"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
     <param name="num_worker_threads" value="$(arg worker_threads)"/>
@@ -42,6 +44,7 @@
   <node pkg="nodelet" type="nodelet" name="pole_controller" output="screen"
         args="load pole_quad/PoleControllerNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/pole_controller.yaml" command="load"/>
+    <param name="setpoint_source" value="$(arg setpoint_source)"/>
   </node>
 
   <include if="$(arg start_bridge)" file="$(find pole_quad)/launch/mikrokopter_bridge.launch">

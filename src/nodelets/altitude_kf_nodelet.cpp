@@ -39,6 +39,8 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    // A wrong value: FATAL naming it, then nothing advertised or subscribed.
+    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::altitudeKfConfigErrors(pnh))) return;
     params_ = nodelets_ros::loadAltitudeKfParams(pnh);
     kf_.setParams(params_);
     std::string imu_frame;

@@ -33,6 +33,8 @@
 #include "pole_quad/camera/frame_source.h"
 #include "pole_quad/camera/frame_stamper.h"
 #include "pole_quad/camera/v4l2_capture.h"
+#include "pole_quad/nodelets/camera_driver_config_ros.h"
+#include "pole_quad/nodelets/config_check_ros.h"
 
 namespace pole_quad {
 
@@ -136,6 +138,11 @@ CameraDriverNodelet::~CameraDriverNodelet() {
 void CameraDriverNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
+  // A missing or mismatched calibration of the live camera: FATAL naming it, then nothing
+  // advertised and no capture thread.
+  if (nodelets_ros::refuseToStart(getName(), nodelets_ros::cameraDriverConfigErrors(pnh))) {
+    return;
+  }
   frame_id_ = pnh.param<std::string>("frame_id", "camera_optical");
   reconnect_period_s_ = std::max(0.05, pnh.param("reconnect_period", 1.0));
   grab_timeout_s_ = std::min(1.0, std::max(0.01, pnh.param("grab_timeout", 0.2)));

@@ -44,6 +44,10 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    // A wrong value: FATAL naming it, then nothing advertised or subscribed.
+    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::horizontalEkfConfigErrors(pnh))) {
+      return;
+    }
     params_ = nodelets_ros::loadHorizontalEkfParams(pnh);
     ekf_.setParams(params_);
     std::string imu_frame;

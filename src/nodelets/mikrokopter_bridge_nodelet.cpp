@@ -5,7 +5,12 @@
 //
 // Topics (node namespace): sub attitude_thrust_command (pole_quad/AttitudeThrustCommand);
 // pub imu (sensor_msgs/Imu), sonar (sensor_msgs/Range), battery (sensor_msgs/BatteryState),
-// diagnostics. Service ~enable_external_control (std_srvs/SetBool): external control is off
+// diagnostics, ~latency_s (std_msgs/Float64, one per ExternControl command frame written: the
+// time from the command's header.stamp, i.e. the image stamp carried through tracker, EKF and
+// controller, to the completion of the frame's async_write, when the bytes are in the kernel's
+// tty buffer; the wire time of the 22-byte frame (3.8 ms at 57600 baud) is not included).
+// Median, p99 and max over the last ~latency_window frames are in the diagnostics.
+// Service ~enable_external_control (std_srvs/SetBool): external control is off
 // at start-up and only this service turns it on.
 //
 // Stamps: the reception time minus the frame's wire time (bytes x 10 / baud), i.e. the time
@@ -18,11 +23,13 @@
 #include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/Range.h>
+#include <std_msgs/Float64.h>
 #include <std_srvs/SetBool.h>
 #include <termios.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <boost/asio.hpp>
 #include <boost/thread/recursive_mutex.hpp>
@@ -36,11 +43,13 @@
 
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/MikroKopterBridgeConfig.h"
+#include "pole_quad/control/latency_window.h"
 #include "pole_quad/geometry/rotations.h"
 #include "pole_quad/mikrokopter/command_conversion.h"
 #include "pole_quad/mikrokopter/flight_ctrl_sample.h"
 #include "pole_quad/mikrokopter/link_state.h"
 #include "pole_quad/mikrokopter/stream_decoder.h"
+#include "pole_quad/nodelets/config_check_ros.h"
 #include "pole_quad/nodelets/mikrokopter_params_ros.h"
 
 namespace pole_quad {
@@ -80,6 +89,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     t0_ = Clock::now();
+    // A wrong value: FATAL naming it, then no port opened, nothing advertised or subscribed.
+    if (nodelets_ros::refuseToStart(getName(), mikrokopter_ros::bridgeConfigErrors(pnh))) return;
     pnh.param<std::string>("device", device_, "/dev/ttyUSB0");
     pnh.param<std::string>("frame_id", frame_id_, "mk_body_frd");
     pnh.param<std::string>("sonar_frame_id", sonar_frame_id_, "mk_sonar");
@@ -93,6 +104,9 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     pnh.param("angle_stddev_rad", angle_stddev_rad_, 0.005);
     pnh.param("rate_stddev_radps", rate_stddev_radps_, 0.05);
     pnh.param("acc_stddev_mps2", acc_stddev_mps2_, 0.3);
+    int latency_window = 1000;
+    pnh.param("latency_window", latency_window, latency_window);
+    latency_ = control::LatencyWindow(static_cast<std::size_t>(std::max(1, latency_window)));
     params_.analog = mikrokopter_ros::loadAnalogMap(pnh);
     params_.command = mikrokopter_ros::loadCommandScaling(pnh);
     params_.link = mikrokopter_ros::loadLinkParams(pnh);
@@ -112,6 +126,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu", 10);
     range_pub_ = nh.advertise<sensor_msgs::Range>("sonar", 10);
     battery_pub_ = nh.advertise<sensor_msgs::BatteryState>("battery", 10);
+    latency_pub_ = pnh.advertise<std_msgs::Float64>("latency_s", 100);
     command_sub_ =
         nh.subscribe("attitude_thrust_command", 10, &MikroKopterBridgeNodelet::commandCallback,
                      this, ros::TransportHints().tcpNoDelay());
@@ -145,6 +160,21 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     if (!ec) {
       using boost::asio::serial_port_base;
       port_->set_option(serial_port_base::baud_rate(params_.link.baud), ec);
+      if (ec) {
+        // The device is there but refuses the rate: a configuration error, not a lost link.
+        // Say which value, stop retrying, publish nothing.
+        NODELET_FATAL("%s: refusing to start, invalid configuration: baud = %d (%s refuses it: %s)",
+                      getName().c_str(), params_.link.baud, device_.c_str(), ec.message().c_str());
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          last_error_ = "baud " + std::to_string(params_.link.baud) + " refused: " + ec.message();
+          baud_refused_ = true;
+        }
+        boost::system::error_code ignored;
+        port_->close(ignored);
+        port_.reset();
+        return;
+      }
       if (!ec) port_->set_option(serial_port_base::character_size(8), ec);
       if (!ec) port_->set_option(serial_port_base::parity(serial_port_base::parity::none), ec);
       if (!ec) port_->set_option(serial_port_base::stop_bits(serial_port_base::stop_bits::one), ec);
@@ -254,14 +284,32 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
       link_.poll(now());  // the watchdog runs even while nothing can be written
       return;
     }
+    const uint64_t commands_before = link_.counters().commands_sent;
     tx_buf_ = link_.poll(now());
     if (tx_buf_.empty()) return;
+    // A frame carrying the pending command: remember whose stamp it carries (each command is
+    // written at most once, so one sample per command frame).
+    in_flight_stamp_ =
+        link_.counters().commands_sent > commands_before ? pending_stamp_ : ros::Time();
     writing_ = true;
     boost::asio::async_write(*port_, boost::asio::buffer(tx_buf_),
                              [this](const boost::system::error_code& ec, std::size_t) {
+                               const ros::Time written = ros::Time::now();
+                               bool sample = false;
+                               double latency = 0.0;
                                {
                                  std::lock_guard<std::mutex> lock(mutex_);
                                  writing_ = false;
+                                 if (!ec && !in_flight_stamp_.isZero()) {
+                                   latency = (written - in_flight_stamp_).toSec();
+                                   sample = latency_.add(latency);
+                                 }
+                                 in_flight_stamp_ = ros::Time();
+                               }
+                               if (sample) {
+                                 std_msgs::Float64Ptr m(new std_msgs::Float64);
+                                 m->data = latency;
+                                 latency_pub_.publish(m);
                                }
                                if (ec && ec != boost::asio::error::operation_aborted) {
                                  closePort("write: " + ec.message());
@@ -382,6 +430,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     const mk::ExternControl e = mk::externControlFromCommand(c, params_.command);
     if (c.valid && !e.valid()) ++non_finite_commands_;
     link_.onCommand(e, now());
+    // The stamp of the command now pending (a zero stamp: no latency sample for it).
+    pending_stamp_ = e.valid() ? msg->header.stamp : ros::Time();
     if (!msg->header.stamp.isZero()) {
       const double latency = (rx - msg->header.stamp).toSec();
       latency_s_ = latency_n_ == 0 ? latency : 0.95 * latency_s_ + 0.05 * latency;
@@ -421,7 +471,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     const uint8_t level = ps == mk::PortState::kStreaming ? DiagnosticStatus::OK
                           : ps == mk::PortState::kClosed  ? DiagnosticStatus::ERROR
                                                           : DiagnosticStatus::WARN;
-    st.summary(level, mk::portStateName(ps));
+    st.summary(level, baud_refused_ ? "baud rate refused by the device" : mk::portStateName(ps));
     st.add("device", device_);
     st.add("baud", params_.link.baud);
     if (!last_error_.empty()) st.add("last_error", last_error_);
@@ -489,7 +539,13 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     st.add("commands_ignored_while_disabled", c.commands_ignored);
     st.add("non_finite_commands", non_finite_commands_);
     st.add("confirms_received", c.confirms_received);
+    // Stamp -> command callback (EWMA); the write latency below adds the bridge's queueing.
     st.add("command_latency_s", latency_s_);
+    st.add("latency_samples", latency_.size());
+    st.add("latency_rejected", latency_.rejected());
+    st.addf("latency_median_ms", "%.3f", 1e3 * latency_.median());
+    st.addf("latency_p99_ms", "%.3f", 1e3 * latency_.p99());
+    st.addf("latency_max_ms", "%.3f", 1e3 * latency_.max());
   }
 
   // Configuration (written in onInit and, for the scaling, under mutex_).
@@ -509,9 +565,12 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   ros::Time chunk_rx_;
   std::string last_error_;
   bool writing_ = false;
+  bool baud_refused_ = false;
   uint64_t disconnects_ = 0, short_debug_frames_ = 0, imu_published_ = 0;
   uint64_t non_finite_commands_ = 0, latency_n_ = 0;
   double latency_s_ = 0.0;
+  control::LatencyWindow latency_;
+  ros::Time pending_stamp_, in_flight_stamp_;
   double imu_rate_hz_ = 0.0, last_rate_t_ = 0.0;
   uint64_t last_rate_count_ = 0;
 
@@ -526,7 +585,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   bool have_prev_ = false;
   std::thread io_thread_;
 
-  ros::Publisher imu_pub_, range_pub_, battery_pub_;
+  ros::Publisher imu_pub_, range_pub_, battery_pub_, latency_pub_;
   ros::Subscriber command_sub_;
   ros::ServiceServer enable_srv_;
   ros::Timer diag_timer_;

@@ -13,12 +13,19 @@
 // valid=false on disable), control/mode (std_msgs/String, latched, at every transition).
 // Service ~enable (std_srvs/SetBool): never enabled at start. Bridge's external control is a
 // separate switch (its ~enable_external_control).
+// Shared autonomy: sub joy (sensor_msgs/Joy). With ~setpoint_source "joystick" (or after
+// ~joystick_mode true, std_srvs/SetBool) the pad moves the set-point through
+// control::JoystickMapping (dead-man, deadband, rate limits, freeze when Joy stops) and
+// control/setpoint messages are counted and ignored; with "topic" (the default) Joy is only
+// watched. ~joystick_buttons_enable (default true): Start (with the dead-man) enables and Back
+// disables the controller while in joystick mode.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
+#include <sensor_msgs/Joy.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 #include <boost/thread/recursive_mutex.hpp>
@@ -32,6 +39,7 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
+#include "pole_quad/control/joystick_mapping.h"
 #include "pole_quad/control/pole_servo_controller.h"
 #include "pole_quad/nodelets/pole_controller_params_ros.h"
 #include "pole_quad/nodelets/ros_conventions.h"
@@ -45,6 +53,8 @@ class PoleControllerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    // A wrong value: FATAL naming it, then nothing advertised or subscribed (no commands).
+    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::controllerConfigErrors(pnh))) return;
     params_ = nodelets_ros::loadServoParams(pnh);
     controller_.setParams(params_);
     if (controller_.setSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
@@ -55,6 +65,11 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     pnh.param("watchdog_period_s", watchdog_period_s_, watchdog_period_s_);
     pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
     pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
+    joystick_.setParams(nodelets_ros::loadJoystickParams(pnh));
+    std::string source = "topic";
+    pnh.param<std::string>("setpoint_source", source, source);
+    joystick_mode_ = source == "joystick";  // checked above: topic or joystick
+    pnh.param("joystick_buttons_enable", joystick_buttons_enable_, joystick_buttons_enable_);
 
     command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
     mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);
@@ -68,6 +83,9 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     setpoint_sub_ =
         nh.subscribe("control/setpoint", 2, &PoleControllerNodelet::setpointCallback, this);
     enable_srv_ = pnh.advertiseService("enable", &PoleControllerNodelet::enableCallback, this);
+    joy_sub_ = nh.subscribe("joy", 10, &PoleControllerNodelet::joyCallback, this);
+    joystick_mode_srv_ =
+        pnh.advertiseService("joystick_mode", &PoleControllerNodelet::joystickModeCallback, this);
 
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<PoleControllerConfig>>(
         reconfigure_mutex_, pnh);
@@ -85,7 +103,38 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     watchdog_timer_ =
         nh.createTimer(ros::Duration(watchdog_period_s_), &PoleControllerNodelet::watchdog, this);
     publishMode(ctl::ServoMode::kIdle);
-    NODELET_INFO("pole controller: idle; enable with %s", enable_srv_.getService().c_str());
+    NODELET_INFO("pole controller: idle; enable with %s; set-points from %s",
+                 enable_srv_.getService().c_str(), joystick_mode_ ? "the joystick" : "the topic");
+  }
+
+  void joyCallback(const sensor_msgs::Joy::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The local clock: joy_node may run on the ground station with its own clock.
+    const ctl::JoystickMapping::Result r =
+        joystick_.onJoy(m->axes, m->buttons, ros::Time::now().toSec());
+    if (r.rejection != ctl::JoystickRejection::kNone) {
+      NODELET_WARN_THROTTLE(5.0, "pole controller: Joy message refused (%s: %zu axes, %zu buttons)",
+                            ctl::joystickRejectionName(r.rejection), m->axes.size(),
+                            m->buttons.size());
+      return;
+    }
+    if (!joystick_mode_ || !joystick_buttons_enable_) return;
+    if (r.request == ctl::JoystickRequest::kEnable && !controller_.enabled()) {
+      NODELET_INFO("pole controller: enabled from the joystick");
+      setEnabled(true);
+    } else if (r.request == ctl::JoystickRequest::kDisable && controller_.enabled()) {
+      NODELET_INFO("pole controller: disabled from the joystick");
+      setEnabled(false);
+    }
+  }
+
+  bool joystickModeCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    joystick_mode_ = req.data;
+    NODELET_INFO("pole controller: set-points from %s", req.data ? "the joystick" : "the topic");
+    res.success = true;
+    res.message = req.data ? "joystick" : "topic";
+    return true;
   }
 
   void horizontalCallback(const FilterState::ConstPtr& m) {
@@ -128,6 +177,11 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     sp.y_m = w.y();
     sp.height_m = -w.z();
     std::lock_guard<std::mutex> lock(mutex_);
+    if (joystick_mode_) {
+      ++setpoints_ignored_joystick_;
+      NODELET_WARN_THROTTLE(5.0, "pole controller: control/setpoint ignored in joystick mode");
+      return;
+    }
     if (controller_.setSetpoint(sp)) {
       NODELET_WARN(
           "pole controller: set-point (%.2f, %.2f, h %.2f) clipped or refused; now "
@@ -139,9 +193,17 @@ class PoleControllerNodelet : public nodelet::Nodelet {
 
   bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
-    controller_.enable(req.data);
+    setEnabled(req.data);
     NODELET_INFO("pole controller: %s", req.data ? "enabled" : "disabled");
-    if (!req.data) {
+    res.success = true;
+    res.message = req.data ? "enabled" : "disabled";
+    return true;
+  }
+
+  // Under mutex_.
+  void setEnabled(bool on) {
+    controller_.enable(on);
+    if (!on) {
       // Hand back at once rather than waiting for the bridge's watchdog.
       AttitudeThrustCommandPtr c(new AttitudeThrustCommand);
       c->header.stamp = last_cycle_stamp_;
@@ -149,9 +211,6 @@ class PoleControllerNodelet : public nodelet::Nodelet {
       command_pub_.publish(c);
       noteMode(ctl::ServoMode::kIdle);
     }
-    res.success = true;
-    res.message = req.data ? "enabled" : "disabled";
-    return true;
   }
 
   // Horizontal estimates stopped: run the cycle on the altitude estimate (vision lost).
@@ -170,6 +229,13 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     if (params_changed_) {
       controller_.setParams(params_);
       params_changed_ = false;
+    }
+    {
+      // The pad moves the set-point; the controller clips it into the envelope (and the
+      // mapping integrates from the clipped value, so nothing winds up behind the clip). The
+      // mapping's clock runs every cycle; its motion applies only in joystick mode, enabled.
+      const ctl::Setpoint sp = joystick_.step(controller_.setpoint(), ros::Time::now().toSec());
+      if (joystick_mode_ && controller_.enabled()) controller_.setSetpoint(sp);
     }
     ++cycles_;
     ctl::ServoInput in;
@@ -245,6 +311,13 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     st.add("setpoints_clipped", controller_.clippedSetpoints());
     st.add("setpoints_refused_frame", setpoints_refused_);
     st.add("battery_v", battery_v_);
+    st.add("setpoint_source", joystick_mode_ ? "joystick" : "topic");
+    const ctl::JoystickCounters& jc = joystick_.counters();
+    st.add("joystick_active", joystick_.active(ros::Time::now().toSec()));
+    st.add("joy_accepted", jc.accepted);
+    st.add("joy_refused", jc.too_few_axes + jc.too_few_buttons + jc.non_finite + jc.out_of_order);
+    st.add("joy_timeouts", jc.timeouts);
+    st.add("setpoints_ignored_joystick", setpoints_ignored_joystick_);
     st.add("position_kp", controller_.params().horizontal.position_kp);
     st.add("last_roll_rad", last_command_.roll);
     st.add("last_pitch_rad", last_command_.pitch);
@@ -283,12 +356,14 @@ class PoleControllerNodelet : public nodelet::Nodelet {
   ctl::ServoMode mode_ = ctl::ServoMode::kIdle;
   AttitudeThrustCommand last_command_;
   uint64_t cycles_ = 0, last_cycles_ = 0, watchdog_cycles_ = 0, commands_ = 0, transitions_ = 0;
-  uint64_t setpoints_refused_ = 0;
+  uint64_t setpoints_refused_ = 0, setpoints_ignored_joystick_ = 0;
+  ctl::JoystickMapping joystick_;
+  bool joystick_mode_ = false, joystick_buttons_enable_ = true;
   ros::WallTime last_diag_;
 
   ros::Publisher command_pub_, mode_pub_;
-  ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_;
-  ros::ServiceServer enable_srv_;
+  ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_, joy_sub_;
+  ros::ServiceServer enable_srv_, joystick_mode_srv_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PoleControllerConfig>> reconfigure_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -36,17 +36,14 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    // A missing calibration or a wrong value: FATAL naming it, then nothing advertised or
+    // subscribed (the EKF then has no lines and says so).
+    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::trackerConfigErrors(pnh))) return;
     camera_ = nodelets_ros::loadCameraIntrinsics(pnh);
-    if (!camera_.valid()) {
-      NODELET_ERROR(
-          "pole tracker: camera/* parameters are not a valid camera; using 320x240, "
-          "fx 270 (the core's defaults)");
-      camera_ = geometry::CameraIntrinsics();
-    }
     pnh.param("pole_diameter_m", pole_.diameter_m, pole_.diameter_m);
     pnh.param("prediction_max_age_s", prediction_max_age_s_, prediction_max_age_s_);
+    params_ = nodelets_ros::loadVisionParams(pnh);  // names checked above: does not throw
     try {
-      params_ = nodelets_ros::loadVisionParams(pnh);
       tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
     } catch (const std::invalid_argument& e) {
       // A vehicle without ViSP still tracks: fall back to our backend, loudly.

@@ -277,3 +277,35 @@ TEST(LineTracker, ExposureChangesRollingShutterAndMotionBlur) {
   EXPECT_EQ(lost, 0);
   EXPECT_EQ(wrong, 0);
 }
+
+// vision::validate: the tracker's configuration checked at start (issue 9).
+TEST(VisionParamsValidation, DefaultsPassAndEachBadValueIsNamed) {
+  EXPECT_TRUE(vision::validate(vision::VisionParams()).empty());
+  vision::VisionParams p;
+  p.tracker.ransac_threshold_px = 0.0;  // no sample could ever be an inlier
+  auto e = vision::validate(p);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].rfind("ransac_threshold_px = 0 (", 0), 0u) << e[0];
+  p = vision::VisionParams();
+  p.tracker.samples_per_line = 20;
+  p.tracker.min_inliers = 30;  // more inliers than samples: the track would never hold
+  e = vision::validate(p);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].rfind("min_inliers = 30 (", 0), 0u) << e[0];
+  p = vision::VisionParams();
+  p.bootstrap.canny_low = 80.0;  // above canny_high = 60
+  e = vision::validate(p);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].rfind("canny_low = 80 (", 0), 0u) << e[0];
+  p = vision::VisionParams();
+  p.bootstrap.min_range_m = 3.0;
+  p.bootstrap.max_range_m = 1.0;
+  e = vision::validate(p);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].rfind("max_range_m = 1 (", 0), 0u) << e[0];
+  p = vision::VisionParams();
+  p.tracker.min_gradient = std::nan("");
+  e = vision::validate(p);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].rfind("min_gradient = nan (", 0), 0u) << e[0];
+}

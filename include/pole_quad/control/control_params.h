@@ -4,6 +4,9 @@
 // simulator (pole_quad_sim --scenario step / hover) against the paper's Fig. 10.
 #pragma once
 
+#include <string>
+#include <vector>
+
 namespace pole_quad {
 namespace control {
 
@@ -57,6 +60,39 @@ struct ServoParams {
   // ... and for longer than this: hand the vehicle back to the RC pilot [s].
   double lost_handback_after_s = 3.0;
 };
+
+// Shared autonomy (the paper's next step, Sec. VII): a gamepad (sensor_msgs/Joy) moves the
+// set-point along the pole (height) and sideways around it (y) while the controller keeps the
+// stand-off. Axis and button indices are those of the Linux joystick driver for a Logitech
+// F710 in XInput mode or an Xbox pad (joy_node): axes 0 left stick left+, 1 left stick up+,
+// 2 LT, 3 right stick left+, 4 right stick up+, 5 RT, 6/7 d-pad; buttons 0 A, 1 B, 2 X, 3 Y,
+// 4 LB, 5 RB, 6 Back, 7 Start. An index of -1 switches that input off.
+struct JoystickParams {
+  int axis_height = 1;       // left stick up: climb [axis index]
+  double height_sign = 1.0;  // +1: axis positive = up [-]
+  int axis_lateral = 3;      // right stick: sideways, y of the pole frame W [axis index]
+  // W's y points right (the paper's FRD-like frame); the driver reports left as positive.
+  double lateral_sign = -1.0;
+  int axis_standoff = -1;              // off by default: the controller keeps the stand-off [index]
+  double standoff_sign = 1.0;          // +1: stick up = towards the pole (stand-off shrinks) [-]
+  int button_deadman = 4;              // LB held: the stick moves the set-point [button index]
+  int button_enable = 7;               // Start (with the dead-man held): enable the controller
+  int button_disable = 6;              // Back: disable (hand back), dead-man or not
+  double deadband = 0.1;               // stick travel ignored around centre [fraction of full]
+  double max_height_rate_mps = 0.2;    // set-point climb rate at full stick [m/s]
+  double max_lateral_rate_mps = 0.2;   // sideways rate at full stick [m/s]
+  double max_standoff_rate_mps = 0.1;  // towards/away from the pole at full stick [m/s]
+  double max_rate_change_mps2 = 0.5;   // slew of the set-point rate while moving [m/s^2]
+  double timeout_s = 0.5;              // no Joy message for this long: the set-point freezes [s]
+  double max_dt_s = 0.1;  // a longer step between updates integrates only this much [s]
+};
+
+// Configuration checks at start (issue 9): one message per wrong value, naming the parameter
+// as config/pole_controller.yaml spells it, its value and the allowed range; empty when all is
+// well. The ranges are cfg/PoleController.cfg's where a value is reconfigurable.
+std::vector<std::string> validate(const ServoParams& p);
+// joystick/* of config/pole_controller.yaml. A dead-man button is required.
+std::vector<std::string> validate(const JoystickParams& p);
 
 }  // namespace control
 }  // namespace pole_quad

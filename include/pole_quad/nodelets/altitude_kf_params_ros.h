@@ -7,6 +7,8 @@
 
 #include "pole_quad/AltitudeKfConfig.h"
 #include "pole_quad/estimation/estimation_params.h"
+#include "pole_quad/nodelets/config_check_ros.h"
+#include "pole_quad/nodelets/param_validation.h"
 
 namespace pole_quad {
 namespace nodelets_ros {
@@ -36,6 +38,10 @@ inline void applyConfig(const AltitudeKfConfig& c, estimation::AltitudeKfParams*
   p->gate_probability = c.gate_probability;
   p->sonar_scale = c.sonar_scale;
   p->sonar_offset_m = c.sonar_offset_m;
+}
+
+inline std::vector<std::string> altitudeKfConfigErrors(const ros::NodeHandle& pnh) {
+  return param_validation::validate(loadAltitudeKfParams(pnh));
 }
 
 }  // namespace nodelets_ros

@@ -8,6 +8,8 @@
 #include "pole_quad/HorizontalEkfConfig.h"
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/nodelets/camera_intrinsics_ros.h"
+#include "pole_quad/nodelets/config_check_ros.h"
+#include "pole_quad/nodelets/param_validation.h"
 
 namespace pole_quad {
 namespace nodelets_ros {
@@ -50,6 +52,16 @@ inline void applyConfig(const HorizontalEkfConfig& c, estimation::HorizontalEkfP
   p->imu_attitude_sigma_rad = c.imu_attitude_sigma_rad;
   p->yaw_sigma_rad = c.yaw_sigma_rad;
   p->gate_probability = c.gate_probability;
+}
+
+// The calibration must be given (no silent default camera) and every value in range.
+inline std::vector<std::string> horizontalEkfConfigErrors(const ros::NodeHandle& pnh) {
+  std::vector<std::string> e;
+  requireCameraKeys(pnh, &e);
+  requireKeys(pnh, {"pole_diameter_m"}, "the pole's diameter sets the range", &e);
+  const std::vector<std::string> v = param_validation::validate(loadHorizontalEkfParams(pnh));
+  e.insert(e.end(), v.begin(), v.end());
+  return e;
 }
 
 }  // namespace nodelets_ros

@@ -6,8 +6,10 @@
 #include <ros/node_handle.h>
 
 #include <string>
+#include <vector>
 
 #include "pole_quad/mikrokopter/mikrokopter_params.h"
+#include "pole_quad/nodelets/param_validation.h"
 
 namespace pole_quad {
 namespace mikrokopter_ros {
@@ -65,6 +67,20 @@ inline mikrokopter::LinkParams loadLinkParams(const ros::NodeHandle& nh) {
   nh.param("query_version", p.query_version, p.query_version);
   nh.param("query_labels", p.query_labels, p.query_labels);
   return p;
+}
+
+// Everything wrong with the bridge's link and scaling parameters (empty: it may start).
+inline std::vector<std::string> bridgeConfigErrors(const ros::NodeHandle& nh) {
+  std::vector<std::string> e = param_validation::validate(loadLinkParams(nh));
+  const std::vector<std::string> s = param_validation::validate(loadCommandScaling(nh));
+  e.insert(e.end(), s.begin(), s.end());
+  int address = 1;
+  nh.param("fc_address", address, address);
+  if (address < 1 || address > 25) {
+    e.push_back("fc_address = " + std::to_string(address) +
+                " (must be in [1, 25]; 1 = FlightCtrl)");
+  }
+  return e;
 }
 
 }  // namespace mikrokopter_ros

@@ -7,7 +7,9 @@
 
 #include "pole_quad/PoleControllerConfig.h"
 #include "pole_quad/control/control_params.h"
+#include "pole_quad/control/joystick_mapping.h"
 #include "pole_quad/control/pole_servo_controller.h"
+#include "pole_quad/nodelets/config_check_ros.h"
 
 namespace pole_quad {
 namespace nodelets_ros {
@@ -56,6 +58,28 @@ inline control::Setpoint loadInitialSetpoint(const ros::NodeHandle& pnh) {
   return s;
 }
 
+// joystick/* of config/pole_controller.yaml (the F710 / Xbox layout is documented there).
+inline control::JoystickParams loadJoystickParams(const ros::NodeHandle& pnh) {
+  control::JoystickParams j;
+  pnh.param("joystick/axis_height", j.axis_height, j.axis_height);
+  pnh.param("joystick/height_sign", j.height_sign, j.height_sign);
+  pnh.param("joystick/axis_lateral", j.axis_lateral, j.axis_lateral);
+  pnh.param("joystick/lateral_sign", j.lateral_sign, j.lateral_sign);
+  pnh.param("joystick/axis_standoff", j.axis_standoff, j.axis_standoff);
+  pnh.param("joystick/standoff_sign", j.standoff_sign, j.standoff_sign);
+  pnh.param("joystick/button_deadman", j.button_deadman, j.button_deadman);
+  pnh.param("joystick/button_enable", j.button_enable, j.button_enable);
+  pnh.param("joystick/button_disable", j.button_disable, j.button_disable);
+  pnh.param("joystick/deadband", j.deadband, j.deadband);
+  pnh.param("joystick/max_height_rate_mps", j.max_height_rate_mps, j.max_height_rate_mps);
+  pnh.param("joystick/max_lateral_rate_mps", j.max_lateral_rate_mps, j.max_lateral_rate_mps);
+  pnh.param("joystick/max_standoff_rate_mps", j.max_standoff_rate_mps, j.max_standoff_rate_mps);
+  pnh.param("joystick/max_rate_change_mps2", j.max_rate_change_mps2, j.max_rate_change_mps2);
+  pnh.param("joystick/timeout_s", j.timeout_s, j.timeout_s);
+  pnh.param("joystick/max_dt_s", j.max_dt_s, j.max_dt_s);
+  return j;
+}
+
 inline void applyConfig(const PoleControllerConfig& c, control::ServoParams* p) {
   p->horizontal.position_kp = c.position_kp;
   p->horizontal.position_ki = c.position_ki;
@@ -70,6 +94,31 @@ inline void applyConfig(const PoleControllerConfig& c, control::ServoParams* p) 
   p->altitude.integral_limit = c.altitude_integral_limit;
   p->lost_hold_after_s = c.lost_hold_after_s;
   p->lost_handback_after_s = c.lost_handback_after_s;
+}
+
+// Everything wrong with the controller's configuration (empty: it may start).
+inline std::vector<std::string> controllerConfigErrors(const ros::NodeHandle& pnh) {
+  std::vector<std::string> e = control::validate(loadServoParams(pnh));
+  const std::vector<std::string> j = control::validate(loadJoystickParams(pnh));
+  e.insert(e.end(), j.begin(), j.end());
+  std::string source = "topic";
+  pnh.param<std::string>("setpoint_source", source, source);
+  if (source != "topic" && source != "joystick") {
+    e.push_back("setpoint_source = " + source + " (must be topic or joystick)");
+  }
+  double t = 0.05;
+  pnh.param("horizontal_timeout_s", t, t);
+  if (!(t > 0.0 && t <= 5.0))
+    e.push_back("horizontal_timeout_s = " + std::to_string(t) + " (must be in (0, 5])");
+  t = 0.2;
+  pnh.param("altitude_timeout_s", t, t);
+  if (!(t > 0.0 && t <= 5.0))
+    e.push_back("altitude_timeout_s = " + std::to_string(t) + " (must be in (0, 5])");
+  t = 0.01;
+  pnh.param("watchdog_period_s", t, t);
+  if (!(t > 0.0 && t <= 0.1))
+    e.push_back("watchdog_period_s = " + std::to_string(t) + " (must be in (0, 0.1])");
+  return e;
 }
 
 }  // namespace nodelets_ros

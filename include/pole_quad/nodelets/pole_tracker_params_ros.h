@@ -5,9 +5,14 @@
 
 #include <ros/node_handle.h>
 
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pole_quad/PoleTrackerConfig.h"
+#include "pole_quad/nodelets/camera_intrinsics_ros.h"
+#include "pole_quad/nodelets/config_check_ros.h"
+#include "pole_quad/nodelets/param_validation.h"
 #include "pole_quad/vision/vision_params.h"
 
 namespace pole_quad {
@@ -71,6 +76,28 @@ inline void applyConfig(const PoleTrackerConfig& c, vision::VisionParams* p) {
   p->bootstrap.canny_low = c.canny_low;
   p->bootstrap.canny_high = c.canny_high;
   p->bootstrap.min_votes_fraction = c.min_votes_fraction;
+}
+
+// The calibration must be given (no silent default camera), the backend and polarity names
+// known and every threshold in range. (A visp backend on a build without ViSP is not an error
+// here: the nodelet falls back to ransac, loudly.)
+inline std::vector<std::string> trackerConfigErrors(const ros::NodeHandle& pnh) {
+  std::vector<std::string> e;
+  requireCameraKeys(pnh, &e);
+  requireKeys(pnh, {"pole_diameter_m"}, "the pole's diameter sets the expected width", &e);
+  const std::vector<std::string> c = param_validation::validate(loadCameraIntrinsics(pnh));
+  e.insert(e.end(), c.begin(), c.end());
+  geometry::PoleParams pole;
+  pnh.param("pole_diameter_m", pole.diameter_m, pole.diameter_m);
+  const std::vector<std::string> d = param_validation::validate(pole);
+  e.insert(e.end(), d.begin(), d.end());
+  try {
+    const std::vector<std::string> v = vision::validate(loadVisionParams(pnh));
+    e.insert(e.end(), v.begin(), v.end());
+  } catch (const std::invalid_argument& x) {
+    e.push_back(x.what());
+  }
+  return e;
 }
 
 }  // namespace nodelets_ros

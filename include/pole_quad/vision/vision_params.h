@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace pole_quad {
 namespace vision {
@@ -78,6 +80,11 @@ struct VisionParams {
   BootstrapParams bootstrap;
   TrackerParams tracker;
 };
+
+// Configuration checks at start (issue 9): one "name = value (must be ...)" message per wrong
+// value, named as config/pole_tracker.yaml spells it; empty when all is well. Ranges are
+// cfg/PoleTracker.cfg's where a value is reconfigurable.
+std::vector<std::string> validate(const VisionParams& p);
 
 }  // namespace vision
 }  // namespace pole_quad

@@ -1,0 +1,45 @@
+// Start-up check of the camera driver's configuration (issue 9): for the live camera the
+// calibration at ~camera_info_url must exist and be for the mode the driver streams
+// (~width x ~height). Recorded footage (~source file) keeps the driver's scaling of another
+// size's calibration, since the footage's size is only known once it is read.
+#pragma once
+
+#include <camera_info_manager/camera_info_manager.h>
+#include <ros/node_handle.h>
+
+#include <string>
+#include <vector>
+
+#include "pole_quad/nodelets/param_validation.h"
+
+namespace pole_quad {
+namespace nodelets_ros {
+
+inline std::vector<std::string> cameraDriverConfigErrors(const ros::NodeHandle& pnh) {
+  std::vector<std::string> e;
+  const std::string source = pnh.param<std::string>("source", "v4l2");
+  if (source != "v4l2" && source != "file") {
+    e.push_back("source = " + source + " (must be v4l2 or file)");
+    return e;
+  }
+  const int width = pnh.param("width", 320), height = pnh.param("height", 240);
+  if (width < 16 || height < 16) {
+    e.push_back("width x height = " + std::to_string(width) + "x" + std::to_string(height) +
+                " (not a camera mode)");
+  }
+  if (source != "v4l2" || !pnh.param("require_matching_calibration", true)) return e;
+  const std::string url = pnh.param<std::string>(
+      "camera_info_url", "package://pole_quad/config/camera_ps3eye_320x240.yaml");
+  const std::string name = pnh.param<std::string>("camera_name", "ps3eye");
+  // A short-lived manager: the same URL resolution and file parser the driver uses.
+  camera_info_manager::CameraInfoManager manager(ros::NodeHandle(pnh, "calibration_check"), name);
+  sensor_msgs::CameraInfo info;
+  if (manager.validateURL(url) && manager.loadCameraInfo(url)) info = manager.getCameraInfo();
+  const std::vector<std::string> s = param_validation::validateCalibrationSize(
+      static_cast<int>(info.width), static_cast<int>(info.height), width, height, url);
+  e.insert(e.end(), s.begin(), s.end());
+  return e;
+}
+
+}  // namespace nodelets_ros
+}  // namespace pole_quad

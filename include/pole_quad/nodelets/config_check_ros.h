@@ -1,0 +1,39 @@
+// Start-up configuration checks (issue 9), the ROS side: which required keys are missing, and
+// the one way a node refuses to start - every wrong value logged as FATAL with the parameter's
+// name and value, then nothing advertised or subscribed (nodelets) or a non-zero exit (the
+// standalone shells in src/nodes/, which run the same check before loading the nodelet).
+#pragma once
+
+#include <ros/console.h>
+#include <ros/node_handle.h>
+
+#include <string>
+#include <vector>
+
+namespace pole_quad {
+namespace nodelets_ros {
+
+// Appends "<ns>/<key> is not set (...)" for each key absent from the private namespace.
+inline void requireKeys(const ros::NodeHandle& pnh, const std::vector<std::string>& keys,
+                        const std::string& why, std::vector<std::string>* errors) {
+  for (const std::string& k : keys) {
+    if (!pnh.hasParam(k)) errors->push_back(pnh.resolveName(k) + " is not set (" + why + ")");
+  }
+}
+
+inline void requireCameraKeys(const ros::NodeHandle& pnh, std::vector<std::string>* errors) {
+  requireKeys(pnh,
+              {"camera/fx", "camera/fy", "camera/u0", "camera/v0", "camera/width", "camera/height"},
+              "the camera calibration is required; see config/camera_ps3eye_320x240.yaml", errors);
+}
+
+// Logs each error as FATAL under `who`; true when the node must not start.
+inline bool refuseToStart(const std::string& who, const std::vector<std::string>& errors) {
+  for (const std::string& e : errors) {
+    ROS_FATAL("%s: refusing to start, invalid configuration: %s", who.c_str(), e.c_str());
+  }
+  return !errors.empty();
+}
+
+}  // namespace nodelets_ros
+}  // namespace pole_quad

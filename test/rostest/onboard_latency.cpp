@@ -1,0 +1,183 @@
+// onboard_latency.test: the image stamp -> ExternControl write latency the bridge measures,
+// through the whole onboard stack against the simulated FlightCtrl (issue 6, Timing).
+#include <cv_bridge/cv_bridge.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/image_encodings.h>
+#include <std_msgs/Float64.h>
+#include <std_msgs/Int16MultiArray.h>
+#include <std_srvs/SetBool.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "pole_quad/sim/pole_renderer.h"
+
+namespace {
+
+// The simulated FlightCtrl reports 1.0 m of sonar altitude; the vehicle hovers level there.
+constexpr double kX = -1.2, kY = 0.05, kZ = -1.0;
+constexpr double kImageRateHz = 100.0;
+
+class Harness {
+ public:
+  Harness() {
+    latency_sub_ =
+        nh_.subscribe("/mikrokopter/mikrokopter_bridge/latency_s", 2000, &Harness::onLatency, this);
+    ext_sub_ = nh_.subscribe("/simulated_flight_ctrl/extern_control", 2000, &Harness::onExt, this);
+    diag_sub_ = nh_.subscribe("/diagnostics", 100, &Harness::onDiag, this);
+    image_pub_ = nh_.advertise<sensor_msgs::Image>("/camera/image_raw", 10);
+  }
+
+  void stream(const std::vector<cv::Mat>& frames, double duration_s) {
+    const ros::WallTime start = ros::WallTime::now();
+    for (std::size_t i = 0;; ++i) {
+      const ros::WallTime due = start + ros::WallDuration(i / kImageRateHz);
+      if ((due - start).toSec() > duration_s) break;
+      const ros::WallDuration wait = due - ros::WallTime::now();
+      if (wait > ros::WallDuration(0)) wait.sleep();
+      cv_bridge::CvImage img;
+      img.header.stamp = ros::Time::now();
+      img.header.frame_id = "camera_optical";
+      img.encoding = sensor_msgs::image_encodings::MONO8;
+      img.image = frames[i % frames.size()];
+      image_pub_.publish(img.toImageMsg());
+      ++images_;
+    }
+  }
+
+  std::mutex mutex_;
+  std::vector<double> latency_s_;
+  int commands_written_ = 0;  // Config = 1 frames the FC received
+  std::map<std::string, std::map<std::string, std::string>> diag_;
+  ros::Publisher image_pub_;
+  int images_ = 0;
+
+ private:
+  void onLatency(const std_msgs::Float64::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    latency_s_.push_back(m->data);
+  }
+  void onExt(const std_msgs::Int16MultiArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (m->data.size() == 6 && m->data[4] == 1) ++commands_written_;
+  }
+  void onDiag(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    for (const auto& s : m->status) {
+      auto& kv = diag_[s.name];
+      for (const auto& v : s.values) kv[v.key] = v.value;
+      kv["_rx"] = std::to_string(ros::WallTime::now().toSec());
+    }
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber latency_sub_, ext_sub_, diag_sub_;
+};
+
+double nearestRank(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const std::size_t rank = std::max<std::size_t>(1, std::ceil(q * v.size()));
+  return v[std::min(rank, v.size()) - 1];
+}
+
+bool call(const std::string& service, bool on) {
+  std_srvs::SetBool srv;
+  srv.request.data = on;
+  return ros::service::waitForService(service, ros::Duration(10.0)) &&
+         ros::service::call(service, srv) && srv.response.success;
+}
+
+}  // namespace
+
+TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
+  Harness h;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+
+  const pole_quad::geometry::CameraIntrinsics cam;
+  pole_quad::sim::PoleRenderer renderer(cam, pole_quad::geometry::PoleParams(),
+                                        pole_quad::sim::RenderParams(), 3);
+  const auto pose = pole_quad::sim::PoleRenderer::cameraPoseFromVehicle(kX, kY, kZ, 0, 0, 0);
+  std::mt19937 rng(11);
+  std::vector<cv::Mat> frames;
+  pole_quad::sim::RenderedFrame f;
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(renderer.render(pose, rng, &f));
+    frames.push_back(f.image.clone());
+  }
+
+  // The bridge streaming from the simulated FC (IMU flowing) and the tracker listening.
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (ros::WallTime::now() < deadline && h.image_pub_.getNumSubscribers() == 0) {
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_GT(h.image_pub_.getNumSubscribers(), 0u);
+
+  h.stream(frames, 1.0);  // bootstrap the tracker, initialise the EKF
+  ASSERT_TRUE(call("/pole_controller/enable", true));
+  ASSERT_TRUE(call("/mikrokopter/mikrokopter_bridge/enable_external_control", true));
+  const double measure_s = 6.0;
+  h.stream(frames, measure_s);
+  ASSERT_TRUE(call("/pole_controller/enable", false));
+  ros::WallDuration(0.3).sleep();  // the last samples, then a fresh diagnostics round
+  const ros::WallTime asked = ros::WallTime::now();
+  std::map<std::string, std::string> diag;
+  while (ros::WallTime::now() - asked < ros::WallDuration(3.0)) {
+    {
+      std::lock_guard<std::mutex> l(h.mutex_);
+      for (const auto& s : h.diag_) {
+        if (s.first.find("MikroKopter external control") == std::string::npos) continue;
+        if (std::stod(s.second.at("_rx")) > asked.toSec() + 0.05) diag = s.second;
+      }
+    }
+    if (!diag.empty()) break;
+    ros::WallDuration(0.02).sleep();
+  }
+  spinner.stop();
+
+  std::lock_guard<std::mutex> l(h.mutex_);
+  ASSERT_FALSE(diag.empty()) << "no bridge diagnostics";
+  const std::vector<double>& lat = h.latency_s_;
+  // One command per image while servoing; all of them written (22-byte frames fit the wire).
+  ASSERT_GT(lat.size(), 0.8 * kImageRateHz * measure_s) << "latency samples";
+  EXPECT_EQ(static_cast<int>(lat.size()), h.commands_written_)
+      << "one sample per Config = 1 frame the FC received";
+  for (double v : lat) {
+    ASSERT_TRUE(std::isfinite(v));
+    ASSERT_GT(v, 0.0);
+  }
+  const double median = nearestRank(lat, 0.5), p99 = nearestRank(lat, 0.99),
+               max = nearestRank(lat, 1.0);
+  std::printf(
+      "image stamp -> ExternControl write: median %.3f ms, p99 %.3f ms, max %.3f ms over %zu "
+      "frames (%d images; tracker + EKF + controller + bridge in one manager; diagnostics "
+      "median %s ms, p99 %s ms)\n",
+      1e3 * median, 1e3 * p99, 1e3 * max, lat.size(), h.images_, diag["latency_median_ms"].c_str(),
+      diag["latency_p99_ms"].c_str());
+  // Bounds: the issue's target is p99 <= 2 ms on an idle machine; this test runs beside
+  // builds on two shared cores, so it holds the median to 3 ms and the p99 to 15 ms (repeated
+  // runs here: see the README's Timing table).
+  EXPECT_LT(median, 0.003);
+  EXPECT_LT(p99, 0.015);
+  // The diagnostics report the same window (1000 > the samples here).
+  EXPECT_EQ(std::stoul(diag["latency_samples"]), lat.size());
+  EXPECT_NEAR(std::stod(diag["latency_median_ms"]), 1e3 * median, 1e-3);
+  EXPECT_NEAR(std::stod(diag["latency_p99_ms"]), 1e3 * p99, 1e-3);
+  EXPECT_NEAR(std::stod(diag["latency_max_ms"]), 1e3 * max, 1e-3);
+  EXPECT_EQ(diag["latency_rejected"], "0");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "onboard_latency_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
