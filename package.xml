@@ -37,6 +37,7 @@
   <depend>image_transport</depend>
   <depend>camera_info_manager</depend>
   <depend>rosbag</depend>
+  <depend>roslib</depend>  <!-- replay_flight finds config/ with ros::package -->
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>visp</depend>

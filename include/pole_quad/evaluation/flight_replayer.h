@@ -1,0 +1,92 @@
+// Deterministic replay of a recorded flight (DESIGN.md "Replay against Vicon"): the core
+// tracker (on recorded images, when re-tracking) and both estimators (horizontal EKF,
+// section IV-A, eq. 10-20; altitude KF, section IV-B, eq. 21-22) fed the recorded sensor
+// data in recorded order, with exactly the cycle logic of the onboard nodelets
+// (src/nodelets/{pole_tracker,horizontal_ekf,altitude_kf}_nodelet.cpp): one thread, no
+// clock, so a replay is bit-identical run to run. The bag side is src/tools/replay_flight.cpp.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "pole_quad/estimation/altitude_kf.h"
+#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/estimation/imu_sample.h"
+#include "pole_quad/evaluation/replay_config.h"
+#include "pole_quad/vision/line_tracker.h"
+#include "pole_quad/vision/track_result.h"
+
+namespace pole_quad {
+namespace evaluation {
+
+// The tracker's output for one frame, as pole/lines carries it.
+struct ReplayLines {
+  double t = 0.0;  // image stamp [s]
+  vision::TrackResult result;
+};
+
+struct ReplayHorizontal {
+  double t = 0.0;  // image stamp of the cycle [s]
+  estimation::HorizontalEkf::State x;
+  estimation::HorizontalEkf::Covariance P;
+  std::uint64_t updates = 0, rejections = 0;  // line updates, as FilterState counts them
+};
+
+struct ReplayAltitude {
+  double t = 0.0;  // IMU or sonar stamp [s]
+  estimation::AltitudeKf::State x;
+  estimation::AltitudeKf::Covariance P;
+  std::uint64_t updates = 0, rejections = 0;  // sonar echoes
+};
+
+struct ReplayCounters {
+  std::uint64_t images = 0, lines = 0, imu = 0, sonar = 0;
+  std::uint64_t horizontal_published = 0, altitude_published = 0;
+  std::uint64_t horizontal_inits = 0, horizontal_resets = 0, init_failures = 0;
+  std::uint64_t cycles_without_imu = 0, sonar_without_imu = 0, altitude_resets = 0;
+};
+
+class FlightReplayer {
+ public:
+  // Throws std::invalid_argument when the tracker cannot be built (bad camera, no ViSP).
+  explicit FlightReplayer(const ReplayParams& params);
+
+  std::function<void(const ReplayLines&)> on_lines;
+  std::function<void(const ReplayHorizontal&)> on_horizontal;
+  std::function<void(const ReplayAltitude&)> on_altitude;
+
+  // mikrokopter/imu, already converted to the paper's frames (ros_conventions.h).
+  void imu(const estimation::ImuSample& s);
+  // mikrokopter/sonar: raw range along body z [m].
+  void sonar(double t, double raw_range_m);
+  // camera/image_raw (CV_8UC1; anything else is counted by the tracker as a bad image):
+  // re-tracks, then runs the EKF cycle on the new lines.
+  void image(double t, const cv::Mat& mono8);
+  // pole/lines as recorded (no re-tracking): the EKF cycle on them.
+  void lines(const estimation::LineMeasurement& z, bool have_lines);
+
+  const ReplayCounters& counters() const { return counters_; }
+  const estimation::HorizontalEkf& horizontal() const { return ekf_; }
+  const estimation::AltitudeKf& altitude() const { return kf_; }
+  const vision::LineTracker& tracker() const { return *tracker_; }
+
+ private:
+  void horizontalCycle(const estimation::LineMeasurement& z, bool have_lines);
+  void publishAltitude(double t);
+
+  ReplayParams params_;
+  std::unique_ptr<vision::LineTracker> tracker_;
+  estimation::HorizontalEkf ekf_;
+  estimation::AltitudeKf kf_;
+  estimation::ImuSample latest_imu_h_;  // yaw zeroed unless use_imu_yaw (the EKF nodelet)
+  estimation::ImuSample latest_imu_a_;  // as received (the altitude nodelet)
+  bool have_imu_ = false;
+  double last_lines_t_ = 0.0;
+  ReplayCounters counters_;
+};
+
+}  // namespace evaluation
+}  // namespace pole_quad

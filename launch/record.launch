@@ -1,0 +1,36 @@
+<!-- Records what replay_flight and evaluate_flight need to replay and judge a flight
+     (issue 7): camera images and camera_info, IMU, sonar, battery, tracker lines, filter
+     states, commands, set-points, controller mode, Vicon, diagnostics, tf, and the
+     simulator's exact truth when it exists. Include it from sim.launch (record:=true) or
+     vehicle.launch, or launch it beside a running stack:
+       roslaunch pole_quad record.launch prefix:=/data/flight
+     Args:
+       prefix       bag name prefix (rosbag record -o: a time stamp is appended)
+       images       raw (default: camera/image_raw, 7.7 MB/s at 100 Hz) | compressed
+                    (camera/image_raw/compressed: needs compressed_image_transport, which
+                    Debian does not package - on a Noetic vehicle computer it exists;
+                    replay_flight re-tracks raw images only) | none (lines only)
+       compression  none | lz4 | bz2 (rosbag's per-chunk compression; lz4 is cheap)
+       split_mb     split into files of this size [MB] (rosbag record split -size)
+       vicon_topic  the vicon_bridge subject/segment topic
+       extra        more topics, space separated
+     Topic names are relative: included inside a namespace, they follow it. -->
+<launch>
+  <arg name="prefix" default="pole_quad"/>
+  <arg name="images" default="raw"/>
+  <arg name="compression" default="none"/>
+  <arg name="split_mb" default="1024"/>
+  <arg name="vicon_topic" default="/vicon/pole_quad/pole_quad"/>
+  <arg name="extra" default=""/>
+
+  <arg name="image_topics" value="$(eval {'raw': 'camera/image_raw', 'compressed': 'camera/image_raw/compressed', 'none': ''}[images])"/>
+  <arg name="compression_flag" value="$(eval {'none': '', 'lz4': '--lz4', 'bz2': '--bz2'}[compression])"/>
+  <arg name="topics" value="camera/camera_info mikrokopter/imu mikrokopter/sonar mikrokopter/battery
+    pole/lines estimation/horizontal estimation/altitude control/setpoint control/mode
+    mikrokopter/attitude_thrust_command /diagnostics /tf /tf_static sim/ground_truth
+    $(arg vicon_topic)"/>
+
+  <node pkg="rosbag" type="record" name="flight_recorder" output="screen"
+        args="-o $(arg prefix) --split --size=$(arg split_mb) $(arg compression_flag)
+              $(arg image_topics) $(arg topics) $(arg extra)"/>
+</launch>

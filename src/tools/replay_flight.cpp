@@ -1,0 +1,269 @@
+// replay_flight: deterministic replay of a recorded flight (issue 7). Reads BAG with the
+// rosbag C++ API in recorded order, feeds mikrokopter/imu, mikrokopter/sonar and either
+// camera/image_raw (--retrack: the core tracker runs again) or the recorded pole/lines to
+// evaluation::FlightReplayer (the onboard nodelets' cycle, no threads, no clock) and writes a
+// new bag: every recorded message except images (unless --keep-images), the recorded
+// estimation/{horizontal,altitude} (and pole/lines when re-tracking) renamed under
+// recorded/, and the replayed ones under their own names, so that evaluate_flight judges the
+// replay. Results are bit-identical run to run.
+//   replay_flight BAG --out NEW_BAG|DIR [--retrack] [--config DIR] [--imu-frame F]
+//                 [--keep-images]
+// --config: the directory of pole_tracker.yaml, horizontal_ekf.yaml, altitude_kf.yaml
+// (default: the package's config/). Exit: 0 done; 1 bad usage, unreadable bag or config,
+// unwritable output; 2 replayed, but the bag lacked what the replay needs (named).
+#include <cv_bridge/cv_bridge.h>
+#include <ros/package.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include <boost/filesystem.hpp>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <iostream>
+#include <set>
+
+#include "pole_quad/FilterState.h"
+#include "pole_quad/PoleLines.h"
+#include "pole_quad/evaluation/flight_replayer.h"
+#include "pole_quad/nodelets/ros_conventions.h"
+#include "pole_quad/tools/flight_bag.h"
+
+namespace po = boost::program_options;
+namespace ev = pole_quad::evaluation;
+namespace fs = boost::filesystem;
+using pole_quad::tools::bareTopic;
+
+namespace {
+
+template <int N>
+pole_quad::FilterState filterState(double t, const std::vector<std::string>& names,
+                                   const Eigen::Matrix<double, N, 1>& x,
+                                   const Eigen::Matrix<double, N, N>& P, std::uint64_t updates,
+                                   std::uint64_t rejections) {
+  pole_quad::FilterState s;
+  s.header.stamp = ros::Time(t);
+  s.header.frame_id = "pole_ned";
+  s.names = names;
+  s.state.assign(x.data(), x.data() + N);
+  s.covariance.resize(N * N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) s.covariance[N * i + j] = P(i, j);
+  s.updates = static_cast<uint32_t>(updates);
+  s.rejections = static_cast<uint32_t>(rejections);
+  return s;
+}
+
+void fillLine(const pole_quad::vision::LineMeasurement& m, pole_quad::PoleLine* l) {
+  l->alpha = m.line.alpha;
+  l->beta = m.line.beta;
+  for (int i = 0; i < 4; ++i) l->covariance[i] = m.covariance(i / 2, i % 2);
+  l->inliers = static_cast<uint16_t>(std::max(0, std::min(65535, m.inliers)));
+  l->inlier_ratio = static_cast<float>(m.inlier_ratio);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string in_path, out, config, imu_frame_name = "paper_frd";
+  bool retrack = false, keep_images = false;
+  po::options_description opts("replay_flight BAG --out NEW_BAG|DIR [options]");
+  opts.add_options()("help,h", "this help")("out", po::value(&out),
+                                            "output bag, or a directory for BAG_replay.bag")(
+      "retrack", po::bool_switch(&retrack), "re-run the tracker on camera/image_raw")(
+      "config", po::value(&config), "directory of the YAML files (default: the package's config)")(
+      "imu-frame", po::value(&imu_frame_name), "paper_frd (the bridge) | rep103_flu")(
+      "keep-images", po::bool_switch(&keep_images), "copy camera/image_raw to the output")(
+      "bag", po::value(&in_path), "input bag");
+  po::positional_options_description pos;
+  pos.add("bag", 1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const std::exception& e) {
+    std::cerr << "replay_flight: " << e.what() << "\n" << opts;
+    return 1;
+  }
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  if (in_path.empty() || out.empty()) {
+    std::cerr << "replay_flight: give BAG and --out NEW_BAG|DIR\n" << opts;
+    return 1;
+  }
+  pole_quad::ros_conventions::ImuFrame imu_frame;
+  if (!pole_quad::ros_conventions::parseImuFrame(imu_frame_name, &imu_frame)) {
+    std::cerr << "replay_flight: --imu-frame must be paper_frd or rep103_flu\n";
+    return 1;
+  }
+  if (fs::is_directory(out) || out.back() == '/') {
+    fs::create_directories(out);
+    std::string stem = fs::path(in_path).stem().string();
+    out = (fs::path(out) / (stem + "_replay.bag")).string();
+  }
+  if (fs::exists(out) && fs::exists(in_path) && fs::equivalent(out, in_path)) {
+    std::cerr << "replay_flight: --out must not be the input bag\n";
+    return 1;
+  }
+
+  rosbag::Bag in, bag_out;
+  try {
+    in.open(in_path, rosbag::bagmode::Read);
+  } catch (const std::exception& e) {
+    std::cerr << "replay_flight: cannot open bag " << in_path << ": " << e.what() << "\n";
+    return 1;
+  }
+  if (config.empty()) {
+    const std::string pkg = ros::package::getPath("pole_quad");
+    if (pkg.empty()) {
+      std::cerr << "replay_flight: package pole_quad not found (source devel/setup.bash) and "
+                   "no --config DIR given\n";
+      return 1;
+    }
+    config = pkg + "/config";
+  }
+  ev::ReplayParams params;
+  std::string error;
+  if (!ev::loadReplayConfig(config, &params, &error)) {
+    std::cerr << "replay_flight: " << error << "\n";
+    return 1;
+  }
+  try {
+    bag_out.open(out, rosbag::bagmode::Write);
+  } catch (const std::exception& e) {
+    std::cerr << "replay_flight: cannot write " << out << ": " << e.what() << "\n";
+    return 1;
+  }
+  std::unique_ptr<ev::FlightReplayer> replayer;
+  try {
+    replayer.reset(new ev::FlightReplayer(params));
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "replay_flight: " << e.what() << "\n";
+    return 1;
+  }
+
+  // Outputs are written at the record time of the message that produced them.
+  ros::Time now;
+  replayer->on_horizontal = [&](const ev::ReplayHorizontal& h) {
+    bag_out.write("/estimation/horizontal", now,
+                  filterState<6>(h.t, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"},
+                                 h.x, h.P, h.updates, h.rejections));
+  };
+  replayer->on_altitude = [&](const ev::ReplayAltitude& a) {
+    bag_out.write("/estimation/altitude", now,
+                  filterState<2>(a.t, {"z_m", "vz_mps"}, a.x, a.P, a.updates, a.rejections));
+  };
+  std_msgs::Header image_header;
+  replayer->on_lines = [&](const ev::ReplayLines& l) {
+    pole_quad::PoleLines m;
+    m.header = image_header;
+    m.status = static_cast<uint8_t>(l.result.status);
+    fillLine(l.result.lines[0], &m.left);
+    fillLine(l.result.lines[1], &m.right);
+    bag_out.write("/pole/lines", now, m);
+  };
+
+  const std::set<std::string> replaced = {"estimation/horizontal", "estimation/altitude",
+                                          "estimation/horizontal/odometry",
+                                          "estimation/altitude/odometry"};
+  std::uint64_t imu_refused = 0, images_refused = 0, copied = 0;
+  std::set<std::string> seen;
+  const auto wall0 = std::chrono::steady_clock::now();
+  double bag_span_s = 0.0;
+  try {
+    rosbag::View view(in);
+    bag_span_s = (view.getEndTime() - view.getBeginTime()).toSec();
+    for (const rosbag::MessageInstance& mi : view) {
+      const std::string topic = bareTopic(mi.getTopic());
+      seen.insert(topic);
+      now = mi.getTime();
+      if (topic == "mikrokopter/imu") {
+        const sensor_msgs::Imu::ConstPtr m = mi.instantiate<sensor_msgs::Imu>();
+        pole_quad::estimation::ImuSample s;
+        if (m && pole_quad::ros_conventions::imuSampleFromMsg(*m, imu_frame, &s)) {
+          replayer->imu(s);
+        } else {
+          ++imu_refused;
+        }
+      } else if (topic == "mikrokopter/sonar") {
+        const sensor_msgs::Range::ConstPtr m = mi.instantiate<sensor_msgs::Range>();
+        if (m) replayer->sonar(m->header.stamp.toSec(), m->range);
+      } else if (topic == "camera/image_raw" && retrack) {
+        const sensor_msgs::Image::ConstPtr m = mi.instantiate<sensor_msgs::Image>();
+        if (!m) continue;
+        image_header = m->header;
+        cv_bridge::CvImageConstPtr cv;
+        try {
+          cv = cv_bridge::toCvShare(m, sensor_msgs::image_encodings::MONO8);
+        } catch (const cv_bridge::Exception&) {
+          ++images_refused;  // the tracker counts the empty image as a bad image
+        }
+        replayer->image(m->header.stamp.toSec(), cv ? cv->image : cv::Mat());
+      } else if (topic == "pole/lines" && !retrack) {
+        const pole_quad::PoleLines::ConstPtr m = mi.instantiate<pole_quad::PoleLines>();
+        if (!m) continue;
+        pole_quad::estimation::LineMeasurement z;
+        z.stamp_s = m->header.stamp.toSec();
+        const pole_quad::PoleLine* edges[2] = {&m->left, &m->right};
+        for (int i = 0; i < 2; ++i) {
+          z.lines[i].alpha = edges[i]->alpha;
+          z.lines[i].beta = edges[i]->beta;
+          for (int k = 0; k < 4; ++k) z.covariance[i](k / 2, k % 2) = edges[i]->covariance[k];
+        }
+        bag_out.write(mi.getTopic(), now, mi);  // the replay consumed them unchanged
+        ++copied;
+        replayer->lines(z, m->status != pole_quad::PoleLines::STATUS_LOST);
+        continue;
+      }
+      // Pass-through, with the recorded outputs kept apart from the replayed ones.
+      if (replaced.count(topic) || (retrack && topic == "pole/lines")) {
+        bag_out.write("/recorded/" + topic, now, mi);
+      } else if (topic == "camera/image_raw" && !keep_images) {
+        continue;
+      } else {
+        bag_out.write(mi.getTopic(), now, mi, mi.getConnectionHeader());
+      }
+      ++copied;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "replay_flight: reading " << in_path << ": " << e.what() << "\n";
+    return 1;
+  }
+  bag_out.close();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const ev::ReplayCounters& c = replayer->counters();
+  int rc = 0;
+  for (const char* need : {"mikrokopter/imu", "mikrokopter/sonar"}) {
+    if (!seen.count(need)) {
+      std::cerr << "replay_flight: " << in_path << " has no " << need << "\n";
+      rc = 2;
+    }
+  }
+  const char* vision_topic = retrack ? "camera/image_raw" : "pole/lines";
+  if (!seen.count(vision_topic)) {
+    std::cerr << "replay_flight: " << in_path << " has no " << vision_topic
+              << (retrack ? " (record images, or replay without --retrack)" : "") << "\n";
+    rc = 2;
+  }
+  std::printf(
+      "replayed %s -> %s: %.1f s of flight in %.3f s wall (%.0fx real time)%s\n"
+      "  imu %llu (refused %llu), sonar %llu, %s %llu, images refused %llu, copied %llu\n"
+      "  horizontal: %llu published, %llu inits, %llu restarts, %llu init failures, "
+      "%llu cycles before the first IMU sample; altitude: %llu published, %llu restarts\n",
+      in_path.c_str(), out.c_str(), bag_span_s, wall_s, wall_s > 0 ? bag_span_s / wall_s : 0.0,
+      retrack ? " with re-tracking" : "", (unsigned long long)c.imu,
+      (unsigned long long)imu_refused, (unsigned long long)c.sonar,
+      retrack ? "frames" : "line sets", (unsigned long long)c.lines,
+      (unsigned long long)images_refused, (unsigned long long)copied,
+      (unsigned long long)c.horizontal_published, (unsigned long long)c.horizontal_inits,
+      (unsigned long long)c.horizontal_resets, (unsigned long long)c.init_failures,
+      (unsigned long long)c.cycles_without_imu, (unsigned long long)c.altitude_published,
+      (unsigned long long)c.altitude_resets);
+  return rc;
+}
