@@ -1,0 +1,118 @@
+// onboard_config_check.test: nodelets with a wrong value refuse to start (nothing advertised);
+// the standalone shells exit with status 2 and name the parameter and its value.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace {
+
+struct Outcome {
+  int status = -1;
+  std::string output;
+};
+
+// The directory of this test binary: devel/lib/pole_quad, where the shells are too (rosrun
+// is avoided: it searches the source tree, which may hold other workspaces).
+std::string toolDir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) return ".";
+  const std::string exe(buf, static_cast<std::size_t>(n));
+  return exe.substr(0, exe.rfind('/'));
+}
+
+// Runs one of the package's executables with a time limit, stdout and stderr together.
+Outcome run(const std::string& command) {
+  Outcome r;
+  FILE* p = ::popen(("timeout 20 " + toolDir() + "/" + command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 512> buf;
+  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
+  const int s = ::pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
+}
+
+bool advertised(const std::string& topic) {
+  ros::master::V_TopicInfo topics;
+  ros::master::getTopics(topics);
+  for (const auto& t : topics) {
+    if (t.name == topic) return true;
+  }
+  return false;
+}
+
+std::string configDir() {
+  std::string d;
+  ros::NodeHandle("~").param<std::string>("config_dir", d, "");
+  return d;
+}
+
+}  // namespace
+
+TEST(OnboardConfigCheck, NodeletsWithAWrongValueAdvertiseNothing) {
+  // The good altitude KF beside them comes up: the manager ran the loads.
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (ros::WallTime::now() < end && !advertised("/bad/estimation/altitude")) {
+    ros::WallDuration(0.1).sleep();
+  }
+  ASSERT_TRUE(advertised("/bad/estimation/altitude")) << "the valid nodelet did not start";
+  ros::WallDuration(1.0).sleep();  // the others were loaded at the same time
+  EXPECT_FALSE(advertised("/bad/pole/lines")) << "tracker with pole_diameter_m = -0.15";
+  EXPECT_FALSE(advertised("/bad/mikrokopter/attitude_thrust_command"))
+      << "controller with position_kp = -1";
+  EXPECT_FALSE(ros::service::exists("/bad/pole_controller/enable", false));
+  EXPECT_FALSE(advertised("/bad/mikrokopter/imu")) << "bridge with baud = 57601";
+  EXPECT_FALSE(ros::service::exists("/bad/mikrokopter_bridge/enable_external_control", false));
+}
+
+TEST(OnboardConfigCheck, StandaloneShellsExitWithStatusTwoAndNameTheValue) {
+  const std::string cfg = configDir();
+  ASSERT_FALSE(cfg.empty());
+  // A zero pole diameter (the EKF's range comes from it).
+  Outcome r =
+      run("horizontal_ekf __name:=bad_ekf _pole_diameter_m:=0.0 "
+          "_camera/fx:=270.0 _camera/fy:=270.0 _camera/u0:=160.0 _camera/v0:=120.0 "
+          "_camera/width:=320 _camera/height:=240");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("pole_diameter_m = 0 ("), std::string::npos) << r.output;
+  // A tracker without its calibration: no silent default camera any more.
+  r = run("pole_tracker __name:=bad_tracker _pole_diameter_m:=0.15");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/bad_tracker/camera/fx is not set"), std::string::npos) << r.output;
+  // A gain beyond its reconfigure range.
+  r = run("pole_controller __name:=bad_controller _velocity_kp:=25.0");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("velocity_kp = 25 (must be in [0, 20])"), std::string::npos) << r.output;
+  // The live camera streaming 640x480 with the shipped 320x240 calibration, and with none.
+  r =
+      run("camera_driver __name:=bad_camera _device:=/dev/pole_quad_none "
+          "_width:=640 _height:=480");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("calibrated for 320x240, but width x height = 640x480"),
+            std::string::npos)
+      << r.output;
+  r =
+      run("camera_driver __name:=bad_camera2 _device:=/dev/pole_quad_none "
+          "_camera_info_url:=file:///nonexistent/pole_quad_camera.yaml");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("(no calibration"), std::string::npos) << r.output;
+  // A baud rate no serial port takes.
+  r =
+      run("mikrokopter_bridge __name:=bad_bridge _device:=/dev/pole_quad_none "
+          "_baud:=57601");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("baud = 57601 ("), std::string::npos) << r.output;
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "onboard_config_check_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
