@@ -9,7 +9,7 @@ add_compile_options(-Wall -Wextra)
 set(POLE_QUAD_CATKIN_DEPS
   camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
   geometry_msgs image_transport message_generation nav_msgs nodelet pluginlib rosbag roscpp
-  sensor_msgs std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros)
+  sensor_msgs std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs)
 find_package(catkin REQUIRED COMPONENTS ${POLE_QUAD_CATKIN_DEPS})
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -96,6 +96,11 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 # ---------------------------------------------------------------- tests (make test)
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # Launch files: roslaunch-check resolves every package, node type, file and arg (with the
+  # default args; vehicle.launch's ground-station nodes need ground_station:=HOST).
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch/onboard.launch)
+  roslaunch_add_file_check(launch/vehicle.launch)
 
   file(GLOB POLE_QUAD_UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
   foreach(src ${POLE_QUAD_UNIT_TESTS})

@@ -28,6 +28,7 @@
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>visualization_msgs</depend>  <!-- the pole marker for rviz -->
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>tf2</depend>
@@ -44,6 +45,7 @@
   <depend>boost</depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>  <!-- roslaunch_add_file_check -->
   <test_depend>gtest</test_depend>
 
   <export>

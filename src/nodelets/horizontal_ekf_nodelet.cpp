@@ -20,6 +20,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/Marker.h>
 #include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -66,6 +67,23 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
 
     state_pub_ = nh.advertise<FilterState>("estimation/horizontal", 5);
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("estimation/horizontal/odometry", 5);
+    // The pole for rviz (rviz/pole_quad.rviz): a latched cylinder of the configured diameter
+    // standing on the origin of ~pole_frame, published once.
+    double marker_height_m = 3.0;
+    pnh.param("pole_marker_height_m", marker_height_m, marker_height_m);
+    marker_pub_ = nh.advertise<visualization_msgs::Marker>("estimation/pole_marker", 1, true);
+    visualization_msgs::Marker pole;
+    pole.header.frame_id = pole_frame_;
+    pole.ns = "pole";
+    pole.type = visualization_msgs::Marker::CYLINDER;
+    pole.action = visualization_msgs::Marker::ADD;
+    pole.pose.position.z = 0.5 * marker_height_m;  // REP-103 pole frame: z up
+    pole.pose.orientation.w = 1.0;
+    pole.scale.x = pole.scale.y = params_.pole.diameter_m;
+    pole.scale.z = marker_height_m;
+    pole.color.r = pole.color.g = pole.color.b = 0.8f;
+    pole.color.a = 1.0f;
+    marker_pub_.publish(pole);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     imu_sub_ = nh.subscribe("mikrokopter/imu", 10, &HorizontalEkfNodelet::imuCallback, this, hints);
     lines_sub_ = nh.subscribe("pole/lines", 5, &HorizontalEkfNodelet::linesCallback, this, hints);
@@ -251,7 +269,7 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
   uint64_t last_cycles_ = 0, last_imu_ = 0;
   ros::WallTime last_diag_;
 
-  ros::Publisher state_pub_, odom_pub_;
+  ros::Publisher state_pub_, odom_pub_, marker_pub_;
   ros::Subscriber imu_sub_, lines_sub_, altitude_sub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   boost::recursive_mutex reconfigure_mutex_;
