@@ -420,7 +420,10 @@ class SilSimulator {
     if (!pty_->isOpen()) active += "disconnect ";
     if (world_->absurdImuPending() > 0) active += "imu_absurd ";
     st.add("faults_active", active.empty() ? "none" : active);
-    if (!active.empty()) {
+    st.add("ground_contacts", w.ground_contacts);
+    if (world_->onGround()) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "vehicle on the ground (crashed)");
+    } else if (!active.empty()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "faults active: " + active);
     } else {
       st.summary(diagnostic_msgs::DiagnosticStatus::OK,

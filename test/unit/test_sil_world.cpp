@@ -248,3 +248,22 @@ TEST(SilWorld, BadTimesChangeNothing) {
   EXPECT_DOUBLE_EQ(w.time(), 1.0);
   EXPECT_TRUE(w.truth().position_m.allFinite());
 }
+
+TEST(SilWorld, TheGroundStopsAFallingVehicle) {
+  // Throttle cut under external control (what a controller fed absurd data might send): the
+  // vehicle falls 1 m and stops on the ground at height 0, counted as ground contact.
+  SilWorld w(SilWorldParams(), 11);
+  mikrokopter::AttitudeThrust c;
+  c.thrust = 0.0;
+  c.valid = true;
+  w.setExternControl(mikrokopter::externControlFromCommand(c, w.params().command, 0));
+  for (int k = 1; k <= 2000; ++k) w.step(k * 0.001, true);
+  EXPECT_TRUE(w.onGround());
+  EXPECT_GT(w.stats().ground_contacts, 100u);
+  EXPECT_NEAR(w.truth().position_m.z(), 0.0, 1e-3);
+  EXPECT_LT(w.truth().velocity_mps.norm(), 0.05);
+  // The pilot (hand-back) lifts it off again.
+  for (int k = 2001; k <= 12000; ++k) w.step(k * 0.001, false);
+  EXPECT_FALSE(w.onGround());
+  EXPECT_NEAR(w.truth().position_m.z(), w.params().start_position_m.z(), 0.1);
+}

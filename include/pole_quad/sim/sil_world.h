@@ -3,6 +3,8 @@
 // sonar (sensor_models.h), the front camera (pole_renderer.h) at the true pose, the RC pilot
 // (sil_pilot.h) who flies whenever external control is off, and the Vicon system (sil_vicon.h);
 // plus the camera and IMU faults of issue 9. No ROS, no clock: time is passed in as seconds.
+// The ground is at height 0 (W z = 0): a vehicle reaching it stops there, level and still, and
+// every such step is counted (stats().ground_contacts): the plant itself has no ground.
 #pragma once
 
 #include <Eigen/Dense>
@@ -41,6 +43,7 @@ struct SilWorldStats {
   std::uint64_t samples = 0, absurd_samples = 0;
   std::uint64_t hand_backs = 0;         // external -> pilot transitions
   std::uint64_t non_finite_inputs = 0;  // ExternControl values refused (none expected)
+  std::uint64_t ground_contacts = 0;    // steps ending at or below the ground (a crash)
 };
 
 class SilWorld {
@@ -83,6 +86,9 @@ class SilWorld {
   double time() const { return t_; }
   const PlantState& truth() const { return plant_.state(); }
   bool externalActive() const { return external_active_; }
+  // Touched the ground within the last 50 ms (the plant's vertical noise lifts it off by
+  // micrometres between contacts).
+  bool onGround() const { return t_ - ground_contact_t_ < 0.05; }
   const StickCommand& appliedSticks() const { return applied_; }
   const SilPilot& pilot() const { return pilot_; }
   const SilVicon& vicon() const { return vicon_; }
@@ -117,6 +123,7 @@ class SilWorld {
   double blank_until_s_ = -1e9, occlude_until_s_ = -1e9;
   double drop_fraction_ = 0.0, delay_max_s_ = 0.0;
   int absurd_pending_ = 0;
+  double ground_contact_t_ = -1e9;
   SilWorldStats stats_;
 };
 

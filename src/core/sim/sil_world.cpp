@@ -88,6 +88,15 @@ void SilWorld::step(double t_s, bool external_active) {
     }
     applied_ = cmd;
     plant_.step(dt, cmd);
+    if (plant_.state().position_m.z() >= 0.0) {
+      ground_contact_t_ = plant_.state().t;
+      // Sitting on the ground: at rest where it touched down (the plant restarts from rest
+      // there; with less than hover thrust it sinks below 0 again and is put back).
+      ++stats_.ground_contacts;
+      Eigen::Vector3d p = plant_.state().position_m;
+      p.z() = 0.0;
+      plant_.reset(p, plant_.state().t);
+    }
     t_ = plant_.state().t;
     accel_integral_ += plant_.state().accel_mps2 * dt;
     accel_time_s_ += dt;

@@ -1,0 +1,58 @@
+// sil_hover.test: the software-in-the-loop flight of launch/sim.launch. From the pilot's hover
+// 2 m out, enable both switches with a set-point 1.2 m from the pole axis at 1 m height; after
+// the approach, 20 s of servoing scored against the simulator's exact truth: control RMS of x,
+// y and height within bounds set from repeated runs, no frame lost by the tracker, never
+// closer to the pole than the controller's 0.6 m envelope, the mode servoing throughout.
+#include "sil_harness.h"
+
+namespace {
+constexpr double kStandoffM = -1.2, kHeightM = 1.0;
+constexpr double kSafetyRadiusM = 0.6;  // the controller's min_standoff_m
+}  // namespace
+
+TEST(SilHover, ServoHoldsTheStandoffFor20Seconds) {
+  sil_test::SilHarness h;
+  ASSERT_TRUE(h.waitForTracking(25.0)) << "the tracker never tracked the simulated pole";
+  h.setSetpoint(kStandoffM, 0.0, kHeightM);
+  h.sleep(0.3);
+  ASSERT_TRUE(h.enable());
+  ASSERT_TRUE(h.waitFor([&] { return h.mode() == "servoing"; }, 5.0)) << "mode " << h.mode();
+  const double t_enable = h.now();
+  // The approach: 0.8 m at the controller's 0.1 m/s velocity limit takes about 8 s.
+  ASSERT_TRUE(h.waitFor(
+      [&] {
+        const sil_test::TruthSample s = h.latestTruth();
+        return std::abs(s.x - kStandoffM) < 0.05 && std::abs(s.z - kHeightM) < 0.05;
+      },
+      20.0))
+      << "no arrival at the stand-off; now at x = " << h.latestTruth().x;
+  const double t0 = h.now() + 1.0;
+  h.sleep(21.0);
+  const double t1 = h.now();
+  const sil_test::SilHarness::Score s = h.score(t0, t1);
+  std::printf(
+      "sil_hover: approach %.1f s; over %.1f s (%d truth samples): RMS x %.4f y %.4f "
+      "z %.4f m, distance to the pole %.3f..%.3f m, lines %d (lost %d)\n",
+      t0 - 1.0 - t_enable, t1 - t0, s.n, s.rms_x, s.rms_y, s.rms_z, s.min_distance, s.max_distance,
+      h.linesBetween(t0, t1), h.linesLostBetween(t0, t1));
+  EXPECT_GT(s.n, 1800);  // 100 Hz truth
+  // Five runs gave RMS x 0.033-0.044 m, y 0.007-0.008 m, z 0.010-0.012 m (x carries the
+  // approach's residual and the 1-deg quantum of ExternControl's pitch); bounds ~1.6x the worst.
+  EXPECT_LT(s.rms_x, 0.070);
+  EXPECT_LT(s.rms_y, 0.020);
+  EXPECT_LT(s.rms_z, 0.030);
+  EXPECT_GT(s.min_distance, kSafetyRadiusM);
+  EXPECT_GT(s.min_distance, 1.0);
+  EXPECT_EQ(h.linesLostBetween(t_enable, t1), 0);
+  EXPECT_GT(h.linesBetween(t0, t1), 1800);  // 100 Hz lines
+  EXPECT_EQ(h.mode(), "servoing");
+  for (const auto& m : h.modes()) {
+    if (m.t > t_enable) EXPECT_EQ(m.mode, "servoing") << "at " << m.t;
+  }
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "sil_hover_test");
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,87 @@
+// sil_serial_drop.test: the serial link gone for 2 s in the middle of a servoed hover. The
+// simulated FlightCtrl's watchdog (no ExternControl for extern_timeout_s = 0.5 s) hands the
+// vehicle back to the RC pilot; the bridge reopens the device when it reappears and, external
+// control still being enabled (its LinkState keeps the switch across reconnections), the
+// stack's commands take over again without a new enable: the vehicle returns to the stand-off.
+// The controller, without IMU data its altitude estimate goes stale, reports handed_back and
+// returns to servoing by itself once the data flows again. Throughout the vehicle stays
+// outside the 0.6 m safety radius around the pole.
+#include <cstdlib>
+
+#include "sil_harness.h"
+
+namespace {
+constexpr double kStandoffM = -1.2, kHeightM = 1.0;
+constexpr double kSafetyRadiusM = 0.6;
+}  // namespace
+
+TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
+  sil_test::SilHarness h;
+  ASSERT_TRUE(h.waitForTracking(25.0));
+  ASSERT_TRUE(h.faultLinkUp(5.0));
+  h.setSetpoint(kStandoffM, 0.0, kHeightM);
+  h.sleep(0.3);
+  ASSERT_TRUE(h.enable());
+  ASSERT_TRUE(h.waitFor(
+      [&] {
+        const sil_test::TruthSample s = h.latestTruth();
+        return std::abs(s.x - kStandoffM) < 0.05 && std::abs(s.z - kHeightM) < 0.05;
+      },
+      20.0));
+  ASSERT_TRUE(
+      h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "True"; }, 3.0));
+  const std::string disconnects_before = h.diag("MikroKopter link", "disconnects");
+  const double t_fault = h.now();
+  h.inject("disconnect 2");
+  // The FC's watchdog: the pilot has the vehicle within a second.
+  EXPECT_TRUE(h.waitFor(
+      [&] {
+        return h.diag("sil_simulator", "external_control_active") == "False" &&
+               std::atoi(h.diag("sil_simulator", "hand_backs_to_pilot").c_str()) >= 1;
+      },
+      1.5))
+      << "external_control_active '" << h.diag("sil_simulator", "external_control_active")
+      << "', hand_backs '" << h.diag("sil_simulator", "hand_backs_to_pilot") << "'";
+  const double t_handback = h.now();
+  EXPECT_TRUE(
+      h.waitFor([&] { return h.diag("sil_simulator", "faults_active") == "disconnect "; }, 1.0));
+  // The bridge noticed and reconnects after the 2 s.
+  EXPECT_TRUE(h.waitFor(
+      [&] { return h.diag("MikroKopter link", "disconnects") != disconnects_before; }, 2.0));
+  ASSERT_TRUE(
+      h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "True"; }, 6.0))
+      << "external control never came back after the reconnection";
+  const double t_resumed = h.now();
+  // Back at the stand-off by the stack's own servo.
+  EXPECT_TRUE(h.waitFor(
+      [&] {
+        const sil_test::TruthSample s = h.latestTruth();
+        return std::abs(s.x - kStandoffM) < 0.05 && std::abs(s.y) < 0.05 &&
+               std::abs(s.z - kHeightM) < 0.05;
+      },
+      15.0))
+      << "not back at the stand-off: x " << h.latestTruth().x << " y " << h.latestTruth().y << " z "
+      << h.latestTruth().z;
+  const double t_end = h.now();
+  const sil_test::SilHarness::Score s = h.score(t_fault, t_end);
+  std::printf(
+      "sil_serial_drop: hand-back %.2f s after the fault, external control again %.2f s "
+      "after it, back at the stand-off %.2f s after it; distance to the pole "
+      "%.3f..%.3f m; mode %s\n",
+      t_handback - t_fault, t_resumed - t_fault, t_end - t_fault, s.min_distance, s.max_distance,
+      h.mode().c_str());
+  EXPECT_GT(t_resumed - t_fault, 1.9);  // not before the device is back
+  bool handed_back = false;
+  for (const auto& m : h.modes()) handed_back |= m.t > t_fault && m.mode == "handed_back";
+  EXPECT_TRUE(handed_back) << "the controller never reported the hand-back";
+  EXPECT_EQ(h.mode(), "servoing");
+  EXPECT_GT(s.min_distance, kSafetyRadiusM);
+  EXPECT_LT(s.max_distance, 2.5);
+  EXPECT_EQ(h.diag("MikroKopter link", "summary"), "streaming");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "sil_serial_drop_test");
+  return RUN_ALL_TESTS();
+}
