@@ -87,7 +87,7 @@ clean:
 # bag target needs the generated message headers, so `make fuzz` builds the workspace first.
 # Each target runs FUZZ_SECONDS from its committed seeds (test/fuzz/corpus/<target>/, only
 # read); new inputs and crash artifacts go to $(WS)/fuzz/<target>/; FUZZ_TARGETS picks some.
-# `make fuzz-merge` minimises the new inputs into the committed corpora (-merge=1);
+# `make fuzz-merge` adds to the committed corpora the new inputs that add coverage (-merge=1);
 # `make fuzz-seeds` rewrites the seeds. `make fuzz-mk` (the decoder alone, FUZZ_TIME seconds)
 # needs no workspace. `make test` runs each target for 15 s (the fuzz section of CMakeLists.txt).
 FUZZ_SECONDS ?= 20
@@ -112,10 +112,9 @@ fuzz: fuzz-build
 
 fuzz-merge: fuzz-build
 	@for t in $(FUZZ_TARGETS); do \
-	  rm -rf $(WS_ABS)/fuzz/merge_$$t && mkdir -p $(WS_ABS)/fuzz/merge_$$t $(WS_ABS)/fuzz/$$t/corpus; \
+	  mkdir -p $(WS_ABS)/fuzz/$$t/corpus; \
 	  $(FUZZ_BUILD)/fuzz_$$t -merge=1 -max_len=$$([ $$t = bag ] && echo 32768 || echo 4096) \
-	    $(WS_ABS)/fuzz/merge_$$t $(ROOT)/test/fuzz/corpus/$$t $(WS_ABS)/fuzz/$$t/corpus 2>&1 | tail -1; \
-	  rm -f $(ROOT)/test/fuzz/corpus/$$t/* && cp $(WS_ABS)/fuzz/merge_$$t/* $(ROOT)/test/fuzz/corpus/$$t/; \
+	    $(ROOT)/test/fuzz/corpus/$$t $(WS_ABS)/fuzz/$$t/corpus 2>&1 | tail -1; \
 	  echo "$$t: $$(ls $(ROOT)/test/fuzz/corpus/$$t | wc -l) files, $$(du -sh $(ROOT)/test/fuzz/corpus/$$t | cut -f1)"; \
 	done
 

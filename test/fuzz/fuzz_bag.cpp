@@ -7,7 +7,7 @@
 // deserialisation are the clear rejection of a corrupted bag; a crash, an ASan or UBSan
 // report, or an exception of another type is a finding. rosbag_storage is Debian's build,
 // not instrumented: libFuzzer's coverage is the harness's own (what was reached: bag opened,
-// which types instantiated, which exceptions), so mutations of the seeds do most of the work.
+// which types instantiated, which exceptions, and bag::checkBagBytes, which is instrumented).
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -33,6 +33,7 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
+#include "pole_quad/bag/bag_file_check.h"
 
 namespace {
 
@@ -76,6 +77,15 @@ class MemoryFile {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  // FINDING (upstream, rosbag_storage 1.15 / cpp_common): ros::Header::parse trusts a record
+  // header's field lengths and reads past the record (heap overflow within 7 executions;
+  // test/fuzz/findings/bag_header_field_overflow.bag). Our readers must run
+  // bag::checkBagBytes/checkBagFile first, as here; what it lets through is fuzzed below.
+  std::string why;
+  if (!pole_quad::bag::checkBagBytes(data, size, &why)) {
+    if (why.empty()) fail("bag check refused without saying why");
+    return 0;
+  }
   MemoryFile file(data, size);
   rosbag::Bag bag;
   try {

@@ -6,14 +6,15 @@
 //   2  config/pole_tracker.yaml's shape -> vision::VisionParams + camera + pole diameter,
 //   3  config/horizontal_ekf.yaml's shape -> estimation::HorizontalEkfParams,
 //   4  config/altitude_kf.yaml's shape -> estimation::AltitudeKfParams,
-// the config shapes parsed with yaml-cpp into the core's structs under the nodelet loaders'
-// key names. The core has no validate() on its parameter structs yet, so this harness holds
-// the ranges a loader must enforce (kRanges below: finite, positive where a sigma or a size,
-// probabilities in (0, 1)); a document outside them counts as rejected. What must hold: no
-// crash, no UB, no exception other than yaml-cpp's (the clear rejection of a malformed or
-// mistyped document); a calibration that parses has a K the camera driver can scale without
-// producing NaN for a positive image size; a config inside the ranges builds the component,
-// and one step with nominal inputs leaves its outputs finite.
+//   5  the three files, split at NUL bytes, through evaluation::loadReplayConfig (the replay
+//      tool's reader of config/, cv::FileStorage),
+// 2-4 parsed with yaml-cpp (as rosparam would hand them over) under the nodelet loaders' key
+// names. Every accepted set of parameters then goes through the start-up checks the nodelets
+// run (vision::validate, param_validation::validate): what must hold is no crash, no UB, no
+// exception other than yaml-cpp's (the clear rejection of a malformed or mistyped document), a
+// message for every refusal, and - the check of the checks - a configuration that validate()
+// accepts builds the tracker and filters, and one step with nominal inputs leaves their outputs
+// finite. A calibration that parses must give intrinsics the driver can scale.
 #include <camera_calibration_parsers/parse_ini.h>
 #include <camera_calibration_parsers/parse_yml.h>
 #include <yaml-cpp/yaml.h>
@@ -29,15 +30,22 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
+#include <fstream>
+
 #include "pole_quad/estimation/altitude_kf.h"
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/evaluation/replay_config.h"
 #include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/nodelets/param_validation.h"
 #include "pole_quad/vision/line_tracker.h"
 
 namespace est = pole_quad::estimation;
 namespace geometry = pole_quad::geometry;
 namespace vision = pole_quad::vision;
+namespace pv = pole_quad::param_validation;
 
 namespace {
 
@@ -46,26 +54,15 @@ void fail(const char* what) {
   std::abort();
 }
 
-// One key of a config file: where it goes and the range a loader must accept it in.
+// One key of a config file and where it goes. The range check is the product's validate().
 struct Key {
   const char* path;  // "a/b" for nested maps, as the nodelets' pnh.param names
-  std::function<bool(const YAML::Node&)> assign;  // throws YAML::Exception on a type mismatch
+  std::function<void(const YAML::Node&)> assign;  // throws YAML::Exception on a type mismatch
 };
 
 template <typename T>
-Key bind(const char* path, T* field, T lo, T hi) {
-  return Key{path, [field, lo, hi](const YAML::Node& n) {
-               const T v = n.as<T>();
-               if (!(v >= lo && v <= hi)) return false;  // NaN fails too
-               *field = v;
-               return true;
-             }};
-}
-Key bindBool(const char* path, bool* field) {
-  return Key{path, [field](const YAML::Node& n) {
-               *field = n.as<bool>();
-               return true;
-             }};
+Key bind(const char* path, T* field) {
+  return Key{path, [field](const YAML::Node& n) { *field = n.as<T>(); }};
 }
 
 // A node that is not there (IsDefined() false), for keys absent from the document.
@@ -92,25 +89,31 @@ YAML::Node lookup(const YAML::Node& root, const std::string& path) {
   }
 }
 
-// Applies every key present in the document; false if one is out of its range (a loader
-// must refuse to start). A key of the wrong type throws YAML::BadConversion.
+// Applies every key present in the document; false for a document that is not a map. A key
+// of the wrong type throws YAML::BadConversion.
 bool applyKeys(const YAML::Node& root, const std::vector<Key>& keys) {
   if (!root.IsMap()) return !root.IsDefined() || root.IsNull();  // empty file: all defaults
-  bool ok = true;
   for (const Key& k : keys) {
     const YAML::Node n = lookup(root, k.path);
-    if (n.IsDefined() && !n.IsNull()) ok = k.assign(n) && ok;
+    if (n.IsDefined() && !n.IsNull()) k.assign(n);
   }
-  return ok;
+  return true;
+}
+
+// The start-up checks' verdict: true when they accept; every refusal must say why.
+bool accepted(const pv::Errors& errors) {
+  for (const std::string& e : errors)
+    if (e.empty()) fail("validate() refused with an empty message");
+  return errors.empty();
 }
 
 void cameraKeys(geometry::CameraIntrinsics* c, std::vector<Key>* keys) {
-  keys->push_back(bind("camera/fx", &c->fx, 1e-3, 1e5));
-  keys->push_back(bind("camera/fy", &c->fy, 1e-3, 1e5));
-  keys->push_back(bind("camera/u0", &c->u0, 0.0, 1e5));
-  keys->push_back(bind("camera/v0", &c->v0, 0.0, 1e5));
-  keys->push_back(bind("camera/width", &c->width, 1, 8192));
-  keys->push_back(bind("camera/height", &c->height, 1, 8192));
+  keys->push_back(bind("camera/fx", &c->fx));
+  keys->push_back(bind("camera/fy", &c->fy));
+  keys->push_back(bind("camera/u0", &c->u0));
+  keys->push_back(bind("camera/v0", &c->v0));
+  keys->push_back(bind("camera/width", &c->width));
+  keys->push_back(bind("camera/height", &c->height));
 }
 
 // --- 0, 1: calibration files -----------------------------------------------------------------
@@ -180,39 +183,18 @@ void calibration(const std::string& text, bool ini) {
 }
 
 // --- 2: the tracker ---------------------------------------------------------------------------
-void tracker(const YAML::Node& root) {
-  vision::VisionParams p;
-  geometry::CameraIntrinsics camera;
-  double diameter_m = 0.15;
-  std::vector<Key> keys;
-  cameraKeys(&camera, &keys);
-  vision::BootstrapParams& b = p.bootstrap;
-  vision::TrackerParams& t = p.tracker;
-  keys.push_back(bind("pole_diameter_m", &diameter_m, 1e-3, 10.0));
-  keys.push_back(bind("canny_low", &b.canny_low, 0.0, 1e4));
-  keys.push_back(bind("canny_high", &b.canny_high, 0.0, 1e4));
-  keys.push_back(bind("min_votes_fraction", &b.min_votes_fraction, 0.0, 1.0));
-  keys.push_back(bind("max_tilt_deg", &b.max_tilt_deg, 0.0, 80.0));
-  keys.push_back(bind("min_range_m", &b.min_range_m, 1e-3, 100.0));
-  keys.push_back(bind("max_range_m", &b.max_range_m, 1e-3, 100.0));
-  keys.push_back(bind("min_band_contrast_grey", &b.min_band_contrast_grey, 0.0, 255.0));
-  keys.push_back(bind("min_confidence", &b.min_confidence, 0.0, 1.0));
-  keys.push_back(bind("samples_per_line", &t.samples_per_line, 2, 1000));
-  keys.push_back(bind("search_half_length_px", &t.search_half_length_px, 1, 200));
-  keys.push_back(bind("ransac_threshold_px", &t.ransac_threshold_px, 1e-3, 100.0));
-  keys.push_back(bind("ransac_max_iterations", &t.ransac_max_iterations, 1, 5000));
-  keys.push_back(bind("min_gradient", &t.min_gradient, 0.0, 1e4));
-  keys.push_back(bind("min_inlier_ratio", &t.min_inlier_ratio, 0.0, 1.0));
-  keys.push_back(bind("min_inliers", &t.min_inliers, 2, 1000));
-  keys.push_back(bind("max_pair_angle_deg", &t.max_pair_angle_deg, 0.0, 90.0));
-  keys.push_back(bind("max_width_change_px", &t.max_width_change_px, 0.0, 1e4));
-  if (!applyKeys(root, keys)) return;
-  if (!(camera.u0 <= camera.width && camera.v0 <= camera.height)) return;
-  if (b.min_range_m > b.max_range_m || b.canny_low > b.canny_high) return;
-  // Inside the ranges: the tracker builds and one frame (a drawn pole at the centre, the size
-  // the config names, capped) gives a valid result or a LOST with a reason.
+// What the tracker nodelet checks at start; when it accepts, the tracker must build and a frame
+// (a drawn pole at the centre, of the size the config names) give lines or a LOST with a reason.
+void exerciseTracker(const vision::VisionParams& p, const geometry::CameraIntrinsics& camera,
+                     double diameter_m) {
+  pv::Errors e = vision::validate(p);
+  pv::append(&e, pv::validate(camera));
+  geometry::PoleParams pole;
+  pole.diameter_m = diameter_m;
+  pv::append(&e, pv::validate(pole));
+  if (!accepted(e)) return;
   if (std::int64_t(camera.width) * camera.height > (1 << 20)) return;  // time, not validity
-  vision::LineTracker tr(p, camera, diameter_m);
+  vision::LineTracker tr(p, camera, diameter_m);  // throws only for ViSP when not built in
   cv::Mat img(camera.height, camera.width, CV_8UC1, cv::Scalar(200));
   const int w = std::max(1, camera.width / 10), u = camera.width / 2 - w / 2;
   img(cv::Rect(std::max(0, u), 0, std::min(w, camera.width - std::max(0, u)), camera.height)) = 40;
@@ -223,36 +205,46 @@ void tracker(const YAML::Node& root) {
     } else {
       for (const vision::LineMeasurement& m : r.lines)
         if (!std::isfinite(m.line.alpha + m.line.beta) || !m.covariance.allFinite())
-          fail("tracker: non-finite line from a config inside the ranges");
+          fail("tracker: non-finite line from a config validate() accepted");
     }
   }
 }
 
-// --- 3: the horizontal EKF --------------------------------------------------------------------
-void horizontalEkf(const YAML::Node& root) {
-  est::HorizontalEkfParams p;
+void tracker(const YAML::Node& root) {
+  vision::VisionParams p;
+  geometry::CameraIntrinsics camera;
+  double diameter_m = 0.15;
   std::vector<Key> keys;
-  cameraKeys(&p.camera, &keys);
-  keys.push_back(bind("pole_diameter_m", &p.pole.diameter_m, 1e-3, 10.0));
-  keys.push_back(bind("accel_noise_density", &p.accel_noise_density, 1e-6, 100.0));
-  keys.push_back(bind("euler_rate_noise_density", &p.euler_rate_noise_density, 1e-6, 100.0));
-  keys.push_back(bind("position_random_walk", &p.position_random_walk, 0.0, 100.0));
-  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk, 0.0, 100.0));
-  keys.push_back(bind("attitude_random_walk", &p.attitude_random_walk, 0.0, 100.0));
-  keys.push_back(bind("line_alpha_sigma_rad", &p.line_alpha_sigma_rad, 1e-6, 10.0));
-  keys.push_back(bind("line_beta_sigma_px", &p.line_beta_sigma_px, 1e-4, 1e4));
-  keys.push_back(bindBool("use_tracker_covariance", &p.use_tracker_covariance));
-  keys.push_back(bind("line_sigma_floor_fraction", &p.line_sigma_floor_fraction, 0.0, 1.0));
-  keys.push_back(bind("imu_attitude_sigma_rad", &p.imu_attitude_sigma_rad, 1e-6, 10.0));
-  keys.push_back(bind("yaw_sigma_rad", &p.yaw_sigma_rad, 0.0, 10.0));
-  keys.push_back(bind("gate_probability", &p.gate_probability, 1e-6, 1.0 - 1e-12));
-  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s, 1e-4, 60.0));
-  keys.push_back(bind("initial_position_sigma_m", &p.initial_position_sigma_m, 1e-6, 100.0));
-  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps, 1e-6, 100.0));
-  keys.push_back(bind("initial_attitude_sigma_rad", &p.initial_attitude_sigma_rad, 1e-6, 10.0));
-  keys.push_back(bind("gravity_mps2", &p.gravity_mps2, 0.0, 100.0));
+  cameraKeys(&camera, &keys);
+  vision::BootstrapParams& b = p.bootstrap;
+  vision::TrackerParams& t = p.tracker;
+  keys.push_back(bind("pole_diameter_m", &diameter_m));
+  keys.push_back(bind("canny_low", &b.canny_low));
+  keys.push_back(bind("canny_high", &b.canny_high));
+  keys.push_back(bind("min_votes_fraction", &b.min_votes_fraction));
+  keys.push_back(bind("max_tilt_deg", &b.max_tilt_deg));
+  keys.push_back(bind("min_range_m", &b.min_range_m));
+  keys.push_back(bind("max_range_m", &b.max_range_m));
+  keys.push_back(bind("min_band_contrast_grey", &b.min_band_contrast_grey));
+  keys.push_back(bind("min_confidence", &b.min_confidence));
+  keys.push_back(bind("samples_per_line", &t.samples_per_line));
+  keys.push_back(bind("search_half_length_px", &t.search_half_length_px));
+  keys.push_back(bind("ransac_threshold_px", &t.ransac_threshold_px));
+  keys.push_back(bind("ransac_max_iterations", &t.ransac_max_iterations));
+  keys.push_back(bind("min_gradient", &t.min_gradient));
+  keys.push_back(bind("min_inlier_ratio", &t.min_inlier_ratio));
+  keys.push_back(bind("min_inliers", &t.min_inliers));
+  keys.push_back(bind("max_pair_angle_deg", &t.max_pair_angle_deg));
+  keys.push_back(bind("max_width_change_px", &t.max_width_change_px));
   if (!applyKeys(root, keys)) return;
-  if (!(p.camera.u0 <= p.camera.width && p.camera.v0 <= p.camera.height)) return;
+  exerciseTracker(p, camera, diameter_m);
+}
+
+// --- 3: the horizontal EKF --------------------------------------------------------------------
+// What the EKF nodelet checks at start; when it accepts, five cycles at 1 m in front of the
+// pole (level, at rest, the edges as the camera sees them) must leave state and covariance finite.
+void exerciseEkf(const est::HorizontalEkfParams& p) {
+  if (!accepted(pv::validate(p))) return;
   est::HorizontalEkf ekf(p);
   est::HorizontalEkf::State x = est::HorizontalEkf::State::Zero();
   x(0) = -1.0;  // 1 m in front of the pole, level, at rest
@@ -268,27 +260,41 @@ void horizontalEkf(const YAML::Node& root) {
     z.lines = view.lines;
     ekf.step(imu.stamp_s, imu, seen ? &z : nullptr);
     if (!ekf.state().allFinite() || !ekf.covariance().allFinite())
-      fail("EKF: non-finite state or covariance from a config inside the ranges");
+      fail("EKF: non-finite state or covariance from a config validate() accepted");
   }
 }
 
-// --- 4: the altitude KF -----------------------------------------------------------------------
-void altitudeKf(const YAML::Node& root) {
-  est::AltitudeKfParams p;
+void horizontalEkf(const YAML::Node& root) {
+  est::HorizontalEkfParams p;
   std::vector<Key> keys;
-  keys.push_back(bind("accel_noise_density", &p.accel_noise_density, 1e-6, 100.0));
-  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk, 0.0, 100.0));
-  keys.push_back(bind("sonar_sigma_m", &p.sonar_sigma_m, 1e-6, 10.0));
-  keys.push_back(bind("sonar_min_range_m", &p.sonar_min_range_m, 0.0, 100.0));
-  keys.push_back(bind("sonar_max_range_m", &p.sonar_max_range_m, 0.0, 100.0));
-  keys.push_back(bind("max_tilt_rad", &p.max_tilt_rad, 0.0, 1.5));
-  keys.push_back(bind("gate_probability", &p.gate_probability, 1e-6, 1.0 - 1e-12));
-  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s, 1e-4, 60.0));
-  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps, 1e-6, 100.0));
-  keys.push_back(bind("gravity_mps2", &p.gravity_mps2, 0.0, 100.0));
-  keys.push_back(bind("sonar_scale", &p.sonar_scale, 1e-3, 1e3));
-  keys.push_back(bind("sonar_offset_m", &p.sonar_offset_m, -10.0, 10.0));
+  cameraKeys(&p.camera, &keys);
+  keys.push_back(bind("pole_diameter_m", &p.pole.diameter_m));
+  keys.push_back(bind("accel_noise_density", &p.accel_noise_density));
+  keys.push_back(bind("euler_rate_noise_density", &p.euler_rate_noise_density));
+  keys.push_back(bind("position_random_walk", &p.position_random_walk));
+  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk));
+  keys.push_back(bind("attitude_random_walk", &p.attitude_random_walk));
+  keys.push_back(bind("line_alpha_sigma_rad", &p.line_alpha_sigma_rad));
+  keys.push_back(bind("line_beta_sigma_px", &p.line_beta_sigma_px));
+  keys.push_back(bind("use_tracker_covariance", &p.use_tracker_covariance));
+  keys.push_back(bind("line_sigma_floor_fraction", &p.line_sigma_floor_fraction));
+  keys.push_back(bind("imu_attitude_sigma_rad", &p.imu_attitude_sigma_rad));
+  keys.push_back(bind("yaw_sigma_rad", &p.yaw_sigma_rad));
+  keys.push_back(bind("gate_probability", &p.gate_probability));
+  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s));
+  keys.push_back(bind("initial_position_sigma_m", &p.initial_position_sigma_m));
+  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps));
+  keys.push_back(bind("initial_attitude_sigma_rad", &p.initial_attitude_sigma_rad));
+  keys.push_back(bind("gravity_mps2", &p.gravity_mps2));
   if (!applyKeys(root, keys)) return;
+  exerciseEkf(p);
+}
+
+// --- 4: the altitude KF -----------------------------------------------------------------------
+// What the altitude nodelet checks at start; when it accepts, five predict + sonar steps at
+// mid range must leave state and covariance finite.
+void exerciseAltitude(const est::AltitudeKfParams& p) {
+  if (!accepted(pv::validate(p))) return;
   est::AltitudeKf kf(p);
   const double range = 0.5 * (p.sonar_min_range_m + p.sonar_max_range_m);
   kf.initializeFromSonar(0.0, range, 0.0, 0.0);
@@ -296,20 +302,72 @@ void altitudeKf(const YAML::Node& root) {
     kf.predict(0.01 * k, 0.0);
     kf.updateSonar(0.01 * k, range, 0.0, 0.0);
     if (!kf.state().allFinite() || !kf.covariance().allFinite())
-      fail("altitude KF: non-finite state or covariance from a config inside the ranges");
+      fail("altitude KF: non-finite state or covariance from a config validate() accepted");
   }
+}
+
+void altitudeKf(const YAML::Node& root) {
+  est::AltitudeKfParams p;
+  std::vector<Key> keys;
+  keys.push_back(bind("accel_noise_density", &p.accel_noise_density));
+  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk));
+  keys.push_back(bind("sonar_sigma_m", &p.sonar_sigma_m));
+  keys.push_back(bind("sonar_min_range_m", &p.sonar_min_range_m));
+  keys.push_back(bind("sonar_max_range_m", &p.sonar_max_range_m));
+  keys.push_back(bind("max_tilt_rad", &p.max_tilt_rad));
+  keys.push_back(bind("gate_probability", &p.gate_probability));
+  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s));
+  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps));
+  keys.push_back(bind("gravity_mps2", &p.gravity_mps2));
+  keys.push_back(bind("sonar_scale", &p.sonar_scale));
+  keys.push_back(bind("sonar_offset_m", &p.sonar_offset_m));
+  if (!applyKeys(root, keys)) return;
+  exerciseAltitude(p);
+}
+
+// --- 5: the replay tool's reader ----------------------------------------------------------------
+// The three documents (split at NUL bytes) as DIR/{pole_tracker,horizontal_ekf,altitude_kf}.yaml
+// in a private directory under /dev/shm, read by evaluation::loadReplayConfig.
+void replay(const std::string& text) {
+  static std::string dir;
+  if (dir.empty()) {
+    char tmpl[] = "/dev/shm/fuzz_config_yaml.XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) fail("mkdtemp");
+    dir = tmpl;
+  }
+  const char* names[] = {"pole_tracker.yaml", "horizontal_ekf.yaml", "altitude_kf.yaml"};
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = std::min(text.find('\0', start), text.size());
+    std::ofstream(dir + "/" + names[i], std::ios::binary | std::ios::trunc)
+        << text.substr(std::min(start, text.size()), end - std::min(start, text.size()));
+    start = end + 1;
+  }
+  pole_quad::evaluation::ReplayParams rp;
+  std::string error;
+  if (!pole_quad::evaluation::loadReplayConfig(dir, &rp, &error)) {
+    if (error.empty()) fail("loadReplayConfig refused without saying why");
+    return;
+  }
+  exerciseTracker(rp.vision, rp.camera, rp.pole_diameter_m);
+  exerciseEkf(rp.ekf);
+  exerciseAltitude(rp.altitude);
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
-  const int what = data[0] % 5;
+  const int what = data[0] % 6;
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   if (what <= 1) {
     // camera_calibration_parsers reports its own errors (returns false); an exception out of
     // it would reach the camera driver's onInit.
     calibration(text, what == 1);
+    return 0;
+  }
+  if (what == 5) {
+    replay(text);  // cv::FileStorage's own errors are caught inside loadReplayConfig
     return 0;
   }
   YAML::Node root;
