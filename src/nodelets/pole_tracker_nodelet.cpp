@@ -4,8 +4,8 @@
 // for predicted search lines; pub pole/lines (pole_quad/PoleLines) with the IMAGE'S header
 // unchanged, one message per image (status LOST included, so the EKF runs its IMU-only step).
 // Parameters: config/pole_tracker.yaml (backend ransac|visp, camera/*, tracker and bootstrap
-// thresholds); cfg/PoleTracker.cfg tunes the thresholds in flight: the core tracker has no
-// setParams, so a change rebuilds it before the next frame (which then bootstraps).
+// thresholds); cfg/PoleTracker.cfg tunes the thresholds in flight: a change is handed to
+// LineTracker::setParams before the next frame, which keeps the track (no re-bootstrap).
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -63,8 +63,18 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
         std::make_unique<dynamic_reconfigure::Server<PoleTrackerConfig>>(reconfigure_mutex_, pnh);
     reconfigure_->setCallback([this](PoleTrackerConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
-      nodelets_ros::applyConfig(c, &params_);
       use_prediction_ = c.use_prediction;
+      vision::VisionParams candidate = params_;
+      nodelets_ros::applyConfig(c, &candidate);
+      // The .cfg ranges clamp each value; the pairs (e.g. min_inliers <= samples_per_line)
+      // are checked here, and a refused set keeps the running one.
+      const std::vector<std::string> errors = vision::validate(candidate);
+      for (const std::string& e : errors) {
+        NODELET_ERROR("pole tracker: reconfigure refused: %s; keeping the running parameters",
+                      e.c_str());
+      }
+      if (!errors.empty()) return;
+      params_ = candidate;
       rebuild_ = true;
     });
 
@@ -97,7 +107,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     if (rebuild_) {
       rebuild_ = false;
       try {
-        tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
+        tracker_->setParams(params_);
         ++rebuilds_;
       } catch (const std::invalid_argument& e) {
         NODELET_ERROR("pole tracker: new parameters refused (%s); keeping the old ones", e.what());
@@ -159,7 +169,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     st.add("max_processing_ms", 1e3 * processing_max_s_);
     st.add("track_status", vision::toString(last_status_));
     st.add("last_reject_reason", vision::toString(last_reason_));
-    // Counters since the last (re)build of the core tracker (a reconfigure rebuilds it).
+    // Counters since start (a reconfigure keeps the tracker and its counters).
     st.add("frames", c.frames);
     st.add("tracking", c.tracking);
     st.add("bootstrapped", c.bootstrapped);
@@ -170,7 +180,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     st.add("rejected_pair_geometry", c.rejected_pair_geometry);
     st.add("rejected_backend_error", c.rejected_backend_error);
     st.add("predicted_frames", predicted_frames_);
-    st.add("tracker_rebuilds", rebuilds_);
+    st.add("reconfigures_applied", rebuilds_);
     if (last_diag_.isZero() || frames_since_diag_ == 0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no images");
     } else if (last_status_ == vision::TrackStatus::kLost) {

@@ -309,3 +309,55 @@ TEST(VisionParamsValidation, DefaultsPassAndEachBadValueIsNamed) {
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].rfind("min_gradient = nan (", 0), 0u) << e[0];
 }
+
+// setParams: a reconfigure keeps the track (the next frame is tracked, not bootstrapped) and
+// the new thresholds apply from that frame.
+TEST(LineTracker, SetParamsKeepsTheTrackAndAppliesTheNewThresholds) {
+  const geometry::CameraIntrinsics cam;
+  sim::PoleRenderer renderer(cam, geometry::PoleParams(), sim::RenderParams(), 1);
+  const sim::SinusoidalMotion motion;
+  std::mt19937 rng(9);
+  vision::LineTracker tracker(vision::VisionParams(), cam, 0.15);
+  auto frame = [&](int k) {
+    const sim::VehiclePose q = motion.at(0.01 * k);
+    sim::RenderedFrame f;
+    renderer.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
+                                                             q.pitch_rad, q.yaw_rad),
+                    rng, &f);
+    return f;
+  };
+  for (int k = 0; k < 50; ++k) tracker.update(frame(k).image);
+  ASSERT_TRUE(tracker.tracking());
+  const uint64_t attempts = tracker.counters().bootstrap_attempts;
+
+  vision::VisionParams p;
+  p.tracker.samples_per_line = 40;  // fewer samples, a wider RANSAC threshold
+  p.tracker.ransac_threshold_px = 0.5;
+  tracker.setParams(p);
+  EXPECT_EQ(tracker.params().tracker.samples_per_line, 40);
+  int wrong = 0;
+  for (int k = 50; k < 150; ++k) {
+    const sim::RenderedFrame f = frame(k);
+    const auto r = tracker.update(f.image);
+    ASSERT_TRUE(r.valid()) << "frame " << k;
+    if (k == 50) {
+      EXPECT_EQ(r.status, vision::TrackStatus::kTracking) << "re-bootstrapped";
+    }
+    if (!correct(r, f)) ++wrong;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(tracker.counters().bootstrap_attempts, attempts);
+
+  // Thresholds that cannot hold the track (more inliers than samples can give) apply at once.
+  vision::VisionParams strict = p;
+  strict.tracker.samples_per_line = 20;
+  strict.tracker.min_inliers = 30;
+  tracker.setParams(strict);
+  EXPECT_FALSE(tracker.update(frame(150).image).valid());
+
+  // The backend is not a reconfigurable choice: refused, the tracker unchanged.
+  vision::VisionParams visp = p;
+  visp.backend = vision::TrackerBackend::kVisp;
+  EXPECT_THROW(tracker.setParams(visp), std::invalid_argument);
+  EXPECT_EQ(tracker.params().tracker.min_inliers, 30);
+}

@@ -34,6 +34,14 @@ class LineTracker {
                      const std::array<geometry::ImageLine, 2>* predicted = nullptr);
 
   void reset();  // forget the track: the next frame bootstraps
+
+  // New thresholds (dynamic_reconfigure) without losing the track: the bootstrap and the
+  // backend are rebuilt with the new parameters, and while tracking the new backend is
+  // restarted at the next frame on the current lines (with the edge polarity the bootstrap
+  // found), so that frame is tracked, not bootstrapped. Throws std::invalid_argument when
+  // the backend would change (build a new tracker for that); the tracker is then unchanged.
+  void setParams(const VisionParams& params);
+  const VisionParams& params() const { return params_; }
   bool tracking() const { return tracking_; }
   const TrackerCounters& counters() const { return counters_; }
   const TrackResult& last() const { return last_; }
@@ -46,10 +54,13 @@ class LineTracker {
 
   VisionParams params_;
   geometry::CameraIntrinsics camera_;
+  double pole_diameter_m_;
   PoleBootstrap bootstrap_;
   std::unique_ptr<LineTrackerBackend> backend_;
   bool tracking_ = false;
   std::array<geometry::ImageLine, 2> lines_;
+  std::array<int, 2> signs_{{0, 0}};  // edge gradient signs of the current track
+  bool restart_backend_ = false;      // setParams while tracking: re-seed at the next frame
   double width_px_ = 0.0;
   TrackResult last_;
   BootstrapResult last_bootstrap_;

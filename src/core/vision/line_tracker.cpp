@@ -43,6 +43,7 @@ LineTracker::LineTracker(const VisionParams& params, const geometry::CameraIntri
                          double pole_diameter_m)
     : params_(params),
       camera_(camera),
+      pole_diameter_m_(pole_diameter_m),
       bootstrap_(params.bootstrap, camera, pole_diameter_m),
       backend_(makeBackend(params.backend, params.tracker, camera)) {
   if (!camera.valid()) throw std::invalid_argument("LineTracker: invalid camera intrinsics");
@@ -51,6 +52,19 @@ LineTracker::LineTracker(const VisionParams& params, const geometry::CameraIntri
 }
 
 void LineTracker::reset() { tracking_ = false; }
+
+void LineTracker::setParams(const VisionParams& params) {
+  if (params.backend != params_.backend) {
+    throw std::invalid_argument("LineTracker::setParams: the backend cannot change in flight");
+  }
+  std::unique_ptr<LineTrackerBackend> backend =
+      makeBackend(params.backend, params.tracker, camera_);
+  if (!backend) throw std::invalid_argument("LineTracker::setParams: backend not available");
+  bootstrap_ = PoleBootstrap(params.bootstrap, camera_, pole_diameter_m_);
+  backend_ = std::move(backend);
+  params_ = params;
+  restart_backend_ = tracking_;
+}
 
 TrackResult LineTracker::lose(RejectReason reason) {
   TrackResult r;
@@ -115,6 +129,8 @@ TrackResult LineTracker::update(const cv::Mat& image,
     centres = last_bootstrap_.lines;
     width_px_ = 0.0;  // no width history: the bootstrap's own width prior applied
     backend_->start(image, centres, last_bootstrap_.signs);
+    signs_ = last_bootstrap_.signs;
+    restart_backend_ = false;
     bootstrapped = true;
     result.bootstrap_confidence = last_bootstrap_.confidence;
   } else if (predicted != nullptr && std::isfinite((*predicted)[0].alpha + (*predicted)[0].beta +
@@ -123,6 +139,11 @@ TrackResult LineTracker::update(const cv::Mat& image,
     result.used_prediction = true;
   }
 
+  if (restart_backend_) {
+    // New parameters while tracking: seed the new backend on the lines it takes over.
+    backend_->start(image, lines_, signs_);
+    restart_backend_ = false;
+  }
   std::array<EdgeEstimate, 2> edges;
   try {
     backend_->track(image, centres, &edges);
