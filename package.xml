@@ -28,7 +28,8 @@
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
-  <depend>visualization_msgs</depend>  <!-- the pole marker for rviz -->
+  <build_depend>visualization_msgs</build_depend>  <!-- the EKF nodelet's pole marker; not exported -->
+  <exec_depend>visualization_msgs</exec_depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>tf2</depend>
