@@ -9,12 +9,19 @@
 #include <std_msgs/Int16MultiArray.h>
 #include <std_srvs/SetBool.h>
 
+#include <dirent.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -82,6 +89,51 @@ class Harness {
   ros::Subscriber latency_sub_, ext_sub_, diag_sub_;
 };
 
+// True when /proc/<pid>/<file> holds the NUL-separated entry `entry`.
+bool procHas(const std::string& pid, const std::string& file, const std::string& entry) {
+  std::ifstream f("/proc/" + pid + "/" + file);
+  std::string arg;
+  while (std::getline(f, arg, '\0')) {
+    if (arg == entry) return true;
+  }
+  return false;
+}
+
+// The pid of the process started with __name:=<name> under this test's master (other
+// tests may run their own stacks beside this one), or -1.
+int findProcess(const std::string& name) {
+  const char* master = std::getenv("ROS_MASTER_URI");
+  DIR* d = ::opendir("/proc");
+  if (!d || !master) return -1;
+  int pid = -1;
+  while (dirent* e = ::readdir(d)) {
+    if (std::atoi(e->d_name) <= 0) continue;
+    if (procHas(e->d_name, "cmdline", "__name:=" + name) &&
+        procHas(e->d_name, "environ", std::string("ROS_MASTER_URI=") + master)) {
+      pid = std::atoi(e->d_name);
+      break;
+    }
+  }
+  ::closedir(d);
+  return pid;
+}
+
+// User + system CPU time of a process [s] (fields 14 and 15 of /proc/<pid>/stat).
+double cpuSeconds(int pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::size_t close = stat.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return std::nan("");
+  std::istringstream rest(stat.substr(close + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
 double nearestRank(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const std::size_t rank = std::max<std::size_t>(1, std::ceil(q * v.size()));
@@ -125,7 +177,12 @@ TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
   ASSERT_TRUE(call("/pole_controller/enable", true));
   ASSERT_TRUE(call("/mikrokopter/mikrokopter_bridge/enable_external_control", true));
   const double measure_s = 6.0;
+  // CPU of the whole onboard stack (one manager: tracker, EKF, KF, controller, bridge).
+  const int manager = findProcess("onboard_manager");
+  const double cpu0 = manager > 0 ? cpuSeconds(manager) : std::nan("");
+  const ros::WallTime wall0 = ros::WallTime::now();
   h.stream(frames, measure_s);
+  const double cpu_fraction = (cpuSeconds(manager) - cpu0) / (ros::WallTime::now() - wall0).toSec();
   ASSERT_TRUE(call("/pole_controller/enable", false));
   ros::WallDuration(0.3).sleep();  // the last samples, then a fresh diagnostics round
   const ros::WallTime asked = ros::WallTime::now();
@@ -162,6 +219,11 @@ TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
       "median %s ms, p99 %s ms)\n",
       1e3 * median, 1e3 * p99, 1e3 * max, lat.size(), h.images_, diag["latency_median_ms"].c_str(),
       diag["latency_p99_ms"].c_str());
+  std::printf("onboard manager CPU at 100 Hz: %.1f%% of one core (issue 6 target < 10%%)\n",
+              100.0 * cpu_fraction);
+  // Loose bound: the machine is shared; the figure is what the report quotes.
+  EXPECT_GT(manager, 0) << "onboard_manager process not found";
+  EXPECT_LT(cpu_fraction, 0.5);
   // Bounds: the issue's target is p99 <= 2 ms on an idle machine; this test runs beside
   // builds on two shared cores, so it holds the median to 3 ms and the p99 to 15 ms (repeated
   // runs here: see the README's Timing table).
