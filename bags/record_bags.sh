@@ -14,11 +14,15 @@ export PATH=/usr/bin:/bin:$PATH
 source "$WS/devel/setup.bash"
 export ROS_HOME=${ROS_HOME:-$WS/ros_home}
 OUT=${OUT:-$HERE}
-PORT=${PORT:-11471}
+PORT=${PORT:-$((12000 + RANDOM % 3000))}  # not 11311: other simulations may run
 export ROS_MASTER_URI=http://localhost:$PORT
 
-wait_topic() {  # topic timeout_s
-  timeout "$2" rostopic echo -n 1 "$1" > /dev/null
+wait_topic() {  # topic timeout_s: the master may not be up yet
+  local end=$((SECONDS + $2))
+  until timeout 5 rostopic echo -n 1 "$1" > /dev/null 2>&1; do
+    [ $SECONDS -lt $end ] || { echo "no $1 within $2 s" >&2; return 1; }
+    sleep 1
+  done
 }
 
 record() {  # name camera_rate seed mission images record_s [fault_at_s fault]
@@ -27,10 +31,11 @@ record() {  # name camera_rate seed mission images record_s [fault_at_s fault]
   roslaunch -p "$PORT" pole_quad sim.launch camera_rate:="$rate" seed:="$seed" \
     link_path:=/tmp/pole_quad_bags_tty_$PORT > "$OUT/.$name.sim.log" 2>&1 &
   local sim=$!
-  wait_topic /estimation/horizontal 60
+  trap 'kill -INT $sim 2> /dev/null' EXIT
+  wait_topic /estimation/horizontal 90
   rm -f "$OUT/.$name"_*.bag "$OUT/.$name"_*.bag.active
   roslaunch -p "$PORT" pole_quad record.launch prefix:="$OUT/.$name" images:="$images" \
-    compression:=bz2 > "$OUT/.$name.rec.log" 2>&1 &
+    compression:=bz2 minimal:=true > "$OUT/.$name.rec.log" 2>&1 &
   local rec=$!
   sleep 2
   local t0=$SECONDS
@@ -38,7 +43,8 @@ record() {  # name camera_rate seed mission images record_s [fault_at_s fault]
     sleep "$record_s"  # the pilot's hover only
   else
     rosparam load "$HERE/missions/$mission.yaml" /mission
-    rosrun pole_quad mission __name:=mission > "$OUT/.$name.mission.log" 2>&1 &
+    # Not rosrun: other workspaces linked under the source tree make its lookup ambiguous.
+    "$WS/devel/lib/pole_quad/mission" __name:=mission > "$OUT/.$name.mission.log" 2>&1 &
     local mis=$!
     if [ -n "$fault" ]; then
       sleep "$fault_at"
@@ -51,6 +57,7 @@ record() {  # name camera_rate seed mission images record_s [fault_at_s fault]
   wait "$rec" || true
   kill -INT "$sim"
   wait "$sim" || true
+  trap - EXIT
   local bag
   bag=$(ls -t "$OUT/.$name"_*.bag | head -1)
   mv "$bag" "$OUT/$name.bag"

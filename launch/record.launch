@@ -13,6 +13,8 @@
        compression  none | lz4 | bz2 (rosbag's per-chunk compression; lz4 is cheap)
        split_mb     split into files of this size [MB] (rosbag record split -size)
        vicon_topic  the vicon_bridge subject/segment topic
+       minimal      true: only what replay_flight and evaluate_flight read (no camera_info,
+                    tf, diagnostics) - the regression bags of bags/ use it
        extra        more topics, space separated
      Topic names are relative: included inside a namespace, they follow it. -->
 <launch>
@@ -22,15 +24,16 @@
   <arg name="split_mb" default="1024"/>
   <arg name="vicon_topic" default="/vicon/pole_quad/pole_quad"/>
   <arg name="extra" default=""/>
+  <arg name="minimal" default="false"/>
 
   <arg name="image_topics" value="$(eval {'raw': 'camera/image_raw', 'compressed': 'camera/image_raw/compressed', 'none': ''}[images])"/>
   <arg name="compression_flag" value="$(eval {'none': '', 'lz4': '--lz4', 'bz2': '--bz2'}[compression])"/>
-  <arg name="topics" value="camera/camera_info mikrokopter/imu mikrokopter/sonar mikrokopter/battery
+  <arg name="topics" value="mikrokopter/imu mikrokopter/sonar mikrokopter/battery
     pole/lines estimation/horizontal estimation/altitude control/setpoint control/mode
-    mikrokopter/attitude_thrust_command /diagnostics /tf /tf_static sim/ground_truth
-    $(arg vicon_topic)"/>
+    mikrokopter/attitude_thrust_command sim/ground_truth $(arg vicon_topic)"/>
+  <arg name="context" value="$(eval '' if minimal else 'camera/camera_info /diagnostics /tf /tf_static')"/>
 
   <node pkg="rosbag" type="record" name="flight_recorder" output="screen"
         args="-o $(arg prefix) --split --size=$(arg split_mb) $(arg compression_flag)
-              $(arg image_topics) $(arg topics) $(arg extra)"/>
+              $(arg image_topics) $(arg topics) $(arg context) $(arg extra)"/>
 </launch>

@@ -61,6 +61,9 @@ TEST(EvaluationAlignment, RollPitchInvertsEquationOne) {
 
 TEST(EvaluationAlignment, RecoversLatencyTransformAndMarkerOffset) {
   syn::Config c;
+  // The marker offset is observable only through tilts: +-0.4 rad here (a hover's few
+  // degrees leave it to the ridge, see GivenTransformAndOffsetAreUsed).
+  c.attitude_amplitude_rad = 0.4;
   const ev::FlightLog log = syn::make(c);
   ev::EvaluationParams p;
   const ev::FlightEvaluation e = ev::evaluateFlight(log, p);
@@ -69,8 +72,8 @@ TEST(EvaluationAlignment, RecoversLatencyTransformAndMarkerOffset) {
   EXPECT_EQ(e.alignment.rotation_method, "umeyama");
   EXPECT_NEAR(e.alignment.time_offset_s, c.vicon_latency_s, 0.001);  // within 1 ms
   EXPECT_LT(angleBetween(e.alignment.rotation, syn::worldFromVicon(c)), 0.2 * M_PI / 180.0);
-  // Translation and marker offset share the 1 cm position noise through the +-0.15 rad
-  // attitude excitation: ~2 mm standard deviation per axis each.
+  // Translation and marker offset share the 1 cm position noise through the attitude
+  // excitation: a few mm per axis each, plus the ridge's shrinkage of the offset.
   EXPECT_LT((e.alignment.translation_m - syn::worldTranslation(c)).norm(), 0.01);
   EXPECT_LT((e.alignment.marker_offset_m - c.marker_offset_m).norm(), 0.012);
   // Residual = the injected position noise (1 cm per axis, 3 axes).
@@ -208,6 +211,7 @@ TEST(EvaluationFlight, IntervalRestrictsTheTables) {
 TEST(EvaluationReport, OneColumnPerFlightInEveryFormat) {
   syn::Config c;
   c.duration_s = 8.0;
+  c.marker_offset_m.setZero();  // 8 s: the format is tested here, the offset fit above
   ev::FlightEvaluation a = ev::evaluateFlight(syn::make(c), ev::EvaluationParams());
   a.name = "first";
   ev::FlightLog no_vicon = syn::make(c);

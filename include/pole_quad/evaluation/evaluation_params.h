@@ -13,7 +13,13 @@ struct AlignmentParams {
   double max_offset_s = 0.1;
   double offset_step_s = 0.001;  // grid step of the search, refined by a parabola [s]
   bool estimate_offset = true;   // false: use fixed_offset_s
-  double fixed_offset_s = 0.0;   // [s]
+  // What the offset search minimises. kAttitude: the roll/pitch residual - the IMU attitude
+  // reaches the filter with little lag and the vehicle tilts all the time, so this measures
+  // the Vicon latency itself; kPosition: the position residual, which also absorbs the
+  // filter's own lag (and is weak in a hover).
+  enum class OffsetFrom { kAttitude, kPosition };
+  OffsetFrom offset_from = OffsetFrom::kAttitude;
+  double fixed_offset_s = 0.0;  // [s]
   // Vicon world -> paper W (z down): estimated by Umeyama (no scale) unless given.
   bool estimate_transform = true;
   Eigen::Matrix3d fixed_rotation = Eigen::Matrix3d::Identity();   // W R vicon
@@ -31,7 +37,9 @@ struct AlignmentParams {
   // attitude barely moves (hover), where it is indistinguishable from the translation.
   bool estimate_marker_offset = true;
   Eigen::Vector3d fixed_marker_offset_m = Eigen::Vector3d::Zero();
-  double marker_offset_ridge = 1e-4;  // [1/rad^2 equivalent, dimensionless]
+  // 1e-2: estimated where the tilt RMS exceeds ~0.1 rad; in a hover it stays near zero and
+  // the translation carries it (harmless: with small tilts M o is a constant).
+  double marker_offset_ridge = 1e-2;  // [rad^2 of tilt variance, dimensionless]
   int refit_iterations = 4;           // transform <-> marker-offset alternations
 };
 

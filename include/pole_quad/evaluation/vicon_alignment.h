@@ -1,6 +1,7 @@
 // Alignment of Vicon ground truth with the onboard estimates (DESIGN.md "Replay against
 // Vicon", the procedure behind the paper's Tables I and II): the Vicon stamp offset (a
-// least-squares fit over a grid of offsets with parabolic sub-sample refinement), the rigid
+// least-squares fit of the roll/pitch residual - or the position residual - over a grid of
+// offsets with parabolic sub-sample refinement), the rigid
 // transform Vicon world -> paper W (Eigen::umeyama without scale, or the mean of the
 // attitude-implied rotations in a hover) and the body-to-marker offset, jointly.
 // Model: p_W(t) = R (m(t + offset) + M(t + offset) o) + T, with m, M the marker's position
@@ -34,9 +35,10 @@ struct ViconAlignment {
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();    // [m]
   Eigen::Vector3d marker_offset_m = Eigen::Vector3d::Zero();  // body origin in the marker frame
   std::string rotation_method;                                // "umeyama", "attitude" or "given"
-  double residual_rms_m = 0.0;                        // position residual at the solution [m]
-  int samples = 0;                                    // estimate samples used in the fit
-  std::vector<double> offset_grid_s, offset_cost_m2;  // the search, for plots and reports
+  double residual_rms_m = 0.0;  // position residual at the solution [m]
+  int samples = 0;              // estimate samples used in the fit
+  // The search (cost in m^2 or rad^2, per AlignmentParams::offset_from), for reports.
+  std::vector<double> offset_grid_s, offset_cost;
 };
 
 // The paper's W from eq. 1's inverse: roll and pitch of W R B (pitch in [-pi/2, pi/2]).

@@ -29,10 +29,11 @@ Eigen::Matrix3d projectToRotation(const Eigen::Matrix3d& m) {
 }
 
 struct Pairs {
-  std::vector<Eigen::Vector3d> p;  // estimate positions in W
-  std::vector<Eigen::Vector3d> m;  // marker positions
-  std::vector<Eigen::Matrix3d> M;  // marker orientations
-  std::vector<Eigen::Matrix3d> B;  // W R B from the estimated roll, pitch (yaw 0)
+  std::vector<Eigen::Vector3d> p;   // estimate positions in W
+  std::vector<Eigen::Vector3d> m;   // marker positions
+  std::vector<Eigen::Matrix3d> M;   // marker orientations
+  std::vector<Eigen::Matrix3d> B;   // W R B from the estimated roll, pitch (yaw 0)
+  std::vector<Eigen::Vector2d> rp;  // estimated roll, pitch
 };
 
 Pairs pairsAt(const std::vector<EstimatePose>& est, const std::vector<PoseSample>& vicon,
@@ -42,6 +43,7 @@ Pairs pairsAt(const std::vector<EstimatePose>& est, const std::vector<PoseSample
   out.m.reserve(est.size());
   out.M.reserve(est.size());
   out.B.reserve(est.size());
+  out.rp.reserve(est.size());
   for (const EstimatePose& e : est) {
     PoseSample s;
     if (!interpolatePose(vicon, stamps, e.t + offset, max_span, &s)) continue;
@@ -49,6 +51,7 @@ Pairs pairsAt(const std::vector<EstimatePose>& est, const std::vector<PoseSample
     out.m.push_back(s.position_m);
     out.M.push_back(s.orientation.toRotationMatrix());
     out.B.push_back(geometry::worldFromBody(e.roll_rad, e.pitch_rad, 0.0));
+    out.rp.emplace_back(e.roll_rad, e.pitch_rad);
   }
   return out;
 }
@@ -57,7 +60,8 @@ struct Fit {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d T = Eigen::Vector3d::Zero();
   Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  double cost = std::numeric_limits<double>::infinity();  // mean squared residual [m^2]
+  double cost = std::numeric_limits<double>::infinity();           // mean squared residual [m^2]
+  double attitude_cost = std::numeric_limits<double>::infinity();  // roll/pitch [rad^2]
 };
 
 Fit fitPairs(const Pairs& pr, const AlignmentParams& ap, bool use_positions) {
@@ -124,6 +128,11 @@ Fit fitPairs(const Pairs& pr, const AlignmentParams& ap, bool use_positions) {
     sq += (pr.p[i] - f.R * (pr.m[i] + pr.M[i] * f.o) - f.T).squaredNorm();
   }
   f.cost = sq / static_cast<double>(n);
+  double sa = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sa += (rollPitchOf(f.R * pr.M[i] * fluFromFrd()) - pr.rp[i]).squaredNorm();
+  }
+  f.attitude_cost = sa / static_cast<double>(n);
   return f;
 }
 
@@ -192,8 +201,16 @@ ViconAlignment alignVicon(const std::vector<EstimatePose>& est,
   }
   a.rotation_method = !ap.estimate_transform ? "given" : use_positions ? "umeyama" : "attitude";
 
+  const bool by_attitude = ap.offset_from == AlignmentParams::OffsetFrom::kAttitude;
+  // By attitude: the best constant rotation for the attitudes alone at each candidate offset,
+  // so that position errors (an unmodelled marker offset, the filter's bias) cannot pull it.
+  AlignmentParams attitude_only = ap;
+  attitude_only.estimate_transform = ap.estimate_transform;
+  attitude_only.estimate_marker_offset = false;
   auto costAt = [&](double d) {
-    return fitPairs(pairsAt(est, vicon, stamps, d, max_span), ap, use_positions);
+    const Pairs pr = pairsAt(est, vicon, stamps, d, max_span);
+    if (by_attitude) return fitPairs(pr, attitude_only, false).attitude_cost;
+    return fitPairs(pr, ap, use_positions).cost;
   };
   double best = ap.fixed_offset_s;
   if (ap.estimate_offset) {
@@ -205,9 +222,9 @@ ViconAlignment alignVicon(const std::vector<EstimatePose>& est,
     double best_c = 0.0, best_cost = std::numeric_limits<double>::infinity();
     for (int k = -nc; k <= nc; ++k) {
       const double d = k * coarse;
-      const double c = costAt(d).cost;
+      const double c = costAt(d);
       a.offset_grid_s.push_back(d);
-      a.offset_cost_m2.push_back(c);
+      a.offset_cost.push_back(c);
       if (c < best_cost) {
         best_cost = c;
         best_c = d;
@@ -222,7 +239,7 @@ ViconAlignment alignVicon(const std::vector<EstimatePose>& est,
       const double d = best_c + k * step * 0.5;
       if (std::abs(d) > ap.max_offset_s + 1e-12) continue;
       fd.push_back(d);
-      fc.push_back(costAt(d).cost);
+      fc.push_back(costAt(d));
     }
     const std::size_t kmin =
         static_cast<std::size_t>(std::min_element(fc.begin(), fc.end()) - fc.begin());
