@@ -52,12 +52,21 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
       tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
     }
 
-    lines_pub_ = nh.advertise<PoleLines>("pole/lines", 5);
+    it_ = std::make_unique<image_transport::ImageTransport>(nh);
+    // Lazy (as image_pipeline's nodelets): images are subscribed only while someone listens to
+    // pole/lines (on the vehicle the EKF always does; a tracker left without a consumer costs
+    // nothing and its camera may stop streaming).
+    const ros::SubscriberStatusCallback connection = [this](const ros::SingleSubscriberPublisher&) {
+      updateImageSubscription();
+    };
+    {
+      // Held while advertising: a connection callback on another thread reads lines_pub_.
+      std::lock_guard<std::mutex> lock(subscription_mutex_);
+      lines_pub_ = nh.advertise<PoleLines>("pole/lines", 5, connection, connection);
+    }
     state_sub_ = nh.subscribe("estimation/horizontal", 2, &PoleTrackerNodelet::stateCallback, this,
                               ros::TransportHints().tcpNoDelay());
-    it_ = std::make_unique<image_transport::ImageTransport>(nh);
-    // Not lazy: the EKF always listens on the vehicle, so laziness would save nothing.
-    image_sub_ = it_->subscribe("camera/image_raw", 2, &PoleTrackerNodelet::imageCallback, this);
+    updateImageSubscription();
 
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<PoleTrackerConfig>>(reconfigure_mutex_, pnh);
@@ -91,6 +100,19 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     if (m->state.size() < 6) return;
     std::lock_guard<std::mutex> lock(mutex_);
     last_state_ = m;
+  }
+
+  void updateImageSubscription() {
+    std::lock_guard<std::mutex> lock(subscription_mutex_);
+    if (!it_) return;
+    if (lines_pub_ && lines_pub_.getNumSubscribers() > 0) {
+      if (!image_sub_) {
+        image_sub_ =
+            it_->subscribe("camera/image_raw", 2, &PoleTrackerNodelet::imageCallback, this);
+      }
+    } else if (image_sub_) {
+      image_sub_.shutdown();
+    }
   }
 
   void imageCallback(const sensor_msgs::ImageConstPtr& msg) {
@@ -214,6 +236,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
   ros::Publisher lines_pub_;
   ros::Subscriber state_sub_;
   std::unique_ptr<image_transport::ImageTransport> it_;
+  std::mutex subscription_mutex_;  // the connection callbacks may run on two threads
   image_transport::Subscriber image_sub_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PoleTrackerConfig>> reconfigure_;

@@ -2,12 +2,15 @@
 // the standalone shells exit with status 2 and name the parameter and its value.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Image.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <string>
+#include "pole_quad/PoleLines.h"
 
 namespace {
 
@@ -52,6 +55,8 @@ std::string configDir() {
   ros::NodeHandle("~").param<std::string>("config_dir", d, "");
   return d;
 }
+
+void ignore(const pole_quad::PoleLines::ConstPtr&) {}
 
 }  // namespace
 
@@ -108,6 +113,31 @@ TEST(OnboardConfigCheck, StandaloneShellsExitWithStatusTwoAndNameTheValue) {
           "_baud:=57601");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("baud = 57601 ("), std::string::npos) << r.output;
+}
+
+TEST(OnboardConfigCheck, TheTrackerSubscribesToImagesOnlyWhileItsLinesAreListenedTo) {
+  ros::NodeHandle nh;
+  ros::Publisher images = nh.advertise<sensor_msgs::Image>("/lazy/camera/image_raw", 1);
+  auto waitFor = [&](unsigned n) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+    while (ros::WallTime::now() < end && images.getNumSubscribers() != n) {
+      ros::WallDuration(0.05).sleep();
+    }
+    return images.getNumSubscribers();
+  };
+  // The tracker is up (its lines advertised) but nobody listens: no image subscription.
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(15.0);
+  while (ros::WallTime::now() < end && !advertised("/lazy/pole/lines")) {
+    ros::WallDuration(0.1).sleep();
+  }
+  ASSERT_TRUE(advertised("/lazy/pole/lines"));
+  ros::WallDuration(0.5).sleep();
+  EXPECT_EQ(images.getNumSubscribers(), 0u);
+  {
+    ros::Subscriber lines = nh.subscribe("/lazy/pole/lines", 1, &ignore);
+    EXPECT_EQ(waitFor(1), 1u) << "no image subscription while pole/lines is listened to";
+  }
+  EXPECT_EQ(waitFor(0), 0u) << "the image subscription outlived the last lines subscriber";
 }
 
 int main(int argc, char** argv) {
