@@ -46,14 +46,18 @@ bench: build
 	@for b in $(WS_ABS)/devel/lib/pole_quad/bench_*; do \
 	  echo "=== $$(basename $$b)"; $$b --benchmark_min_time=0.2 || exit 1; done
 
-# The main job. Until the software-in-the-loop flight exists: the paper's Fig. 6 (the EKF
-# on perturbed lines, 50 Monte-Carlo runs) and the offline closed-loop hover of Fig. 12
-# with rendering, tracking, estimation and control in the loop.
+# The main job: the demo mission in the software-in-the-loop simulator through the real
+# nodelets (launch/demo.launch: servo in from 2 m to 1.2 m, side-step, climb, hand back),
+# recorded and evaluated against the simulated Vicon (scripts/run_demo); then the paper's
+# Fig. 6 and the offline closed-loop hover of Fig. 12 (pole_quad_sim, no ROS master).
 demo: build
 	@mkdir -p $(ROOT)/demo_output
-	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6
-	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario hover --seed 1 --duration 70 --out $(ROOT)/demo_output/hover
-	@echo "demo outputs: $(ROOT)/demo_output/fig6/{metrics.json,fig6.png} and $(ROOT)/demo_output/hover/{metrics.json,hover.png}"
+	bash $(ROOT)/scripts/run_demo $(WS_ABS) $(ROOT)/demo_output
+	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6 > $(ROOT)/demo_output/fig6.log
+	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario hover --seed 1 --duration 70 --out $(ROOT)/demo_output/hover > $(ROOT)/demo_output/hover.log
+	@echo "demo outputs: $(ROOT)/demo_output/report.md (the mission: Tables I and II, latency, CPU),"
+	@echo "  evaluation_mission/ and evaluation_hold/ (tables, Fig. 12-style plots), the bag demo_*.bag,"
+	@echo "  fig6/ and hover/ (offline simulator: metrics.json, PNG figures)"
 
 # The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer in its own
 # workspace (.ws_sanitize); any report fails the run.
