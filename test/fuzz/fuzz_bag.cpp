@@ -28,12 +28,31 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <new>
 #include <string>
 
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/bag/bag_file_check.h"
+
+// A vehicle computer's memory, as the allocator sees it: a request beyond 1 GB throws
+// std::bad_alloc, as the system allocator does when memory is exhausted. (ASan's own operator
+// new reports out-of-memory instead of throwing, which would hide whether readers handle it.)
+constexpr std::size_t kMaxAllocationBytes = std::size_t(1) << 30;
+void* operator new(std::size_t n) {
+  void* p = n <= kMaxAllocationBytes ? std::malloc(n ? n : 1) : nullptr;
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+// The uninstrumented ROS libraries may still pair ASan's new with this delete: both end in
+// malloc/free, so the pairing is sound; ASan's mismatch report would be a false alarm.
+extern "C" const char* __asan_default_options() { return "alloc_dealloc_mismatch=0"; }
 
 namespace {
 
@@ -81,6 +100,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // header's field lengths and reads past the record (heap overflow within 7 executions;
   // test/fuzz/findings/bag_header_field_overflow.bag). Our readers must run
   // bag::checkBagBytes/checkBagFile first, as here; what it lets through is fuzzed below.
+  // The same goes for index offsets into compressed chunks (a SEGV reading a corrupted lz4
+  // chunk: findings/bag_message_offset_segv.bag), which the check cannot see without
+  // decompressing: it refuses compressed chunks by default, as our readers should.
   std::string why;
   if (!pole_quad::bag::checkBagBytes(data, size, &why)) {
     if (why.empty()) fail("bag check refused without saying why");
@@ -125,6 +147,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // corrupted chunk, record or index found while reading
   } catch (const ros::Exception&) {
     // ros::serialization::StreamOverrunException: a message shorter than its type says
+  } catch (const std::bad_alloc&) {
+    // FINDING (upstream, roscpp_serialization): a vector's element count is resized to before
+    // it is checked against the message's bytes, so a corrupted count allocates up to 4 G
+    // elements (132 GB for FilterState::names: test/fuzz/findings/
+    // bag_message_vector_length_132GB.bag). Readers must catch std::bad_alloc too; with
+    // overcommit the allocation may instead succeed and exhaust memory.
   }
   if (known > 2 * messages) fail("more instantiations than messages");
   static const bool verbose = std::getenv("FUZZ_VERBOSE") != nullptr;  // seed checking

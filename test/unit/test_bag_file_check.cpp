@@ -28,11 +28,30 @@ bool check(const std::vector<std::uint8_t>& b, std::string* error) {
 }
 
 TEST(BagFileCheck, SeedBagsPass) {
+  pole_quad::bag::BagCheckParams compressed_ok;
+  compressed_ok.allow_compressed_chunks = true;
   for (const char* name : {"flight_uncompressed.bag", "flight_bz2.bag", "flight_lz4.bag"}) {
     std::string error;
-    EXPECT_TRUE(pole_quad::bag::checkBagFile(kFuzzDir + "/corpus/bag/" + name, &error))
+    EXPECT_TRUE(
+        pole_quad::bag::checkBagFile(kFuzzDir + "/corpus/bag/" + name, &error, compressed_ok))
         << name << ": " << error;
   }
+}
+
+TEST(BagFileCheck, CompressedChunksRefusedByDefault) {
+  // rosbag trusts index offsets into decompressed chunks (a SEGV on a corrupted lz4 chunk):
+  // compressed bags are refused unless the caller accepts that.
+  for (const char* name : {"flight_bz2.bag", "flight_lz4.bag"}) {
+    std::string error;
+    EXPECT_FALSE(pole_quad::bag::checkBagFile(kFuzzDir + "/corpus/bag/" + name, &error)) << name;
+    EXPECT_NE(error.find("rosbag decompress"), std::string::npos) << error;
+  }
+  std::string error;
+  EXPECT_TRUE(
+      pole_quad::bag::checkBagFile(kFuzzDir + "/corpus/bag/flight_uncompressed.bag", &error))
+      << error;
+  EXPECT_FALSE(
+      pole_quad::bag::checkBagFile(kFuzzDir + "/findings/bag_message_offset_segv.bag", &error));
 }
 
 TEST(BagFileCheck, FuzzReproducersAreRefused) {

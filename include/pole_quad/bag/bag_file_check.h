@@ -4,8 +4,10 @@
 // record for a corrupted one (a heap overflow, test/fuzz/findings/bag_header_field_overflow.bag);
 // this walk refuses such a file with a message instead. It checks every record's header and
 // data lengths against the file, every header field's length and '=' against its header, the
-// op code, and the records inside uncompressed chunks; compressed chunks are checked as opaque
-// (their inner records are only reachable by decompressing, which rosbag does).
+// op code, the records inside uncompressed chunks, and the positions rosbag seeks to. Inside a
+// compressed chunk rosbag trusts the index's offsets as well (a SEGV on a corrupted lz4 chunk,
+// findings/bag_message_offset_segv.bag) and those are only checkable after decompressing, so
+// compressed chunks are refused unless allowed: decompress recordings (rosbag decompress).
 #pragma once
 
 #include <cstddef>
@@ -15,13 +17,21 @@
 namespace pole_quad {
 namespace bag {
 
+struct BagCheckParams {
+  // Accept bz2/lz4 chunks, checking only their outer record (rosbag may still crash on a
+  // corrupted one) [-]. Default false: a compressed chunk is refused with a message.
+  bool allow_compressed_chunks = false;
+};
+
 // True when the bytes look like a well-formed bag; otherwise false with *error naming the
 // offset and what is wrong ("record at byte 4109: header field length 983027 exceeds ...").
-bool checkBagBytes(const std::uint8_t* data, std::size_t size, std::string* error);
+bool checkBagBytes(const std::uint8_t* data, std::size_t size, std::string* error,
+                   const BagCheckParams& params = BagCheckParams());
 
 // The same on a file (read whole; bags meant for this check are recordings of minutes, not
 // hours). False with *error also when the file cannot be read.
-bool checkBagFile(const std::string& path, std::string* error);
+bool checkBagFile(const std::string& path, std::string* error,
+                  const BagCheckParams& params = BagCheckParams());
 
 }  // namespace bag
 }  // namespace pole_quad

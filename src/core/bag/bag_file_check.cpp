@@ -63,7 +63,7 @@ bool fields(const std::uint8_t* d, std::size_t pos, std::size_t end, std::size_t
 
 // The records in [begin, end); nested: inside an uncompressed chunk.
 bool walk(const std::uint8_t* d, std::size_t begin, std::size_t end, bool nested,
-          std::vector<Record>* out, std::string* error) {
+          const BagCheckParams& params, std::vector<Record>* out, std::string* error) {
   std::size_t pos = begin;
   while (pos < end) {
     Record r;
@@ -112,9 +112,14 @@ bool walk(const std::uint8_t* d, std::size_t begin, std::size_t end, bool nested
     if (r.op == kOpConnection &&
         !fields(d, r.data, r.data + r.data_len, r.offset, &connection, error))
       return false;
+    if (r.op == kOpChunk && r.fields["compression"] != "none" && !params.allow_compressed_chunks) {
+      *error = at(r.offset) + "chunk compressed with '" + r.fields["compression"] +
+               "' (decompress the bag first: rosbag decompress)";
+      return false;
+    }
     if (r.op == kOpChunk && r.fields["compression"] == "none") {
       std::vector<Record> inner;
-      if (!walk(d, r.data, r.data + r.data_len, true, &inner, error)) return false;
+      if (!walk(d, r.data, r.data + r.data_len, true, params, &inner, error)) return false;
       for (const Record& i : inner) r.inner.insert(i.offset - r.data);
     }
     pos += r.data_len;
@@ -133,13 +138,14 @@ bool number(const Record& r, const char* name, std::size_t bytes, std::uint64_t*
 
 }  // namespace
 
-bool checkBagBytes(const std::uint8_t* data, std::size_t size, std::string* error) {
+bool checkBagBytes(const std::uint8_t* data, std::size_t size, std::string* error,
+                   const BagCheckParams& params) {
   if (size < kMagicSize || std::memcmp(data, kMagic, kMagicSize) != 0) {
     *error = "not a version 2.0 bag (no #ROSBAG V2.0 line)";
     return false;
   }
   std::vector<Record> records;
-  if (!walk(data, kMagicSize, size, false, &records, error)) return false;
+  if (!walk(data, kMagicSize, size, false, params, &records, error)) return false;
   // rosbag seeks to the positions records name: each must be the start of the right record.
   std::map<std::size_t, const Record*> by_offset;
   for (const Record& r : records) by_offset[r.offset] = &r;
@@ -185,7 +191,7 @@ bool checkBagBytes(const std::uint8_t* data, std::size_t size, std::string* erro
   return true;
 }
 
-bool checkBagFile(const std::string& path, std::string* error) {
+bool checkBagFile(const std::string& path, std::string* error, const BagCheckParams& params) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *error = "cannot open " + path;
@@ -193,7 +199,7 @@ bool checkBagFile(const std::string& path, std::string* error) {
   }
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
                                         std::istreambuf_iterator<char>());
-  if (!checkBagBytes(bytes.data(), bytes.size(), error)) {
+  if (!checkBagBytes(bytes.data(), bytes.size(), error, params)) {
     *error = path + ": " + *error;
     return false;
   }
