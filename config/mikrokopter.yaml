@@ -40,6 +40,14 @@ publish_range: true           # sonar through the FC's altitude channel
 range_min_m: 0.1
 range_max_m: 3.0
 range_fov_rad: 0.5
+# The FC repeats its held altitude channel in every D frame (61 Hz at 57600 baud); the sonar
+# refreshes at ~20 Hz. > 0: a Range only when the value changes or 1/rate after the last one
+# (no echo fused three times); 0: every frame (the behaviour the SIL rate tests assert today).
+sonar_rate_hz: 0.0            # [Hz]
+# Frames with |roll| or |pitch| beyond this, or any |acceleration| beyond the next, are
+# dropped and counted (rejected_implausible_imu): saturated or corrupted analog values.
+max_plausible_angle_rad: 1.4  # [rad] (80 deg)
+max_plausible_acc_mps2: 39.24 # [m/s^2] (4 g)
 battery_period_s: 0.1         # [s] BatteryState at most this often
 
 # Analog index map of the debug frame (FlightCtrl 0.8x defaults); index -1 = not available.

@@ -104,6 +104,9 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     pnh.param("angle_stddev_rad", angle_stddev_rad_, 0.005);
     pnh.param("rate_stddev_radps", rate_stddev_radps_, 0.05);
     pnh.param("acc_stddev_mps2", acc_stddev_mps2_, 0.3);
+    pnh.param("sonar_rate_hz", sonar_rate_hz_, 0.0);
+    pnh.param("max_plausible_angle_rad", max_angle_rad_, 1.4);
+    pnh.param("max_plausible_acc_mps2", max_acc_mps2_, 4.0 * 9.81);
     int latency_window = 1000;
     pnh.param("latency_window", latency_window, latency_window);
     latency_ = control::LatencyWindow(static_cast<std::size_t>(std::max(1, latency_window)));
@@ -330,8 +333,35 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(mutex_);
       s = mk::sampleFromDebug(d, params_.analog);
     }
+    // Plausibility: saturated or corrupted analog values (|angle| near or past 90 deg, an
+    // acceleration beyond what the airframe survives, NaN) would drive both filters away;
+    // such a frame is dropped whole and counted, the filters coast on the next good one.
+    const bool implausible =
+        !(std::fabs(s.roll_rad) <= max_angle_rad_ && std::fabs(s.pitch_rad) <= max_angle_rad_) ||
+        (s.has_acc &&
+         !(std::fabs(s.acc_x_mps2) <= max_acc_mps2_ && std::fabs(s.acc_y_mps2) <= max_acc_mps2_ &&
+           std::fabs(s.acc_z_mps2) <= max_acc_mps2_));
+    if (implausible) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++implausible_frames_;
+      return;
+    }
     publishImu(s, r.stamp);
-    if (publish_range_ && s.has_altitude) publishRange(s, r.stamp);
+    // The FlightCtrl repeats its held altitude channel in every D frame (61 Hz at 57600 baud)
+    // while the sonar refreshes at about 20 Hz: with ~sonar_rate_hz > 0 a Range goes out when
+    // the value changes (a new echo) or 1 / sonar_rate_hz after the last one, so the altitude
+    // KF does not fuse one echo three times. 0 (the default): every frame.
+    if (publish_range_ && s.has_altitude) {
+      const bool changed = !have_range_ || s.altitude_m != last_range_m_;
+      const bool due = !have_range_ || sonar_rate_hz_ <= 0.0 ||
+                       (r.stamp - last_range_stamp_).toSec() >= 1.0 / sonar_rate_hz_ - 1e-4;
+      if (sonar_rate_hz_ <= 0.0 || changed || due) {
+        publishRange(s, r.stamp);
+        have_range_ = true;
+        last_range_m_ = s.altitude_m;
+        last_range_stamp_ = r.stamp;
+      }
+    }
     if (s.has_voltage && (r.stamp - last_battery_stamp_).toSec() >= battery_period_s_) {
       publishBattery(s, r.stamp);
       last_battery_stamp_ = r.stamp;
@@ -487,6 +517,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
              ds.rejected[i]);
     }
     st.add("short_debug_frames", short_debug_frames_);
+    st.add("rejected_implausible_imu", implausible_frames_);
     st.add("imu_published", imu_published_);
     const double dt = t - last_rate_t_;
     if (dt > 0.5) {
@@ -566,7 +597,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   std::string last_error_;
   bool writing_ = false;
   bool baud_refused_ = false;
-  uint64_t disconnects_ = 0, short_debug_frames_ = 0, imu_published_ = 0;
+  uint64_t disconnects_ = 0, short_debug_frames_ = 0, imu_published_ = 0, implausible_frames_ = 0;
   uint64_t non_finite_commands_ = 0, latency_n_ = 0;
   double latency_s_ = 0.0;
   control::LatencyWindow latency_;
@@ -581,7 +612,10 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   std::array<uint8_t, 1024> rx_buf_{};
   std::string tx_buf_;
   mk::FlightCtrlSample prev_;
-  ros::Time prev_stamp_, last_battery_stamp_;
+  ros::Time prev_stamp_, last_battery_stamp_, last_range_stamp_;
+  double sonar_rate_hz_ = 0.0, max_angle_rad_ = 1.4, max_acc_mps2_ = 4.0 * 9.81;
+  bool have_range_ = false;
+  double last_range_m_ = 0.0;
   bool have_prev_ = false;
   std::thread io_thread_;
 

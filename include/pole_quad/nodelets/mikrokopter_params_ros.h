@@ -74,6 +74,15 @@ inline std::vector<std::string> bridgeConfigErrors(const ros::NodeHandle& nh) {
   std::vector<std::string> e = param_validation::validate(loadLinkParams(nh));
   const std::vector<std::string> s = param_validation::validate(loadCommandScaling(nh));
   e.insert(e.end(), s.begin(), s.end());
+  double v = 0.0;
+  nh.param("sonar_rate_hz", v, v);
+  param_validation::range(&e, "sonar_rate_hz", v, 0.0, 100.0);
+  v = 1.4;
+  nh.param("max_plausible_angle_rad", v, v);
+  param_validation::positive(&e, "max_plausible_angle_rad", v, 1.5708);
+  v = 4.0 * 9.81;
+  nh.param("max_plausible_acc_mps2", v, v);
+  param_validation::range(&e, "max_plausible_acc_mps2", v, 9.81, 200.0);
   int address = 1;
   nh.param("fc_address", address, address);
   if (address < 1 || address > 25) {
