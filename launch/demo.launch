@@ -4,7 +4,9 @@
      side-step 0.3 m, climb 0.4 m, hold, hand back. The launch ends with the mission
      (required). scripts/run_demo wraps it and evaluates the bag.
      Args: prefix (bag path prefix), result_file (the mission's phase stamps, YAML),
-     images (none | raw: raw camera images in the bag, 7.7 MB/s), rviz, seed. -->
+     images (none | raw: raw camera images in the bag, 7.7 MB/s), rviz, seed, mission (a plan
+     file), end_s (overrides the plan's end), record (false: no bag, e.g. scripts/long_flight
+     records a smaller set itself). -->
 <launch>
   <arg name="prefix" default="demo"/>
   <arg name="result_file" default=""/>
@@ -12,6 +14,8 @@
   <arg name="rviz" default="false"/>
   <arg name="seed" default="1"/>
   <arg name="mission" default="$(find pole_quad)/config/missions/demo.yaml"/>
+  <arg name="end_s" default=""/>
+  <arg name="record" default="true"/>
 
   <include file="$(find pole_quad)/launch/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
@@ -19,7 +23,7 @@
     <arg name="start_x" value="-2.0"/>
     <arg name="start_height" value="1.0"/>
   </include>
-  <include file="$(find pole_quad)/launch/record.launch">
+  <include if="$(arg record)" file="$(find pole_quad)/launch/record.launch">
     <arg name="prefix" value="$(arg prefix)"/>
     <arg name="images" value="$(arg images)"/>
     <arg name="extra" value="mission/phase mikrokopter/mikrokopter_bridge/latency_s"/>
@@ -27,5 +31,6 @@
   <node pkg="pole_quad" type="mission" name="mission" output="screen" required="true">
     <rosparam file="$(arg mission)" command="load"/>
     <param name="result_file" value="$(arg result_file)"/>
+    <param if="$(eval arg('end_s') != '')" name="end_s" value="$(arg end_s)"/>
   </node>
 </launch>
