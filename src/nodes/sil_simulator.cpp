@@ -242,8 +242,11 @@ class SilSimulator {
         pty_->write(tx);
 
         if (t + 1e-9 >= next_frame_s) {
+          // A hardware-timed camera: after a stall of this process the frames that fell due
+          // are caught up, one per tick, so the rate holds on a loaded machine; only a stall
+          // longer than 0.1 s loses frames.
           next_frame_s += 1.0 / camera_rate_hz_;
-          if (next_frame_s < t) next_frame_s = t + 1.0 / camera_rate_hz_;  // after a stall
+          if (next_frame_s < t - 0.1) next_frame_s = t + 1.0 / camera_rate_hz_;
           renderFrame(t, &last_release_s);
         }
         while (!pending_.empty() && pending_.front().release_s <= t) {
@@ -254,7 +257,7 @@ class SilSimulator {
         while (world_->pollVicon(&vp)) vicon.push_back(viconMsg(vp));
         if (t + 1e-9 >= next_truth_s) {
           next_truth_s += 1.0 / truth_rate_hz_;
-          if (next_truth_s < t) next_truth_s = t + 1.0 / truth_rate_hz_;
+          if (next_truth_s < t - 0.1) next_truth_s = t + 1.0 / truth_rate_hz_;
           truth = truthMsg();
           publish_truth = true;
         }
