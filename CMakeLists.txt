@@ -8,7 +8,7 @@ add_compile_options(-Wall -Wextra)
 
 set(POLE_QUAD_CATKIN_DEPS
   camera_info_manager cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
-  geometry_msgs image_transport message_generation nav_msgs nodelet pluginlib rosbag roscpp
+  geometry_msgs image_transport message_generation nav_msgs nodelet pluginlib rosbag roscpp roslib
   sensor_msgs std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs)
 find_package(catkin REQUIRED COMPONENTS ${POLE_QUAD_CATKIN_DEPS})
 find_package(Eigen3 REQUIRED)

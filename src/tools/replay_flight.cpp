@@ -23,6 +23,7 @@
 #include <boost/filesystem.hpp>
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <ctime>
 #include <iostream>
 #include <set>
 
@@ -174,6 +175,7 @@ int main(int argc, char** argv) {
   std::uint64_t imu_refused = 0, images_refused = 0, copied = 0;
   std::set<std::string> seen;
   const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();  // the machine may be shared: CPU time too
   double bag_span_s = 0.0;
   try {
     rosbag::View view(in);
@@ -237,6 +239,7 @@ int main(int argc, char** argv) {
   bag_out.close();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const ev::ReplayCounters& c = replayer->counters();
   int rc = 0;
   for (const char* need : {"mikrokopter/imu", "mikrokopter/sonar"}) {
@@ -252,13 +255,14 @@ int main(int argc, char** argv) {
     rc = 2;
   }
   std::printf(
-      "replayed %s -> %s: %.1f s of flight in %.3f s wall (%.0fx real time)%s\n"
+      "replayed %s -> %s: %.1f s of flight in %.3f s wall (%.0fx real time), %.3f s CPU "
+      "(%.0fx)%s\n"
       "  imu %llu (refused %llu), sonar %llu, %s %llu, images refused %llu, copied %llu\n"
       "  horizontal: %llu published, %llu inits, %llu restarts, %llu init failures, "
       "%llu cycles before the first IMU sample; altitude: %llu published, %llu restarts\n",
       in_path.c_str(), out.c_str(), bag_span_s, wall_s, wall_s > 0 ? bag_span_s / wall_s : 0.0,
-      retrack ? " with re-tracking" : "", (unsigned long long)c.imu,
-      (unsigned long long)imu_refused, (unsigned long long)c.sonar,
+      cpu_s, cpu_s > 0 ? bag_span_s / cpu_s : 0.0, retrack ? " with re-tracking" : "",
+      (unsigned long long)c.imu, (unsigned long long)imu_refused, (unsigned long long)c.sonar,
       retrack ? "frames" : "line sets", (unsigned long long)c.lines,
       (unsigned long long)images_refused, (unsigned long long)copied,
       (unsigned long long)c.horizontal_published, (unsigned long long)c.horizontal_inits,
