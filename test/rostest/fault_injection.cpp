@@ -1,0 +1,135 @@
+// Fault injection in the software-in-the-loop flight (issue 9), one fault per .test file
+// (test/rostest/fault_*.test), all with this gtest node. The vehicle servos at the 1.2 m
+// stand-off, the fault is injected through sil_simulator's ~inject_fault (or, for
+// "kill_manager", the nodelet manager is killed with SIGKILL and respawned by roslaunch), and
+// the test asserts what the design promises:
+//   - the vehicle never comes inside ~safety_radius_m (0.6 m) of the pole axis;
+//   - with ~must_stay_servoing the controller never leaves servoing (the fault is absorbed),
+//     otherwise it may hold level / hand back, and is back at the stand-off within
+//     ~recover_within_s of the fault's end (for kill_manager after re-enabling: a respawned
+//     stack starts idle, external control needs the explicit enable again);
+//   - the onboard diagnostics name what happened: the counter ~diag_key of the status whose
+//     name contains ~diag_status grows (e.g. the bridge's rejected_bad_crc).
+// Parameters: ~fault, ~clear (command that ends the fault, sent ~fault_duration_s after it),
+// ~fault_duration_s, ~must_stay_servoing, ~recover_within_s, ~diag_status, ~diag_key,
+// ~safety_radius_m, ~max_rms_m (bound on the x, y, z RMS during the fault, when staying).
+#include <signal.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "sil_harness.h"
+
+namespace {
+
+constexpr double kStandoffM = -1.2, kHeightM = 1.0;
+
+struct FaultSpec {
+  std::string fault, clear, diag_status, diag_key;
+  double duration_s = 0.0, recover_within_s = 15.0, safety_radius_m = 0.6, max_rms_m = 0.1;
+  bool must_stay_servoing = false;
+};
+
+FaultSpec loadSpec() {
+  ros::NodeHandle pnh("~");
+  FaultSpec f;
+  pnh.getParam("fault", f.fault);
+  pnh.getParam("clear", f.clear);
+  pnh.getParam("fault_duration_s", f.duration_s);
+  pnh.getParam("recover_within_s", f.recover_within_s);
+  pnh.getParam("safety_radius_m", f.safety_radius_m);
+  pnh.getParam("max_rms_m", f.max_rms_m);
+  pnh.getParam("must_stay_servoing", f.must_stay_servoing);
+  pnh.getParam("diag_status", f.diag_status);
+  pnh.getParam("diag_key", f.diag_key);
+  return f;
+}
+
+bool atStandoff(sil_test::SilHarness& h, double tol) {
+  const sil_test::TruthSample s = h.latestTruth();
+  return std::abs(s.x - kStandoffM) < tol && std::abs(s.y) < tol && std::abs(s.z - kHeightM) < tol;
+}
+
+long counter(sil_test::SilHarness& h, const FaultSpec& f) {
+  return f.diag_key.empty() ? 0 : std::atol(h.diag(f.diag_status, f.diag_key).c_str());
+}
+
+}  // namespace
+
+TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
+  const FaultSpec f = loadSpec();
+  ASSERT_FALSE(f.fault.empty()) << "~fault is not set";
+  sil_test::SilHarness h;
+  ASSERT_TRUE(h.waitForTracking(25.0));
+  ASSERT_TRUE(h.faultLinkUp(5.0));
+  h.setSetpoint(kStandoffM, 0.0, kHeightM);
+  h.sleep(0.3);
+  ASSERT_TRUE(h.enable());
+  ASSERT_TRUE(h.waitFor([&] { return atStandoff(h, 0.05); }, 20.0))
+      << "never reached the stand-off";
+  h.sleep(2.0);
+  if (!f.diag_key.empty()) {
+    ASSERT_TRUE(h.waitFor([&] { return !h.diag(f.diag_status, f.diag_key).empty(); }, 3.0))
+        << "no diagnostics key '" << f.diag_key << "' in a status named '" << f.diag_status << "'";
+  }
+  const long before = counter(h, f);
+
+  const double t_fault = h.now();
+  if (f.fault == "kill_manager") {
+    // SIGKILL: no clean shutdown, the way a crash looks. roslaunch respawns the manager and
+    // the loaders (launch/onboard.launch).
+    ASSERT_EQ(std::system("pkill -KILL -f '__name:=onboard_manager'"), 0);
+  } else {
+    h.inject(f.fault);
+  }
+  if (f.duration_s > 0.0) h.sleep(f.duration_s);
+  if (!f.clear.empty()) h.inject(f.clear);
+  const double t_cleared = h.now();
+
+  if (f.fault == "kill_manager") {
+    // The respawned stack tracks again and starts idle: the operator enables it again.
+    ASSERT_TRUE(h.waitForTracking(30.0)) << "the stack did not come back after the respawn";
+    ASSERT_TRUE(h.waitFor([&] { return h.mode() == "idle"; }, 5.0))
+        << "a respawned controller must start idle, mode is '" << h.mode() << "'";
+    EXPECT_EQ(h.diag("sil_simulator", "external_control_active"), "False")
+        << "the FlightCtrl must have handed back to the pilot while the stack was dead";
+    ASSERT_TRUE(h.enable());
+  }
+  const bool recovered = h.waitFor([&] { return atStandoff(h, 0.06); }, f.recover_within_s);
+  const double t_end = h.now();
+  const sil_test::SilHarness::Score s = h.score(t_fault, t_end);
+  const long after = counter(h, f);
+  bool left_servoing = false;
+  std::string modes_seen;
+  for (const auto& m : h.modes()) {
+    if (m.t < t_fault) continue;
+    left_servoing |= m.mode != "servoing";
+    modes_seen += m.mode + " ";
+  }
+  std::printf(
+      "fault '%s': %.1f s active; back at the stand-off %.2f s after it ended (%s); "
+      "distance to the pole %.3f..%.3f m; RMS x %.4f y %.4f z %.4f m; modes after the fault: "
+      "%s; %s/%s %ld -> %ld\n",
+      f.fault.c_str(), t_cleared - t_fault, t_end - t_cleared, recovered ? "yes" : "NO",
+      s.min_distance, s.max_distance, s.rms_x, s.rms_y, s.rms_z, modes_seen.c_str(),
+      f.diag_status.c_str(), f.diag_key.c_str(), before, after);
+
+  EXPECT_GT(s.min_distance, f.safety_radius_m) << "the vehicle came inside the safety radius";
+  EXPECT_TRUE(recovered) << "not back at the stand-off within " << f.recover_within_s << " s";
+  EXPECT_EQ(h.mode(), "servoing");
+  if (f.must_stay_servoing) {
+    EXPECT_FALSE(left_servoing) << "the fault should have been absorbed; modes: " << modes_seen;
+    EXPECT_LT(std::max({s.rms_x, s.rms_y, s.rms_z}), f.max_rms_m);
+  }
+  if (!f.diag_key.empty()) {
+    EXPECT_GT(after, before) << "diagnostics '" << f.diag_status << "/" << f.diag_key
+                             << "' did not count the fault";
+  }
+  EXPECT_EQ(h.diag("sil_simulator", "faults_active"), "none") << "a fault is still active";
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "fault_injection");
+  return RUN_ALL_TESTS();
+}
