@@ -5,7 +5,8 @@
      vehicle.launch, or launch it beside a running stack:
        roslaunch pole_quad record.launch prefix:=/data/flight
      Args:
-       prefix       bag name prefix (rosbag record -o: a time stamp is appended)
+       prefix       bag name prefix (rosbag record -o: a time stamp is appended; its
+                    directory must exist - rosbag record does not create it)
        images       raw (default: camera/image_raw, 7.7 MB/s at 100 Hz) | compressed
                     (camera/image_raw/compressed: needs compressed_image_transport, which
                     Debian does not package - on a Noetic vehicle computer it exists;
