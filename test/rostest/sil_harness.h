@@ -46,6 +46,16 @@ class SilHarness {
     spinner_.start();
   }
 
+  // The spinner threads must stop before the members their callbacks use are destroyed
+  // (members go in reverse order, the spinner among the last).
+  ~SilHarness() {
+    spinner_.stop();
+    truth_sub_.shutdown();
+    mode_sub_.shutdown();
+    lines_sub_.shutdown();
+    diag_sub_.shutdown();
+  }
+
   double now() const { return (ros::WallTime::now() - start_).toSec(); }
 
   // Waits (wall time) until pred() holds; false on timeout.

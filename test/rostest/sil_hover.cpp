@@ -35,9 +35,10 @@ TEST(SilHover, ServoHoldsTheStandoffFor20Seconds) {
       "z %.4f m, distance to the pole %.3f..%.3f m, lines %d (lost %d)\n",
       t0 - 1.0 - t_enable, t1 - t0, s.n, s.rms_x, s.rms_y, s.rms_z, s.min_distance, s.max_distance,
       h.linesBetween(t0, t1), h.linesLostBetween(t0, t1));
+  std::fflush(stdout);
   EXPECT_GT(s.n, 1800);  // 100 Hz truth
-  // Five runs gave RMS x 0.033-0.044 m, y 0.007-0.008 m, z 0.010-0.012 m (x carries the
-  // approach's residual and the 1-deg quantum of ExternControl's pitch); bounds ~1.6x the worst.
+  // Ten runs gave RMS x 0.033-0.045 m, y 0.007-0.009 m, z 0.008-0.012 m (x carries the
+  // approach's residual and the 1-deg quantum of ExternControl's pitch); bounds 1.5-2.5x the worst.
   EXPECT_LT(s.rms_x, 0.070);
   EXPECT_LT(s.rms_y, 0.020);
   EXPECT_LT(s.rms_z, 0.030);
@@ -47,7 +48,9 @@ TEST(SilHover, ServoHoldsTheStandoffFor20Seconds) {
   EXPECT_GT(h.linesBetween(t0, t1), 1800);  // 100 Hz lines
   EXPECT_EQ(h.mode(), "servoing");
   for (const auto& m : h.modes()) {
-    if (m.t > t_enable) EXPECT_EQ(m.mode, "servoing") << "at " << m.t;
+    if (m.t > t_enable) {
+      EXPECT_EQ(m.mode, "servoing") << "at " << m.t;
+    }
   }
 }
 

@@ -47,6 +47,7 @@ TEST(SilLostVision, BlankCameraHoldsLevelThenRecovers) {
       "lost frames %d\n",
       t_hold - t_fault, t_back - t_fault, t_end - t_fault, s.min_distance, s.max_distance, s.rms_x,
       s.rms_y, s.rms_z, h.linesLostBetween(t_fault, t_end));
+  std::fflush(stdout);
   ASSERT_GE(t_hold, 0.0) << "never hold_level";
   EXPECT_LT(t_hold - t_fault, 0.5);
   ASSERT_GE(t_back, 0.0) << "never back to servoing";

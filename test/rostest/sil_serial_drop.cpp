@@ -70,6 +70,7 @@ TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
       "%.3f..%.3f m; mode %s\n",
       t_handback - t_fault, t_resumed - t_fault, t_end - t_fault, s.min_distance, s.max_distance,
       h.mode().c_str());
+  std::fflush(stdout);
   EXPECT_GT(t_resumed - t_fault, 1.9);  // not before the device is back
   bool handed_back = false;
   for (const auto& m : h.modes()) handed_back |= m.t > t_fault && m.mode == "handed_back";
