@@ -9,7 +9,8 @@
 // time from the command's header.stamp, i.e. the image stamp carried through tracker, EKF and
 // controller, to the completion of the frame's async_write, when the bytes are in the kernel's
 // tty buffer; the wire time of the 22-byte frame (3.8 ms at 57600 baud) is not included).
-// Median, p99 and max over the last ~latency_window frames are in the diagnostics.
+// Median, p99 and max over the last ~latency_window frames are in the diagnostics. A command
+// is written as soon as it arrives (posted to the io thread), not at the next tick.
 // Service ~enable_external_control (std_srvs/SetBool): external control is off
 // at start-up and only this service turns it on.
 //
@@ -456,17 +457,21 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     c.thrust = msg->thrust;
     c.valid = msg->valid;
     const ros::Time rx = ros::Time::now();
-    std::lock_guard<std::mutex> lock(mutex_);
-    const mk::ExternControl e = mk::externControlFromCommand(c, params_.command);
-    if (c.valid && !e.valid()) ++non_finite_commands_;
-    link_.onCommand(e, now());
-    // The stamp of the command now pending (a zero stamp: no latency sample for it).
-    pending_stamp_ = e.valid() ? msg->header.stamp : ros::Time();
-    if (!msg->header.stamp.isZero()) {
-      const double latency = (rx - msg->header.stamp).toSec();
-      latency_s_ = latency_n_ == 0 ? latency : 0.95 * latency_s_ + 0.05 * latency;
-      ++latency_n_;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const mk::ExternControl e = mk::externControlFromCommand(c, params_.command);
+      if (c.valid && !e.valid()) ++non_finite_commands_;
+      link_.onCommand(e, now());
+      // The stamp of the command now pending (a zero stamp: no latency sample for it).
+      pending_stamp_ = e.valid() ? msg->header.stamp : ros::Time();
+      if (!msg->header.stamp.isZero()) {
+        const double latency = (rx - msg->header.stamp).toSec();
+        latency_s_ = latency_n_ == 0 ? latency : 0.95 * latency_s_ + 0.05 * latency;
+        ++latency_n_;
+      }
     }
+    // Write it now rather than at the next 1 ms tick (LinkState still paces the frames).
+    boost::asio::post(io_, [this] { tick(); });
   }
 
   bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
