@@ -7,7 +7,7 @@
 // recorded/, and the replayed ones under their own names, so that evaluate_flight judges the
 // replay. Results are bit-identical run to run.
 //   replay_flight BAG --out NEW_BAG|DIR [--retrack] [--config DIR] [--imu-frame F]
-//                 [--keep-images]
+//                 [--keep-images] [--no-check]
 // --config: the directory of pole_tracker.yaml, horizontal_ekf.yaml, altitude_kf.yaml
 // (default: the package's config/). Exit: 0 done; 1 bad usage, unreadable bag or config,
 // unwritable output; 2 replayed, but the bag lacked what the replay needs (named).
@@ -29,6 +29,7 @@
 
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
+#include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_replayer.h"
 #include "pole_quad/nodelets/ros_conventions.h"
 #include "pole_quad/tools/flight_bag.h"
@@ -70,7 +71,7 @@ void fillLine(const pole_quad::vision::LineMeasurement& m, pole_quad::PoleLine* 
 
 int main(int argc, char** argv) {
   std::string in_path, out, config, imu_frame_name = "paper_frd";
-  bool retrack = false, keep_images = false;
+  bool retrack = false, keep_images = false, no_check = false;
   po::options_description opts("replay_flight BAG --out NEW_BAG|DIR [options]");
   opts.add_options()("help,h", "this help")("out", po::value(&out),
                                             "output bag, or a directory for BAG_replay.bag")(
@@ -78,6 +79,8 @@ int main(int argc, char** argv) {
       "config", po::value(&config), "directory of the YAML files (default: the package's config)")(
       "imu-frame", po::value(&imu_frame_name), "paper_frd (the bridge) | rep103_flu")(
       "keep-images", po::bool_switch(&keep_images), "copy camera/image_raw to the output")(
+      "no-check", po::bool_switch(&no_check),
+      "skip the structural check of BAG (a trusted bag: saves reading it twice)")(
       "bag", po::value(&in_path), "input bag");
   po::positional_options_description pos;
   pos.add("bag", 1);
@@ -112,6 +115,17 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  // rosbag trusts the file's lengths and offsets (a corrupted bag overflows its buffers:
+  // test/fuzz/fuzz_bag.cpp): refuse a malformed bag with a message first.
+  if (!no_check) {
+    pole_quad::bag::BagCheckParams check;
+    check.allow_compressed_chunks = true;
+    std::string why;
+    if (!pole_quad::bag::checkBagFile(in_path, &why, check)) {
+      std::cerr << "replay_flight: cannot open bag " << in_path << ": " << why << "\n";
+      return 1;
+    }
+  }
   rosbag::Bag in, bag_out;
   try {
     in.open(in_path, rosbag::bagmode::Read);

@@ -61,6 +61,18 @@ TEST(EvaluationReplayConfig, BadValuesAndMissingFilesAreNamed) {
   EXPECT_FALSE(ev::loadReplayConfig(bad_bool, &p, &error));
   EXPECT_EQ(error, "use_imu_yaw = 'maybe' (must be true or false)");
 
+  // A mapping where a value belongs, or a value where the camera mapping belongs (found by
+  // test/fuzz/fuzz_config_yaml.cpp: OpenCV threw): ignored or refused with a message, never
+  // an exception.
+  const std::string not_a_map = writeConfig("not_a_map", "camera: 5\n", "");
+  EXPECT_TRUE(ev::loadReplayConfig(not_a_map, &p, &error));  // camera ignored: not a map
+  const std::string list = writeConfig("list", "- 1\n- 2\n", "");
+  EXPECT_FALSE(ev::loadReplayConfig(list, &p, &error));
+  EXPECT_NE(error.find("pole_tracker.yaml is not a map of names to values"), std::string::npos)
+      << error;
+  const std::string nested = writeConfig("nested", "camera:\n  fx: {a: 1}\n", "fx: [1, 2]\n");
+  EXPECT_TRUE(ev::loadReplayConfig(nested, &p, &error)) << error;  // wrong shapes keep defaults
+
   // Keys absent from a file keep their defaults; present ones are read.
   ev::ReplayParams q;
   const std::string partial = writeConfig("partial", "camera:\n  fx: 300.0\n", "");

@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <opencv2/core.hpp>
 #include <sstream>
 #include <string>
@@ -230,6 +231,14 @@ TEST_F(EvaluateFlightBag, BadInputsGiveClearErrors) {
   EXPECT_NE(out.find("x,y,z,yaw_deg"), std::string::npos);
   EXPECT_EQ(run(dir_ + "/full.bag --out " + dir_ + "/o --interval 5 2", &out), 1);
   EXPECT_EQ(run(dir_ + "/full.bag --out " + dir_ + "/o --truth oracle", &out), 1);
+  // A bag cut short (a recorder killed mid-write, a copy interrupted): refused, no crash.
+  {
+    std::ifstream in(dir_ + "/full.bag", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(dir_ + "/cut.bag", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  EXPECT_EQ(run(dir_ + "/cut.bag --out " + dir_ + "/o", &out), 1);
+  EXPECT_NE(out.find("cannot open bag"), std::string::npos) << out;
   // A file that is not a bag.
   std::ofstream(dir_ + "/junk.bag") << "not a bag";
   EXPECT_EQ(run(dir_ + "/junk.bag --out " + dir_ + "/o", &out), 1);

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <opencv2/core.hpp>
 #include <random>
 #include <sstream>
@@ -229,6 +230,15 @@ TEST_F(ReplayBag, MissingInputsAreNamed) {
       2);
   EXPECT_NE(out.find("has no pole/lines"), std::string::npos) << out;
   EXPECT_EQ(run("replay_flight", dir_ + "/nothing.bag --out " + dir_ + "/x.bag", &out), 1);
+  EXPECT_NE(out.find("cannot open bag"), std::string::npos) << out;
+  {  // cut short: refused by the structural check, no crash inside rosbag
+    std::ifstream in(dir_ + "/sensors.bag", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(dir_ + "/cut.bag", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  }
+  EXPECT_EQ(run("replay_flight",
+                dir_ + "/cut.bag --config " + config_ + " --out " + dir_ + "/x.bag", &out),
+            1);
   EXPECT_NE(out.find("cannot open bag"), std::string::npos) << out;
   EXPECT_EQ(run("replay_flight",
                 dir_ + "/sensors.bag --config /nonexistent --out " + dir_ + "/x.bag", &out),

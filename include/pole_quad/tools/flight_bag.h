@@ -21,6 +21,7 @@
 
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
+#include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_log.h"
 #include "pole_quad/evaluation/vicon_alignment.h"
 
@@ -72,6 +73,16 @@ bool fillState(const FilterState& m, Eigen::Matrix<double, N, 1>* x,
 inline bool readFlightBag(const std::string& path, const FlightBagTopics& topics,
                           evaluation::FlightLog* log, std::string* error) {
   using evaluation::FlightLog;
+  // rosbag trusts the file's lengths and offsets (a corrupted bag overflows its buffers:
+  // test/fuzz/fuzz_bag.cpp); refuse a malformed one with a message first. Compressed
+  // chunks are checked to their outer record only.
+  bag::BagCheckParams check;
+  check.allow_compressed_chunks = true;
+  std::string why;
+  if (!bag::checkBagFile(path, &why, check)) {
+    *error = "cannot open bag " + path + ": " + why;
+    return false;
+  }
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
