@@ -48,6 +48,11 @@
   <arg name="joy" default="true"/>
   <arg name="joy_device" default="/dev/input/js0"/>
   <arg name="use_ground_station" value="$(eval ground_station != '')"/>
+  <!-- record:=true runs launch/record.launch beside the stack (bag_prefix: its -o prefix,
+       an existing directory; record_images: raw | none). -->
+  <arg name="record" default="false"/>
+  <arg name="bag_prefix" default="$(env HOME)/pole_quad"/>
+  <arg name="record_images" default="raw"/>
 
   <env name="ROS_IP" value="$(arg ros_ip)"/>
 
@@ -68,6 +73,11 @@
     <arg name="device" value="$(arg camera_device)"/>
     <arg name="frame_rate" value="$(arg camera_frame_rate)"/>
     <arg name="camera_info_url" value="$(arg camera_info_url)"/>
+  </include>
+
+  <include if="$(arg record)" file="$(find pole_quad)/launch/record.launch">
+    <arg name="prefix" value="$(arg bag_prefix)"/>
+    <arg name="images" value="$(arg record_images)"/>
   </include>
 
   <group if="$(arg use_ground_station)">
