@@ -93,6 +93,24 @@ class SilHarness {
     sp_z_ = height;
   }
 
+  // Waits until the truth is within tol_m of (x, height) in x and height (y is not checked);
+  // on a timeout prints where the vehicle is.
+  bool waitForArrival(double x, double height, double tol_m, double timeout_s) {
+    const bool ok = waitFor(
+        [&] {
+          const TruthSample s = latestTruth();
+          return std::abs(s.x - x) < tol_m && std::abs(s.z - height) < tol_m;
+        },
+        timeout_s);
+    if (!ok) {
+      const TruthSample s = latestTruth();
+      std::printf("no arrival within %.1f s: truth x %.3f y %.3f height %.3f\n", timeout_s, s.x,
+                  s.y, s.z);
+      std::fflush(stdout);
+    }
+    return ok;
+  }
+
   static bool callSetBool(const std::string& name, bool value, double timeout_s = 10.0) {
     if (!ros::service::waitForService(name, ros::Duration(timeout_s))) return false;
     std_srvs::SetBool s;

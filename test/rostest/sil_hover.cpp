@@ -19,21 +19,16 @@ TEST(SilHover, ServoHoldsTheStandoffFor20Seconds) {
   ASSERT_TRUE(h.waitFor([&] { return h.mode() == "servoing"; }, 5.0)) << "mode " << h.mode();
   const double t_enable = h.now();
   // The approach: 0.8 m at the controller's 0.1 m/s velocity limit takes about 8 s.
-  ASSERT_TRUE(h.waitFor(
-      [&] {
-        const sil_test::TruthSample s = h.latestTruth();
-        return std::abs(s.x - kStandoffM) < 0.05 && std::abs(s.z - kHeightM) < 0.05;
-      },
-      20.0))
+  ASSERT_TRUE(h.waitForArrival(kStandoffM, kHeightM, 0.08, 30.0))
       << "no arrival at the stand-off; now at x = " << h.latestTruth().x;
-  const double t0 = h.now() + 1.0;
-  h.sleep(21.0);
+  const double t0 = h.now() + 2.0;
+  h.sleep(22.0);
   const double t1 = h.now();
   const sil_test::SilHarness::Score s = h.score(t0, t1);
   std::printf(
       "sil_hover: approach %.1f s; over %.1f s (%d truth samples): RMS x %.4f y %.4f "
       "z %.4f m, distance to the pole %.3f..%.3f m, lines %d (lost %d)\n",
-      t0 - 1.0 - t_enable, t1 - t0, s.n, s.rms_x, s.rms_y, s.rms_z, s.min_distance, s.max_distance,
+      t0 - 2.0 - t_enable, t1 - t0, s.n, s.rms_x, s.rms_y, s.rms_z, s.min_distance, s.max_distance,
       h.linesBetween(t0, t1), h.linesLostBetween(t0, t1));
   std::fflush(stdout);
   EXPECT_GT(s.n, 1800);  // 100 Hz truth

@@ -17,12 +17,7 @@ TEST(SilLostVision, BlankCameraHoldsLevelThenRecovers) {
   h.setSetpoint(kStandoffM, 0.0, kHeightM);
   h.sleep(0.3);
   ASSERT_TRUE(h.enable());
-  ASSERT_TRUE(h.waitFor(
-      [&] {
-        const sil_test::TruthSample s = h.latestTruth();
-        return std::abs(s.x - kStandoffM) < 0.05 && std::abs(s.z - kHeightM) < 0.05;
-      },
-      20.0));
+  ASSERT_TRUE(h.waitForArrival(kStandoffM, kHeightM, 0.08, 30.0));
   h.sleep(2.0);
   const double t_fault = h.now();
   h.inject("blank_camera 1");

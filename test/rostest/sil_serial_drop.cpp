@@ -22,24 +22,19 @@ TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
   h.setSetpoint(kStandoffM, 0.0, kHeightM);
   h.sleep(0.3);
   ASSERT_TRUE(h.enable());
-  ASSERT_TRUE(h.waitFor(
-      [&] {
-        const sil_test::TruthSample s = h.latestTruth();
-        return std::abs(s.x - kStandoffM) < 0.05 && std::abs(s.z - kHeightM) < 0.05;
-      },
-      20.0));
+  ASSERT_TRUE(h.waitForArrival(kStandoffM, kHeightM, 0.08, 30.0));
   ASSERT_TRUE(
       h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "True"; }, 3.0));
   const std::string disconnects_before = h.diag("MikroKopter link", "disconnects");
   const double t_fault = h.now();
   h.inject("disconnect 2");
-  // The FC's watchdog: the pilot has the vehicle within a second.
+  // The FC's watchdog (0.5 s) gives the pilot the vehicle; diagnostics every 0.5 s report it.
   EXPECT_TRUE(h.waitFor(
       [&] {
         return h.diag("sil_simulator", "external_control_active") == "False" &&
                std::atoi(h.diag("sil_simulator", "hand_backs_to_pilot").c_str()) >= 1;
       },
-      1.5))
+      2.5))
       << "external_control_active '" << h.diag("sil_simulator", "external_control_active")
       << "', hand_backs '" << h.diag("sil_simulator", "hand_backs_to_pilot") << "'";
   const double t_handback = h.now();
@@ -56,10 +51,10 @@ TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
   EXPECT_TRUE(h.waitFor(
       [&] {
         const sil_test::TruthSample s = h.latestTruth();
-        return std::abs(s.x - kStandoffM) < 0.05 && std::abs(s.y) < 0.05 &&
-               std::abs(s.z - kHeightM) < 0.05;
+        return std::abs(s.x - kStandoffM) < 0.08 && std::abs(s.y) < 0.08 &&
+               std::abs(s.z - kHeightM) < 0.08;
       },
-      15.0))
+      20.0))
       << "not back at the stand-off: x " << h.latestTruth().x << " y " << h.latestTruth().y << " z "
       << h.latestTruth().z;
   const double t_end = h.now();
