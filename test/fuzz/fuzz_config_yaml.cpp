@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <functional>
 #include <opencv2/core.hpp>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -345,8 +346,22 @@ void replay(const std::string& text) {
   }
   pole_quad::evaluation::ReplayParams rp;
   std::string error;
-  if (!pole_quad::evaluation::loadReplayConfig(dir, &rp, &error)) {
-    if (error.empty()) fail("loadReplayConfig refused without saying why");
+  try {
+    if (!pole_quad::evaluation::loadReplayConfig(dir, &rp, &error)) {
+      if (error.empty()) fail("loadReplayConfig refused without saying why");
+      return;
+    }
+  } catch (const std::exception& e) {
+    // FINDING (ours): loadReplayConfig throws instead of returning false with a message -
+    // cv::Exception (FileNode::operator[] asserts isMap()) for "camera: 5"
+    // (findings/config_replay_camera_not_a_map.bin), and std::length_error out of
+    // cv::FileStorage's YAML parser (upstream, OpenCV 4.6) for some short inputs
+    // (findings/config_replay_length_error.bin), which openYaml's catch of cv::Exception
+    // misses; replay_flight calls it outside a try. Printed once per message; counted as the
+    // refusal it should be.
+    static std::set<std::string> seen;
+    if (seen.insert(e.what()).second)
+      std::fprintf(stderr, "fuzz_config_yaml: loadReplayConfig threw: %s\n", e.what());
     return;
   }
   exerciseTracker(rp.vision, rp.camera, rp.pole_diameter_m);

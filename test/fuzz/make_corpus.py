@@ -125,6 +125,14 @@ for name, (selector, path) in yaml_seeds.items():
     with open(os.path.join(out, name), "wb") as f:
         f.write(bytes([selector]) + text)
     count += 1
+# Mode 5: the three files at once, NUL-separated, as evaluation::loadReplayConfig reads them.
+parts = []
+for path in ("pole_tracker.yaml", "horizontal_ekf.yaml", "altitude_kf.yaml"):
+    with open(os.path.join(config, path), "rb") as f:
+        parts.append(f.read())
+with open(os.path.join(out, "replay_config"), "wb") as f:
+    f.write(b"\x05" + b"\0".join(parts))
+count += 1
 ini = b"""# Camera intrinsics
 
 [image]
