@@ -144,3 +144,41 @@ if(CATKIN_ENABLE_TESTING)
     endforeach()
   endif()
 endif()
+
+# ---------------------------------------------------------------- fuzzing (clang only)
+# The libFuzzer targets of test/fuzz/ (README "Fuzzing") are a separate CMake project built
+# with clang; `make tests` builds them and run_tests runs each for POLE_QUAD_FUZZ_TEST_SECONDS
+# from its committed seeds (one test case fuzz_<target> each). Skipped without clang++ and
+# its libFuzzer runtime, and in sanitizer builds (make sanitize preloads gcc's ASan runtime,
+# which cannot share a process with clang's).
+if(CATKIN_ENABLE_TESTING)
+  find_program(POLE_QUAD_CLANGXX NAMES clang++ clang++-14)
+  file(GLOB POLE_QUAD_LIBFUZZER /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a)
+  set(POLE_QUAD_FUZZ_TEST_SECONDS 15 CACHE STRING "run time of each fuzz target in run_tests [s]")
+  if(POLE_QUAD_CLANGXX AND POLE_QUAD_LIBFUZZER AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    include(ExternalProject)
+    ExternalProject_Add(${PROJECT_NAME}_fuzz
+      SOURCE_DIR ${PROJECT_SOURCE_DIR}/test/fuzz
+      BINARY_DIR ${CMAKE_CURRENT_BINARY_DIR}/fuzz
+      CMAKE_ARGS -DCMAKE_CXX_COMPILER=${POLE_QUAD_CLANGXX}
+        -DPOLE_QUAD_MSG_INCLUDE=${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}
+      BUILD_ALWAYS ON
+      INSTALL_COMMAND ""
+      EXCLUDE_FROM_ALL ON)
+    add_dependencies(${PROJECT_NAME}_fuzz ${POLE_QUAD_GENERATED})
+    add_dependencies(tests ${PROJECT_NAME}_fuzz)
+    foreach(target mikrokopter_stream_decoder tracker_image config_yaml bag)
+      set(max_len 4096)
+      if(target STREQUAL "bag")
+        set(max_len 32768)
+      endif()
+      # One string: catkin's run_tests.py would take the --options for its own.
+      catkin_run_tests_target(fuzz ${target} fuzz-${target}.xml
+        COMMAND "${PROJECT_SOURCE_DIR}/test/fuzz/run_fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz/fuzz_${target} --seeds ${PROJECT_SOURCE_DIR}/test/fuzz/corpus/${target} --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/run_${target} --seconds ${POLE_QUAD_FUZZ_TEST_SECONDS} --max-len ${max_len} --seed 1 --fresh --junit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-${target}.xml"
+        DEPENDENCIES ${PROJECT_NAME}_fuzz)
+    endforeach()
+  else()
+    message(STATUS "pole_quad: fuzz targets not built (needs clang++ and libclang-rt-14-dev; "
+      "not in sanitizer builds)")
+  endif()
+endif()
