@@ -3,12 +3,15 @@
 // (eq. 12, eq. 21-22) and corrected by the 20 Hz down-facing sonar (H = [1 0]).
 // Sonar echoes outside the sensor's range, at too steep a tilt, non-finite, or beyond the
 // innovation gate are refused and counted. Time policy as in time_policy.h:
-// anything stamped before the filter's time is refused as kStale.
+// anything stamped before the filter's time is refused as kStale. IMU samples pass an ImuGate
+// (imu_gate.h): a refused one is counted (imuCounters) and the filter predicts with the last
+// accepted acceleration.
 #pragma once
 
 #include <Eigen/Dense>
 
 #include "pole_quad/estimation/estimation_params.h"
+#include "pole_quad/estimation/imu_gate.h"
 #include "pole_quad/estimation/imu_sample.h"
 #include "pole_quad/estimation/measurement_outcome.h"
 
@@ -32,7 +35,8 @@ class AltitudeKf {
 
   // Eq. 21-22 with the vertical acceleration in W [m/s^2, positive down].
   Outcome predict(double t, double accel_z_world_mps2);
-  // Same, with the acceleration from an IMU sample rotated by the given attitude.
+  // Same, with the acceleration from an IMU sample rotated by the given attitude; a sample the
+  // IMU gate refuses predicts with the last accepted acceleration instead (still kAccepted).
   Outcome predict(double t, const ImuSample& imu, double roll_rad, double pitch_rad);
   // Sonar range along body z (raw, before calibration) [m].
   Outcome updateSonar(double t, double raw_range_m, double roll_rad, double pitch_rad);
@@ -47,6 +51,10 @@ class AltitudeKf {
   const Covariance& covariance() const { return P_; }
   const OutcomeCounters& predictCounters() const { return predict_counters_; }
   const OutcomeCounters& sonarCounters() const { return sonar_counters_; }
+  // Every IMU sample offered to predict(t, imu, ...): accepted or why refused.
+  const OutcomeCounters& imuCounters() const { return imu_gate_.counters(); }
+  // The gate's verdict on the last sample offered.
+  Outcome lastImuOutcome() const { return last_imu_outcome_; }
 
  private:
   AltitudeKfParams params_;
@@ -57,6 +65,8 @@ class AltitudeKf {
   Covariance P_ = Covariance::Identity();
   double gate1_ = 0.0;
   OutcomeCounters predict_counters_, sonar_counters_;
+  ImuGate imu_gate_;
+  Outcome last_imu_outcome_ = Outcome::kAccepted;
 };
 
 }  // namespace estimation

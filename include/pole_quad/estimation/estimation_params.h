@@ -9,6 +9,24 @@
 namespace pole_quad {
 namespace estimation {
 
+// Plausibility of each IMU sample before a filter integrates it (imu_gate.h). The step
+// limits are between a sample and the last accepted one, dt apart: limit + rate * dt.
+struct ImuGateParams {
+  bool enabled = true;                         // false: only non-finite samples are refused
+  double max_abs_angle_rad = 1.4;              // |roll|, |pitch| (80 deg) [rad]
+  double max_abs_specific_force_mps2 = 39.24;  // each axis (4 g) [m/s^2]
+  double max_abs_rate_radps = 10.0;            // roll/pitch body rates [rad/s]
+  // Spike check. Defaults: well above a hover's sample-to-sample changes (<= 3.7 m/s^2 and
+  // 0.05 rad seen in the SIL), well below a corrupted high bit (>= 5 m/s^2, 0.45 rad).
+  double max_force_step_mps2 = 5.0;        // [m/s^2]
+  double max_jerk_mps3 = 50.0;             // [m/s^3]
+  double max_angle_step_rad = 0.08;        // [rad], plus max_abs_rate_radps * dt
+  double max_rate_step_radps = 3.0;        // [rad/s]
+  double max_angular_accel_radps2 = 60.0;  // [rad/s^2]
+  // Last accepted sample older than this: the next one only needs the absolute limits [s].
+  double max_anchor_age_s = 0.5;
+};
+
 struct HorizontalEkfParams {
   geometry::CameraIntrinsics camera;  // calibration of the front camera
   geometry::PoleParams pole;          // diameter and which edge model h_cam uses
@@ -47,6 +65,12 @@ struct HorizontalEkfParams {
   double initial_velocity_sigma_mps = 0.1;
   double initial_attitude_sigma_rad = 0.02;
 
+  // Both edges gated (or kNoView) this long while offered (the tracker keeps tracking what the state no
+  // longer predicts, e.g. after an input that slipped past the IMU gate): step() restarts the
+  // filter from the lines instead of coasting until vision is declared lost [s]; 0 = never.
+  double reinit_after_gated_s = 0.25;
+  ImuGateParams imu_gate;
+
   double gravity_mps2 = 9.81;
 };
 
@@ -68,6 +92,7 @@ struct AltitudeKfParams {
   // Sonar calibration: true range = scale * raw + offset (fitted by least squares).
   double sonar_scale = 1.0;
   double sonar_offset_m = 0.0;
+  ImuGateParams imu_gate;
 };
 
 }  // namespace estimation

@@ -6,14 +6,19 @@
 // Time policy (time_policy.h, shared with the altitude KF): the filter holds the time of
 // its state. predict(t) moves it forward; an update stamped later than the state first
 // predicts with the last input; a measurement or prediction stamped earlier than the
-// state is refused and counted as kStale, never applied as if current. At 100 Hz a late frame is worth less than the
-// bookkeeping of re-propagation; the counter shows whether the transport reorders.
+// state is refused and counted as kStale, never applied as if current. At 100 Hz a late frame is
+// worth less than the bookkeeping of re-propagation; the counter shows whether the transport
+// reorders. IMU samples pass an ImuGate (imu_gate.h) first: a refused one is counted (imuCounters)
+// and the filter predicts with the last accepted sample instead. step() restarts the filter from
+// the lines when both edges have been gated for reinit_after_gated_s (reinitializations()).
 #pragma once
 
 #include <Eigen/Dense>
 #include <array>
+#include <cstdint>
 
 #include "pole_quad/estimation/estimation_params.h"
+#include "pole_quad/estimation/imu_gate.h"
 #include "pole_quad/estimation/imu_sample.h"
 #include "pole_quad/estimation/measurement_outcome.h"
 #include "pole_quad/geometry/image_line.h"
@@ -74,6 +79,8 @@ class HorizontalEkf {
     Outcome predict = Outcome::kAccepted;
     std::array<Outcome, 2> lines = {Outcome::kNotInitialized, Outcome::kNotInitialized};
     Outcome attitude = Outcome::kNotInitialized;
+    Outcome imu = Outcome::kAccepted;  // the IMU gate's verdict on latest_imu
+    bool reinitialized = false;        // restarted from these lines (both edges gated too long)
   };
   CycleResult step(double t, const ImuSample& latest_imu, const LineMeasurement* lines,
                    bool fuse_imu_attitude = true);
@@ -84,6 +91,10 @@ class HorizontalEkf {
   const OutcomeCounters& predictCounters() const { return predict_counters_; }
   const OutcomeCounters& lineCounters() const { return line_counters_; }
   const OutcomeCounters& attitudeCounters() const { return attitude_counters_; }
+  // Every IMU sample offered to predict(t, imu) (once per stamp): accepted or why refused.
+  const OutcomeCounters& imuCounters() const { return imu_gate_.counters(); }
+  // Restarts from the lines after persistent gating (step()).
+  std::uint64_t reinitializations() const { return reinitializations_; }
   // NIS of the last accepted update of each edge (for consistency checks).
   const std::array<double, 2>& lastLineNis() const { return last_line_nis_; }
 
@@ -102,6 +113,11 @@ class HorizontalEkf {
   double gate2_ = 0.0;  // chi-square threshold, 2 dof
   OutcomeCounters predict_counters_, line_counters_, attitude_counters_;
   std::array<double, 2> last_line_nis_ = {0.0, 0.0};
+  ImuGate imu_gate_;
+  Outcome last_imu_outcome_ = Outcome::kAccepted;
+  bool gating_ = false;  // both edges gated since gated_since_s_
+  double gated_since_s_ = 0.0;
+  std::uint64_t reinitializations_ = 0;
 };
 
 }  // namespace estimation

@@ -14,6 +14,7 @@ AltitudeKf::AltitudeKf(const AltitudeKfParams& params) { setParams(params); }
 
 void AltitudeKf::setParams(const AltitudeKfParams& params) {
   params_ = params;
+  imu_gate_.setParams(params.imu_gate);
   gate1_ = chiSquareQuantile(params_.gate_probability, 1);
 }
 
@@ -57,9 +58,14 @@ double AltitudeKf::heightFromSonar(double raw, double roll, double pitch) const 
 }
 
 Outcome AltitudeKf::predict(double t, const ImuSample& imu, double roll, double pitch) {
+  last_imu_outcome_ = imu_gate_.check(imu);
   if (!imu.finite() || !std::isfinite(roll) || !std::isfinite(pitch)) {
     predict_counters_.add(Outcome::kNonFinite);
     return Outcome::kNonFinite;
+  }
+  if (last_imu_outcome_ != Outcome::kAccepted) {
+    // Refused (counted by the gate): coast on the last accepted acceleration.
+    return predict(t, last_accel_);
   }
   return predict(t, worldAccelZ(imu, roll, pitch));
 }

@@ -26,6 +26,7 @@ HorizontalEkf::HorizontalEkf(const HorizontalEkfParams& params) { setParams(para
 
 void HorizontalEkf::setParams(const HorizontalEkfParams& params) {
   params_ = params;
+  imu_gate_.setParams(params.imu_gate);
   updateGates();
 }
 
@@ -36,11 +37,13 @@ void HorizontalEkf::initialize(double t, const State& x, const Covariance& P) {
   x_ = x;
   P_ = 0.5 * (P + P.transpose());
   last_input_.setZero();
+  gating_ = false;
   initialized_ = true;
 }
 
 void HorizontalEkf::reset() {
   initialized_ = false;
+  gating_ = false;
   last_input_.setZero();
 }
 
@@ -120,12 +123,21 @@ Outcome HorizontalEkf::predict(double t, const ImuSample& imu) {
     predict_counters_.add(Outcome::kNotInitialized);
     return Outcome::kNotInitialized;
   }
+  last_imu_outcome_ = imu_gate_.check(imu);
   if (!imu.finite()) {
     predict_counters_.add(Outcome::kNonFinite);
     return Outcome::kNonFinite;
   }
+  const ImuSample* use = &imu;
+  if (last_imu_outcome_ != Outcome::kAccepted) {
+    // Refused (counted by the gate): coast on the last accepted sample.
+    if (!imu_gate_.hasAccepted()) {
+      return propagate(t, last_input_, Eigen::Matrix<double, 4, 6>::Zero());
+    }
+    use = &imu_gate_.lastAccepted();
+  }
   Eigen::Matrix<double, 4, 6> db_dx;
-  const Input b = input(imu, &db_dx);
+  const Input b = input(*use, &db_dx);
   return propagate(t, b, db_dx);
 }
 
@@ -274,8 +286,43 @@ HorizontalEkf::CycleResult HorizontalEkf::step(double t, const ImuSample& imu,
                                                bool fuse_imu_attitude) {
   CycleResult r;
   r.predict = predict(t, imu);
-  if (lines != nullptr) r.lines = updateLines(*lines, imu.attitude_rad[2]);
-  if (fuse_imu_attitude) r.attitude = updateAttitude(t, imu.attitude_rad[0], imu.attitude_rad[1]);
+  r.imu = initialized_ ? last_imu_outcome_ : imu_gate_.check(imu);
+  const bool imu_ok = r.imu == Outcome::kAccepted;
+  // A refused sample's yaw and attitude are not used either.
+  const ImuSample& good = imu_ok || !imu_gate_.hasAccepted() ? imu : imu_gate_.lastAccepted();
+  if (lines != nullptr) {
+    r.lines = updateLines(*lines, good.attitude_rad[2]);
+    bool offered = false, all_gated = true, any_accepted = false;
+    for (int i = 0; i < 2; ++i) {
+      if (!lines->valid[i]) continue;
+      offered = true;
+      all_gated &= r.lines[i] == Outcome::kGated || r.lines[i] == Outcome::kNoView;
+      any_accepted |= r.lines[i] == Outcome::kAccepted;
+    }
+    if (offered && all_gated) {
+      if (!gating_) {
+        gating_ = true;
+        gated_since_s_ = t;
+      } else if (params_.reinit_after_gated_s > 0.0 &&
+                 t - gated_since_s_ >= params_.reinit_after_gated_s && good.finite() &&
+                 initializeFromLines(*lines, good)) {
+        // The state no longer predicts what the tracker keeps seeing: trust the lines (the only
+        // absolute reference) rather than coast until vision is declared lost.
+        ++reinitializations_;
+        r.reinitialized = true;
+      }
+    } else if (any_accepted) {
+      gating_ = false;
+    }
+  }
+  if (fuse_imu_attitude) {
+    if (imu_ok || !imu.finite()) {
+      r.attitude = updateAttitude(t, imu.attitude_rad[0], imu.attitude_rad[1]);
+    } else {
+      r.attitude = r.imu;
+      attitude_counters_.add(r.attitude);
+    }
+  }
   return r;
 }
 
