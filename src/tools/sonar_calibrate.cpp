@@ -10,6 +10,8 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/Range.h>
 
+#include "pole_quad/bag/bag_file_check.h"
+
 #include <Eigen/Geometry>
 #include <boost/program_options.hpp>
 #include <cmath>
@@ -60,31 +62,53 @@ bool readCsv(const std::string& path, std::vector<double>* raw, std::vector<doub
   return true;
 }
 
-bool readBag(const std::string& path, const std::string& sonar_topic,
-             const std::string& vicon_topic, double ground_z, std::vector<double>* raw,
-             std::vector<double>* truth, std::string* error) {
-  rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
-    *error = std::string("cannot read bag: ") + e.what();
-    return false;
-  }
-  std::map<double, std::pair<double, double>> vicon;  // stamp -> (height, tilt cosine)
-  std::vector<std::pair<double, double>> sonar;       // stamp -> range
+void readMessages(rosbag::Bag& bag, const std::string& sonar_topic, const std::string& vicon_topic,
+                  double ground_z, std::map<double, std::pair<double, double>>* vicon,
+                  std::vector<std::pair<double, double>>* sonar) {
   for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
     if (m.getTopic() == vicon_topic) {
       if (auto tf = m.instantiate<geometry_msgs::TransformStamped>()) {
         const auto& q = tf->transform.rotation;
         const Eigen::Quaterniond quat(q.w, q.x, q.y, q.z);
         const double cos_tilt = (quat.normalized() * Eigen::Vector3d::UnitZ()).z();
-        vicon[tf->header.stamp.toSec()] = {tf->transform.translation.z - ground_z, cos_tilt};
+        (*vicon)[tf->header.stamp.toSec()] = {tf->transform.translation.z - ground_z, cos_tilt};
       }
     } else if (m.getTopic() == sonar_topic) {
       if (auto r = m.instantiate<sensor_msgs::Range>())
-        sonar.push_back({r->header.stamp.toSec(), r->range});
+        sonar->push_back({r->header.stamp.toSec(), r->range});
     }
   }
+}
+
+bool readBag(const std::string& path, const std::string& sonar_topic,
+             const std::string& vicon_topic, double ground_z, std::vector<double>* raw,
+             std::vector<double>* truth, std::string* error) {
+  // rosbag trusts a corrupted file's lengths and offsets (heap overflows found by fuzzing):
+  // the structural check first, as evaluate_flight and replay_flight do.
+  std::string check_error;
+  pole_quad::bag::BagCheckParams check;
+  check.allow_compressed_chunks = true;
+  if (!pole_quad::bag::checkBagFile(path, &check_error, check)) {
+    *error = "cannot read bag: " + check_error;
+    return false;
+  }
+  rosbag::Bag bag;
+  std::map<double, std::pair<double, double>> vicon;  // stamp -> (height, tilt cosine)
+  std::vector<std::pair<double, double>> sonar;       // stamp -> range
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+    readMessages(bag, sonar_topic, vicon_topic, ground_z, &vicon, &sonar);
+  } catch (const rosbag::BagException& e) {
+    *error = std::string("cannot read bag: ") + e.what();
+    return false;
+  } catch (const ros::Exception& e) {  // a message that does not deserialise
+    *error = std::string("corrupted message in bag: ") + e.what();
+    return false;
+  } catch (const std::bad_alloc&) {  // a corrupted length field asking for gigabytes
+    *error = "corrupted bag: a message claims more memory than there is";
+    return false;
+  }
+
   if (vicon.empty() || sonar.empty()) {
     *error = "bag has " + std::to_string(sonar.size()) + " messages on " + sonar_topic + " and " +
              std::to_string(vicon.size()) + " on " + vicon_topic + "; need both";

@@ -71,3 +71,20 @@ TEST(PoleBootstrap, StrongEdgeBesideThePoleIsNotPairedWithIt) {
     EXPECT_NEAR(res.lines[0].beta, f.truth[0].beta, 1.5) << "offset " << off;
   }
 }
+
+// A tilt range narrower than one step (max_tilt_deg 0, or NaN) is refused by vision::validate
+// in the nodelets; the core given it anyway must neither read past its tilt table (it did:
+// a fuzzing finding) nor give up: it keeps one bin either side of vertical and still finds
+// the nearly vertical pole of the hover.
+TEST(PoleBootstrap, DegenerateTiltRangeStillSearchesVertical) {
+  for (double max_tilt : {0.0, 0.5, std::nan("")}) {
+    vision::BootstrapParams p;
+    p.max_tilt_deg = max_tilt;
+    vision::PoleBootstrap b(p, geometry::CameraIntrinsics(), 0.15);
+    const auto f = renderAt(sim::RenderParams(), -1.2, 0.0);
+    const auto res = b.detect(f.image);
+    ASSERT_TRUE(res.found) << "max_tilt_deg " << max_tilt;
+    EXPECT_NEAR(res.lines[0].beta, f.truth[0].beta, 1.5);
+    EXPECT_NEAR(res.lines[1].beta, f.truth[1].beta, 1.5);
+  }
+}

@@ -14,7 +14,12 @@ PoleBootstrap::PoleBootstrap(const BootstrapParams& params,
                              const geometry::CameraIntrinsics& camera, double pole_diameter_m)
     : params_(params), camera_(camera), pole_diameter_m_(pole_diameter_m) {
   const double step = std::max(0.1, params_.tilt_step_deg);
-  const int half = static_cast<int>(std::floor(params_.max_tilt_deg / step));
+  // At least one bin either side of vertical: the vote spreading and the bin width below need
+  // two neighbours (a max_tilt_deg below tilt_step_deg read past the table; found by fuzzing,
+  // test/fuzz/findings/config_tracker_max_tilt_zero_overflow.bin). vision::validate refuses
+  // such a configuration; the core still must not overrun on it.
+  const double max_tilt = std::isfinite(params_.max_tilt_deg) ? params_.max_tilt_deg : 0.0;
+  const int half = std::max(1, static_cast<int>(std::floor(std::min(max_tilt, 89.0) / step)));
   for (int k = -half; k <= half; ++k) tilts_tan_.push_back(std::tan(k * step * kDegToRad));
 }
 
