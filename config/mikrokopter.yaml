@@ -42,8 +42,8 @@ range_max_m: 3.0
 range_fov_rad: 0.5
 # The FC repeats its held altitude channel in every D frame (61 Hz at 57600 baud); the sonar
 # refreshes at ~20 Hz. > 0: a Range only when the value changes or 1/rate after the last one
-# (no echo fused three times); 0: every frame (the behaviour the SIL rate tests assert today).
-sonar_rate_hz: 0.0            # [Hz]
+# (no echo fused three times); 0: every frame.
+sonar_rate_hz: 20.0           # [Hz]
 # Frames with |roll| or |pitch| beyond this, or any |acceleration| beyond the next, are
 # dropped and counted (rejected_implausible_imu): saturated or corrupted analog values.
 max_plausible_angle_rad: 1.4  # [rad] (80 deg)
