@@ -18,6 +18,10 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <ros/master.h>
+#include <ros/network.h>
+#include <xmlrpcpp/XmlRpcClient.h>
+
 #include "sil_harness.h"
 
 namespace {
@@ -45,6 +49,25 @@ FaultSpec loadSpec() {
   return f;
 }
 
+// The pid of a node of this master: lookupNode, then the node's own getPid.
+int nodePid(const std::string& node) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  args[1] = node;
+  if (!ros::master::execute("lookupNode", args, result, payload, true)) return -1;
+  std::string host;
+  uint32_t port = 0;
+  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return -1;
+  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+  XmlRpc::XmlRpcValue req, res;
+  req[0] = ros::this_node::getName();
+  if (!client.execute("getPid", req, res) || res.getType() != XmlRpc::XmlRpcValue::TypeArray ||
+      res.size() < 3 || static_cast<int>(res[0]) != 1) {
+    return -1;
+  }
+  return static_cast<int>(res[2]);
+}
+
 bool atStandoff(sil_test::SilHarness& h, double tol) {
   const sil_test::TruthSample s = h.latestTruth();
   return std::abs(s.x - kStandoffM) < tol && std::abs(s.y) < tol && std::abs(s.z - kHeightM) < tol;
@@ -65,7 +88,9 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
   h.setSetpoint(kStandoffM, 0.0, kHeightM);
   h.sleep(0.3);
   ASSERT_TRUE(h.enable());
-  ASSERT_TRUE(h.waitFor([&] { return atStandoff(h, 0.05); }, 20.0))
+  // 8 cm in 30 s, as the SIL rostests (5 cm in 20 s was missed on a loaded machine before any
+  // fault was injected).
+  ASSERT_TRUE(h.waitFor([&] { return atStandoff(h, 0.08); }, 30.0))
       << "never reached the stand-off";
   h.sleep(2.0);
   if (!f.diag_key.empty()) {
@@ -77,8 +102,12 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
   const double t_fault = h.now();
   if (f.fault == "kill_manager") {
     // SIGKILL: no clean shutdown, the way a crash looks. roslaunch respawns the manager and
-    // the loaders (launch/onboard.launch).
-    ASSERT_EQ(std::system("pkill -KILL -f '__name:=onboard_manager'"), 0);
+    // the loaders (launch/onboard.launch). The process is THIS test's manager, found through
+    // this test's master (a pkill by name would also hit a parallel run's manager, and its own
+    // shell, whose command line holds the pattern).
+    const int pid = nodePid("/onboard_manager");
+    ASSERT_GT(pid, 1) << "no pid for /onboard_manager from the master";
+    ASSERT_EQ(::kill(pid, SIGKILL), 0);
   } else {
     h.inject(f.fault);
   }
@@ -125,7 +154,9 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
     EXPECT_GT(after, before) << "diagnostics '" << f.diag_status << "/" << f.diag_key
                              << "' did not count the fault";
   }
-  EXPECT_EQ(h.diag("sil_simulator", "faults_active"), "none") << "a fault is still active";
+  // sil_simulator's diagnostics update about once a second: give the clear time to show.
+  EXPECT_TRUE(h.waitFor([&] { return h.diag("sil_simulator", "faults_active") == "none"; }, 3.0))
+      << "a fault is still active: '" << h.diag("sil_simulator", "faults_active") << "'";
 }
 
 int main(int argc, char** argv) {
