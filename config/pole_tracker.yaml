@@ -5,6 +5,10 @@ backend: ransac            # ransac (ours, the paper's) | visp (ViSP vpMeLine)
 polarity: any              # any | darker | brighter (pole vs background)
 pole_diameter_m: 0.15
 prediction_max_age_s: 0.05 # an EKF state older than this is not used for prediction [s]
+# Stream diagnostics (frames_missing, images_out_of_order): the nominal frame interval is the
+# median of the recent stamp intervals; before there are 5, 1/expected_rate_hz (0: none).
+expected_rate_hz: 100.0    # the camera's rate [Hz]
+fault_warn_s: 2.0          # the status stays WARN this long after a missing / late frame [s]
 camera:                    # as config/camera_ps3eye_320x240.yaml
   fx: 270.0
   fy: 270.0

@@ -6,6 +6,11 @@
 // Parameters: config/pole_tracker.yaml (backend ransac|visp, camera/*, tracker and bootstrap
 // thresholds); cfg/PoleTracker.cfg tunes the thresholds in flight: a change is handed to
 // LineTracker::setParams before the next frame, which keeps the track (no re-bootstrap).
+// Stream faults (issue 9), from the image stamps (camera::StampGapCounter): "frames_missing"
+// (an interval above 1.5x the median interval, ~expected_rate_hz before there is one, adds
+// round(interval / nominal) - 1) and "images_out_of_order" (a stamp not newer than the newest
+// seen); a late image counts first as missing, then as out of order. While either grew in the
+// last ~fault_warn_s (2 s) the "Pole tracker" status is WARN and its summary names it.
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -16,7 +21,9 @@
 #include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -24,6 +31,7 @@
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/PoleTrackerConfig.h"
+#include "pole_quad/camera/stamp_gap_counter.h"
 #include "pole_quad/geometry/pole_projection.h"
 #include "pole_quad/nodelets/camera_intrinsics_ros.h"
 #include "pole_quad/nodelets/pole_tracker_params_ros.h"
@@ -43,6 +51,15 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     pnh.param("pole_diameter_m", pole_.diameter_m, pole_.diameter_m);
     pnh.param("prediction_max_age_s", prediction_max_age_s_, prediction_max_age_s_);
     params_ = nodelets_ros::loadVisionParams(pnh);  // names checked above: does not throw
+    camera::StampGapParams gap_params;
+    pnh.param("expected_rate_hz", gap_params.expected_rate_hz, gap_params.expected_rate_hz);
+    if (!std::isfinite(gap_params.expected_rate_hz) || gap_params.expected_rate_hz < 0.0) {
+      NODELET_WARN("pole tracker: ~expected_rate_hz %g is not a rate; using the median only",
+                   gap_params.expected_rate_hz);
+      gap_params.expected_rate_hz = 0.0;
+    }
+    pnh.param("fault_warn_s", fault_warn_s_, fault_warn_s_);
+    gaps_ = camera::StampGapCounter(gap_params);
     try {
       tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
     } catch (const std::invalid_argument& e) {
@@ -112,6 +129,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
       }
     } else if (image_sub_) {
       image_sub_.shutdown();
+      reset_gaps_ = true;  // the pause while nobody listened is no gap
     }
   }
 
@@ -126,6 +144,9 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(5.0, "pole tracker: image not convertible to mono8 (%s)", e.what());
     }
     std::lock_guard<std::mutex> lock(mutex_);
+    if (reset_gaps_.exchange(false)) gaps_.reset();
+    const camera::StampGapCounter::Step gap = gaps_.update(msg->header.stamp.toSec());
+    if (gap.missing > 0 || gap.out_of_order) last_stream_fault_ = ros::WallTime::now();
     if (rebuild_) {
       rebuild_ = false;
       try {
@@ -203,6 +224,10 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     st.add("rejected_backend_error", c.rejected_backend_error);
     st.add("predicted_frames", predicted_frames_);
     st.add("reconfigures_applied", rebuilds_);
+    st.add("frames_missing", gaps_.framesMissing());
+    st.add("frame_gaps", gaps_.gaps());
+    st.add("images_out_of_order", gaps_.outOfOrder());
+    st.add("nominal_interval_ms", 1e3 * gaps_.nominalInterval());
     if (last_diag_.isZero() || frames_since_diag_ == 0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no images");
     } else if (last_status_ == vision::TrackStatus::kLost) {
@@ -211,6 +236,12 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     } else {
       st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%s at %.0f Hz",
                   vision::toString(last_status_), rate);
+    }
+    if (!last_stream_fault_.isZero() && (now - last_stream_fault_).toSec() < fault_warn_s_) {
+      st.mergeSummaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                       "frames_missing %lu, images_out_of_order %lu",
+                       static_cast<unsigned long>(gaps_.framesMissing()),
+                       static_cast<unsigned long>(gaps_.outOfOrder()));
     }
     last_diag_ = now;
     frames_since_diag_ = 0;
@@ -232,6 +263,10 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
   uint64_t frames_since_diag_ = 0, predicted_frames_ = 0, rebuilds_ = 0;
   double processing_sum_s_ = 0.0, processing_max_s_ = 0.0;
   ros::WallTime last_diag_;
+  camera::StampGapCounter gaps_;
+  ros::WallTime last_stream_fault_;
+  double fault_warn_s_ = 2.0;
+  std::atomic<bool> reset_gaps_{false};
 
   ros::Publisher lines_pub_;
   ros::Subscriber state_sub_;
