@@ -31,7 +31,7 @@
   <arg name="compression_flag" value="$(eval {'none': '', 'lz4': '--lz4', 'bz2': '--bz2'}[compression])"/>
   <arg name="topics" value="mikrokopter/imu mikrokopter/sonar mikrokopter/battery
     pole/lines estimation/horizontal estimation/altitude control/setpoint control/mode
-    mikrokopter/attitude_thrust_command sim/ground_truth $(arg vicon_topic)"/>
+    mikrokopter/attitude_thrust_command control/desired_velocity sim/ground_truth $(arg vicon_topic)"/>
   <arg name="context" value="$(eval '' if minimal else 'camera/camera_info /diagnostics /tf /tf_static')"/>
 
   <node pkg="rosbag" type="record" name="flight_recorder" output="screen"

@@ -10,7 +10,10 @@
 // (geometry_msgs/PointStamped in frame "pole" (REP-103, z up: z = height) or "pole_ned" (the
 // paper's W, z down)); pub mikrokopter/attitude_thrust_command (pole_quad/AttitudeThrustCommand,
 // stamped with the stamp of the estimate it was computed from; only while enabled, plus one
-// valid=false on disable), control/mode (std_msgs/String, latched, at every transition).
+// valid=false on disable), control/mode (std_msgs/String, latched, at every transition),
+// control/desired_velocity (geometry_msgs/Vector3Stamped in ~paper_frame "pole_ned" = the
+// paper's W: the position loop's velocity set-point x, y, z = 0 (the altitude loop has none);
+// stamped like the command, at every cycle while enabled; zero while holding level).
 // Service ~enable (std_srvs/SetBool): never enabled at start. Bridge's external control is a
 // separate switch (its ~enable_external_control).
 // Shared autonomy: sub joy (sensor_msgs/Joy). With ~setpoint_source "joystick" (or after
@@ -22,6 +25,7 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/Vector3Stamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
@@ -73,6 +77,8 @@ class PoleControllerNodelet : public nodelet::Nodelet {
 
     command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
     mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);
+    desired_velocity_pub_ =
+        nh.advertise<geometry_msgs::Vector3Stamped>("control/desired_velocity", 5);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     horizontal_sub_ = nh.subscribe("estimation/horizontal", 5,
                                    &PoleControllerNodelet::horizontalCallback, this, hints);
@@ -272,6 +278,13 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     last_command_ = *c;
     command_pub_.publish(c);
     ++commands_;
+    geometry_msgs::Vector3StampedPtr v(new geometry_msgs::Vector3Stamped);
+    v->header.stamp = stamp;
+    v->header.frame_id = paper_frame_;
+    v->vector.x = cmd.velocity_setpoint_mps.x();
+    v->vector.y = cmd.velocity_setpoint_mps.y();
+    v->vector.z = 0.0;
+    desired_velocity_pub_.publish(v);
   }
 
   void noteMode(ctl::ServoMode m) {
@@ -361,7 +374,7 @@ class PoleControllerNodelet : public nodelet::Nodelet {
   bool joystick_mode_ = false, joystick_buttons_enable_ = true;
   ros::WallTime last_diag_;
 
-  ros::Publisher command_pub_, mode_pub_;
+  ros::Publisher command_pub_, mode_pub_, desired_velocity_pub_;
   ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_, joy_sub_;
   ros::ServiceServer enable_srv_, joystick_mode_srv_;
   boost::recursive_mutex reconfigure_mutex_;
