@@ -1,13 +1,19 @@
 // onboard_reconfigure.test: a dynamic_reconfigure change of a controller gain takes effect at
-// the next cycle, commands are stamped with the estimate's stamp, nothing before ~enable.
+// the next cycle without a jump in the command (issue 6: blended in over gain_transition_s),
+// commands are stamped with the estimate's stamp, nothing before ~enable; control/
+// desired_velocity carries the position loop's velocity set-point with the command's stamp.
 #include <dynamic_reconfigure/Reconfigure.h>
+#include <dynamic_reconfigure/client.h>
 #include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/Vector3Stamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <set>
@@ -15,6 +21,7 @@
 
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
+#include "pole_quad/PoleControllerConfig.h"
 
 namespace {
 
@@ -25,6 +32,8 @@ class Feeder {
     a_pub_ = nh_.advertise<pole_quad::FilterState>("/estimation/altitude", 10);
     cmd_sub_ = nh_.subscribe("/mikrokopter/attitude_thrust_command", 1000, &Feeder::command, this);
     mode_sub_ = nh_.subscribe("/control/mode", 10, &Feeder::mode, this);
+    velocity_sub_ =
+        nh_.subscribe("/control/desired_velocity", 1000, &Feeder::desiredVelocity, this);
   }
 
   // One cycle's estimates: 5 cm short of the set-point x = -1.2 m, at rest, 0.6 m high.
@@ -63,6 +72,10 @@ class Feeder {
     std::lock_guard<std::mutex> l(mutex_);
     return modes_;
   }
+  std::map<double, geometry_msgs::Vector3Stamped> desiredVelocities() {
+    std::lock_guard<std::mutex> l(mutex_);
+    return velocities_;
+  }
   ros::NodeHandle nh_;
   ros::Publisher h_pub_, a_pub_;
   bool fix_ = true, horizontal_ = true;
@@ -72,14 +85,19 @@ class Feeder {
     std::lock_guard<std::mutex> l(mutex_);
     commands_[m->header.stamp.toSec()] = *m;
   }
+  void desiredVelocity(const geometry_msgs::Vector3Stamped::ConstPtr& m) {
+    std::lock_guard<std::mutex> l(mutex_);
+    velocities_[m->header.stamp.toSec()] = *m;
+  }
   void mode(const std_msgs::String::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
     modes_.push_back(m->data);
   }
-  ros::Subscriber cmd_sub_, mode_sub_;
+  ros::Subscriber cmd_sub_, mode_sub_, velocity_sub_;
   std::mutex mutex_;
   std::map<double, pole_quad::AttitudeThrustCommand> commands_;
   std::vector<std::string> modes_;
+  std::map<double, geometry_msgs::Vector3Stamped> velocities_;
   uint32_t updates_ = 0;
 };
 
@@ -104,7 +122,7 @@ bool setGain(const std::string& name, double value) {
 
 }  // namespace
 
-TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
+TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycleWithoutAJump) {
   Feeder f;
   ros::AsyncSpinner spinner(1);
   spinner.start();
@@ -114,6 +132,13 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
   while (f.h_pub_.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) {
     ros::WallDuration(0.05).sleep();
   }
+  // The dynamic_reconfigure client, as `rosrun dynamic_reconfigure dynparam set` uses it.
+  dynamic_reconfigure::Client<pole_quad::PoleControllerConfig> client("/pole_controller");
+  pole_quad::PoleControllerConfig config;
+  ASSERT_TRUE(client.getCurrentConfiguration(config, ros::Duration(5.0)));
+  ASSERT_DOUBLE_EQ(config.position_kp, 1.0);
+  const double transition_s = config.gain_transition_s;
+  ASSERT_GT(transition_s, 0.1) << "config/pole_controller.yaml: gain_transition_s";
 
   // Not enabled: estimates flow, no command.
   f.run(0.5, nullptr);
@@ -124,7 +149,9 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
   ASSERT_TRUE(ros::service::call("/pole_controller/enable", en));
   std::vector<ros::Time> before;
   f.run(1.0, &before);
-  ASSERT_TRUE(setGain("position_kp", 0.5));
+  config.position_kp = 0.5;
+  ASSERT_TRUE(client.setConfiguration(config));
+  EXPECT_DOUBLE_EQ(config.position_kp, 0.5) << "the server's reply";
   std::vector<ros::Time> after;
   f.run(1.0, &after);
   // A set-point in an unknown frame is refused: the commands stay as they were.
@@ -156,7 +183,9 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
   const double pitch_1 = -std::asin(kv * 1.0 * -0.05 / g);
   const double pitch_05 = -std::asin(kv * 0.5 * -0.05 / g);
   const auto cmds = f.commands();
-  int n_before = 0, n_after = 0;
+  const auto velocities = f.desiredVelocities();
+  int n_before = 0, n_after = 0, n_blending = 0;
+  double last_before_stamp = 0.0, last_before_pitch = 0.0;
   for (const ros::Time& s : before) {
     auto it = cmds.find(s.toSec());
     if (it == cmds.end()) continue;
@@ -164,13 +193,48 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
     EXPECT_TRUE(it->second.valid);
     EXPECT_NEAR(it->second.pitch, pitch_1, 1e-6);
     EXPECT_NEAR(it->second.roll, 0.0, 1e-9);
+    last_before_stamp = s.toSec();
+    last_before_pitch = it->second.pitch;
+    // The position loop's velocity set-point, in the paper's W, stamped like the command.
+    auto v = velocities.find(s.toSec());
+    ASSERT_NE(v, velocities.end()) << "no control/desired_velocity with the command's stamp";
+    EXPECT_EQ(v->second.header.frame_id, "pole_ned");
+    EXPECT_NEAR(v->second.vector.x, 1.0 * -0.05, 1e-9);
+    EXPECT_NEAR(v->second.vector.y, 0.0, 1e-9);
   }
+  ASSERT_GT(n_before, 50);
+  // After the change: the first cycle already moves towards the new gain, no cycle moves by
+  // more than the transition's share of the old-to-new difference (dt / gain_transition_s;
+  // kp 1.0 -> 0.5 would otherwise jump by 0.0102 rad at once), and once the transition is
+  // over the new gain is in full force.
+  double prev_stamp = last_before_stamp, prev_pitch = last_before_pitch, first_stamp = -1.0;
+  double max_step = 0.0;
   for (const ros::Time& s : after) {
     auto it = cmds.find(s.toSec());
     if (it == cmds.end()) continue;
     ++n_after;
-    EXPECT_NEAR(it->second.pitch, pitch_05, 1e-6) << "cycle " << n_after << " after the change";
+    const double pitch = it->second.pitch;
+    if (first_stamp < 0.0) {
+      first_stamp = s.toSec();
+      EXPECT_LT(pitch, pitch_1 - 1e-5) << "the change did not act at the next cycle";
+    }
+    const double dt = s.toSec() - prev_stamp;
+    EXPECT_LE(std::fabs(pitch - prev_pitch), 1.05 * (pitch_1 - pitch_05) * dt / transition_s + 1e-9)
+        << "a jump " << s.toSec() - first_stamp << " s after the change";
+    max_step = std::max(max_step, std::fabs(pitch - prev_pitch));
+    if (s.toSec() - first_stamp > transition_s + 0.05) {
+      EXPECT_NEAR(pitch, pitch_05, 1e-6) << "cycle " << n_after << " after the change";
+    } else {
+      ++n_blending;
+    }
+    prev_stamp = s.toSec();
+    prev_pitch = pitch;
   }
+  std::printf(
+      "gain change kp 1.0 -> 0.5: largest cycle-to-cycle pitch change %.6f rad (the "
+      "step without blending: %.6f rad), %d cycles blending\n",
+      max_step, pitch_1 - pitch_05, n_blending);
+  EXPECT_GT(n_blending, 25);
   // Paper W: x error +0.05 m -> pitch forward (negative); y error -0.05 m -> roll negative.
   const double accel = kv * 0.5 * 0.05;
   const double pitch_m = -std::asin(accel / g);
@@ -192,6 +256,7 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
   for (const auto& c : cmds)
     EXPECT_TRUE(stamps.count(c.first)) << "a command stamp is no estimate's";
   EXPECT_GE(cmds.size(), 0.9 * stamps.size());
+  EXPECT_GE(velocities.size(), 0.9 * cmds.size()) << "control/desired_velocity at every cycle";
   EXPECT_GT(n_after, 50);
   const auto modes = f.modes();
   ASSERT_FALSE(modes.empty());
@@ -199,8 +264,8 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycle) {
   EXPECT_EQ(modes.back(), "servoing");
 }
 
-// Runs after GainChangeTakesEffectAtTheNextCycle (same controller, still enabled; the pause
-// between the tests is itself a vision loss, so it starts from handed_back and recovers).
+// Runs after GainChangeTakesEffectAtTheNextCycleWithoutAJump (same controller, still enabled; the
+// pause between the tests is itself a vision loss, so it starts from handed_back and recovers).
 TEST(OnboardReconfigure, LostVisionHoldsLevelThenHandsBackAndDisableIsImmediate) {
   Feeder f;
   ros::AsyncSpinner spinner(1);

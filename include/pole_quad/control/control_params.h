@@ -59,6 +59,11 @@ struct ServoParams {
   double lost_hold_after_s = 0.1;
   // ... and for longer than this: hand the vehicle back to the RC pilot [s].
   double lost_handback_after_s = 3.0;
+  // Bumpless tuning (issue 6): new gains (position kp/ki, velocity kp, altitude kp/ki/kd) are
+  // blended in linearly over this time while servoing, so the command changes by at most
+  // 1/(rate x gain_transition_s) of the old-to-new difference per cycle (2% at 100 Hz);
+  // limits and envelope apply at once. 0: the new gains apply at the next cycle in full [s].
+  double gain_transition_s = 0.5;
 };
 
 // Shared autonomy (the paper's next step, Sec. VII): a gamepad (sensor_msgs/Joy) moves the

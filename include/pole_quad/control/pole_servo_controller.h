@@ -2,7 +2,8 @@
 // at the camera rate (Fig. 9), altitude PID (eq. 24) with the battery hover offset, the
 // safety envelope on set-points, and the lost-vision policy: hold level attitude and
 // altitude instead of acting on a stale horizontal estimate, then hand back to the pilot.
-// It sees only the estimators' output, never the truth.
+// It sees only the estimators' output, never the truth. Gain changes are bumpless (issue 6):
+// blended in over ServoParams::gain_transition_s.
 #pragma once
 
 #include <Eigen/Dense>
@@ -53,9 +54,21 @@ struct ServoCommand {
 class PoleServoController {
  public:
   explicit PoleServoController(const ServoParams& params = ServoParams());
-  // Gains apply from the next cycle; integrators keep their output contribution.
+  // Limits, envelope and policy apply from the next cycle. The gains (position kp/ki, velocity
+  // kp, altitude kp/ki/kd) too when idle or with gain_transition_s 0; while enabled they move
+  // linearly from the gains in force to the new ones over gain_transition_s of update() stamps
+  // (a change during a transition starts a new one from where it is). Integrators keep their
+  // output contribution. params() returns the new (target) parameters.
   void setParams(const ServoParams& params);
   const ServoParams& params() const { return params_; }
+  // The gains in force at the last update (between the old and the new during a transition).
+  struct Gains {
+    double position_kp = 0.0, position_ki = 0.0, velocity_kp = 0.0;
+    double altitude_kp = 0.0, altitude_ki = 0.0, altitude_kd = 0.0;
+  };
+  const Gains& gainsInForce() const { return active_; }
+  // 1 when params()'s gains are in full force, in [0, 1) during a transition.
+  double gainTransitionProgress() const { return blend_; }
 
   // Enabling starts servoing bumplessly from the current hover thrust.
   void enable(bool on);
@@ -71,10 +84,13 @@ class PoleServoController {
   ServoMode mode() const { return mode_; }
 
  private:
+  static Gains gainsOf(const ServoParams& p);
   void applyGains();
   double altitudeThrust(const ServoInput& in, double dt);
 
   ServoParams params_;
+  Gains from_, active_;  // transition start, gains in force
+  double blend_ = 1.0;
   Setpoint setpoint_;
   bool enabled_ = false;
   bool have_time_ = false;

@@ -95,6 +95,7 @@ std::vector<std::string> validate(const ServoParams& p) {
   }
   c.range("lost_hold_after_s", p.lost_hold_after_s, 0.0, 5.0);
   c.range("lost_handback_after_s", p.lost_handback_after_s, 0.0, 30.0);
+  c.range("gain_transition_s", p.gain_transition_s, 0.0, 10.0);
   if (p.lost_handback_after_s < p.lost_hold_after_s) {
     c.fail("lost_handback_after_s", p.lost_handback_after_s,
            "must be at least lost_hold_after_s = " + Checker::num(p.lost_hold_after_s));

@@ -22,14 +22,36 @@ const char* servoModeName(ServoMode m) {
   return "unknown";
 }
 
-PoleServoController::PoleServoController(const ServoParams& params) : params_(params) {
+PoleServoController::PoleServoController(const ServoParams& params)
+    : params_(params), from_(gainsOf(params)), active_(from_) {
   applyGains();
   setSetpoint(setpoint_);
   clipped_setpoints_ = 0;
 }
 
+PoleServoController::Gains PoleServoController::gainsOf(const ServoParams& p) {
+  Gains g;
+  g.position_kp = p.horizontal.position_kp;
+  g.position_ki = p.horizontal.position_ki;
+  g.velocity_kp = p.horizontal.velocity_kp;
+  g.altitude_kp = p.altitude.kp;
+  g.altitude_ki = p.altitude.ki;
+  g.altitude_kd = p.altitude.kd;
+  return g;
+}
+
 void PoleServoController::setParams(const ServoParams& params) {
   params_ = params;
+  // A transition only matters while commands flow; idle, the new gains simply apply.
+  const bool blend = enabled_ && have_time_ && std::isfinite(params.gain_transition_s) &&
+                     params.gain_transition_s > 0.0;
+  if (blend) {
+    from_ = active_;
+    blend_ = 0.0;
+  } else {
+    from_ = active_ = gainsOf(params_);
+    blend_ = 1.0;
+  }
   applyGains();
   setSetpoint(setpoint_);
 }
@@ -37,16 +59,16 @@ void PoleServoController::setParams(const ServoParams& params) {
 void PoleServoController::applyGains() {
   const HorizontalControlParams& h = params_.horizontal;
   PiController::Gains pg;
-  pg.kp = h.position_kp;
-  pg.ki = h.position_ki;
+  pg.kp = active_.position_kp;
+  pg.ki = active_.position_ki;
   pg.output_limit = h.max_velocity_mps;
   pg.integral_limit = h.position_integral_limit_mps;
   for (auto& c : position_) c.setGains(pg);
   const AltitudeControlParams& a = params_.altitude;
   PiController::Gains ag;
-  ag.kp = a.kp;
-  ag.ki = a.ki;
-  ag.kd = a.kd;
+  ag.kp = active_.altitude_kp;
+  ag.ki = active_.altitude_ki;
+  ag.kd = active_.altitude_kd;
   ag.output_limit = 1.0;
   ag.integral_limit = a.integral_limit;
   altitude_.setGains(ag);
@@ -54,6 +76,9 @@ void PoleServoController::applyGains() {
 
 void PoleServoController::enable(bool on) {
   if (on && !enabled_) {
+    from_ = active_ = gainsOf(params_);  // a fresh start: no transition pending
+    blend_ = 1.0;
+    applyGains();
     for (auto& c : position_) c.reset(0.0);
     altitude_.reset(0.0);
     have_time_ = false;
@@ -109,6 +134,19 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
   }
   have_time_ = true;
   last_stamp_ = in.stamp_s;
+  if (blend_ < 1.0 && dt > 0.0) {
+    blend_ = std::min(1.0, blend_ + dt / params_.gain_transition_s);
+    const Gains to = gainsOf(params_);
+    const auto mix = [this](double a, double b) { return a + blend_ * (b - a); };
+    active_.position_kp = mix(from_.position_kp, to.position_kp);
+    active_.position_ki = mix(from_.position_ki, to.position_ki);
+    active_.velocity_kp = mix(from_.velocity_kp, to.velocity_kp);
+    active_.altitude_kp = mix(from_.altitude_kp, to.altitude_kp);
+    active_.altitude_ki = mix(from_.altitude_ki, to.altitude_ki);
+    active_.altitude_kd = mix(from_.altitude_kd, to.altitude_kd);
+    if (blend_ >= 1.0) active_ = to;  // exactly the new gains, no rounding left
+    applyGains();
+  }
 
   // A fresh vision fix renews the horizontal estimate; between fixes the EKF's IMU-driven
   // prediction is used for up to lost_hold_after_s, never a non-finite one.
@@ -143,7 +181,7 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
     const double v_sp = dt > 0.0 ? position_[i].update(target[i] - in.position_m[i], 0.0, dt)
                                  : position_[i].lastOutput();
     cmd.velocity_setpoint_mps[i] = v_sp;
-    accel[i] = h.velocity_kp * (v_sp - in.velocity_mps[i]);
+    accel[i] = active_.velocity_kp * (v_sp - in.velocity_mps[i]);
   }
   const double norm = accel.norm();
   if (norm > h.max_accel_mps2) accel *= h.max_accel_mps2 / norm;
