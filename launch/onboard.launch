@@ -12,7 +12,13 @@
        rosservice call pole_controller/enable true
        rosservice call mikrokopter/mikrokopter_bridge/enable_external_control true
      Launched inside a group namespace, pass manager_path:=/<ns>/onboard_manager (the bridge's
-     launch file lives one namespace deeper and needs the absolute name). -->
+     launch file lives one namespace deeper and needs the absolute name).
+     Respawn (issue 9): the manager and every loader have respawn="true" (arg
+     respawn_delay, default 1 s). A dead manager breaks each loader's bond, the loaders exit and are
+     respawned, and load their nodelets into the respawned manager; the controller and the
+     bridge then start as at boot: idle, external control off, until enabled again. A nodelet
+     with a wrong value does not respawn-loop: it logs FATAL and loads without advertising
+     (the load succeeds, the loader stays). -->
 <launch>
   <arg name="manager" default="onboard_manager"/>
   <arg name="manager_path" default="/$(arg manager)"/>
@@ -23,25 +29,31 @@
   <arg name="worker_threads" default="4"/>
   <!-- topic (control/setpoint) or joystick (sensor_msgs/Joy on joy, shared autonomy) -->
   <arg name="setpoint_source" default="topic"/>
+  <arg name="respawn_delay" default="1.0"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+        respawn="true" respawn_delay="$(arg respawn_delay)">
     <param name="num_worker_threads" value="$(arg worker_threads)"/>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="pole_tracker" output="screen"
+        respawn="true" respawn_delay="$(arg respawn_delay)"
         args="load pole_quad/PoleTrackerNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/pole_tracker.yaml" command="load"/>
     <param name="backend" value="$(arg tracker_backend)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="horizontal_ekf" output="screen"
+        respawn="true" respawn_delay="$(arg respawn_delay)"
         args="load pole_quad/HorizontalEkfNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/horizontal_ekf.yaml" command="load"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="altitude_kf" output="screen"
+        respawn="true" respawn_delay="$(arg respawn_delay)"
         args="load pole_quad/AltitudeKfNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/altitude_kf.yaml" command="load"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="pole_controller" output="screen"
+        respawn="true" respawn_delay="$(arg respawn_delay)"
         args="load pole_quad/PoleControllerNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/pole_controller.yaml" command="load"/>
     <param name="setpoint_source" value="$(arg setpoint_source)"/>
@@ -52,5 +64,6 @@
     <arg name="start_manager" value="false"/>
     <arg name="device" value="$(arg serial_device)"/>
     <arg name="baud" value="$(arg baud)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
 </launch>
