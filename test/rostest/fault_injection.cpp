@@ -116,12 +116,22 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
   const double t_cleared = h.now();
 
   if (f.fault == "kill_manager") {
-    // The respawned stack tracks again and starts idle: the operator enables it again.
-    ASSERT_TRUE(h.waitForTracking(30.0)) << "the stack did not come back after the respawn";
-    ASSERT_TRUE(h.waitFor([&] { return h.mode() == "idle"; }, 5.0))
+    // The FlightCtrl's own timeout hands back to the pilot while the stack is dead; the
+    // respawned controller publishes its (latched) mode idle; then the tracker tracks again.
+    // In this order: the harness's mode and tracking state are the dead stack's until the
+    // respawned nodelets publish.
+    EXPECT_TRUE(h.waitFor(
+        [&] { return h.diag("sil_simulator", "external_control_active") == "False"; }, 5.0))
+        << "the FlightCtrl must hand back to the pilot while the stack is dead";
+    const double t_handed_back = h.now() - t_fault;
+    ASSERT_TRUE(h.waitFor([&] { return h.mode() == "idle"; }, 30.0))
         << "a respawned controller must start idle, mode is '" << h.mode() << "'";
-    EXPECT_EQ(h.diag("sil_simulator", "external_control_active"), "False")
-        << "the FlightCtrl must have handed back to the pilot while the stack was dead";
+    const double t_idle = h.now() - t_fault;
+    ASSERT_TRUE(h.waitForTracking(30.0)) << "the stack did not come back after the respawn";
+    std::printf(
+        "after the kill: FC handed back by %.2f s, respawned controller idle at %.2f s, "
+        "tracking at %.2f s\n",
+        t_handed_back, t_idle, h.now() - t_fault);
     ASSERT_TRUE(h.enable());
   }
   const bool recovered = h.waitFor([&] { return atStandoff(h, 0.06); }, f.recover_within_s);
