@@ -142,6 +142,10 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
       cv = cv_bridge::toCvShare(msg, sensor_msgs::image_encodings::MONO8);
     } catch (const cv_bridge::Exception& e) {
       NODELET_WARN_THROTTLE(5.0, "pole tracker: image not convertible to mono8 (%s)", e.what());
+    } catch (const cv::Exception& e) {
+      // cv_bridge lets OpenCV's own exceptions through (a zero-area colour image, big-endian
+      // 16-bit colour: fuzzing findings); escaping the callback would stop the manager.
+      NODELET_WARN_THROTTLE(5.0, "pole tracker: image not convertible to mono8 (%s)", e.what());
     }
     std::lock_guard<std::mutex> lock(mutex_);
     if (reset_gaps_.exchange(false)) gaps_.reset();

@@ -96,11 +96,12 @@ class Harness {
     ros::WallDuration(0.2).sleep();  // let the last messages arrive
   }
 
-  ros::Time publishImage(const cv::Mat& image) {
+  ros::Time publishImage(const cv::Mat& image,
+                         const std::string& encoding = sensor_msgs::image_encodings::MONO8) {
     cv_bridge::CvImage img;
     img.header.stamp = ros::Time::now();
     img.header.frame_id = "camera_optical";
-    img.encoding = sensor_msgs::image_encodings::MONO8;
+    img.encoding = encoding;
     img.image = image;
     std::lock_guard<std::mutex> l(mutex_);
     image_stamps_.insert(img.header.stamp.toSec());
@@ -205,6 +206,10 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
 
   // A wrong-size image: answered LOST with the image's own stamp, counted as a bad image.
   const ros::Time bad_stamp = h.publishImage(cv::Mat(120, 160, CV_8UC1, cv::Scalar(128)));
+  // A zero-area colour image: cv_bridge's conversion to mono8 throws cv::Exception (a fuzzing
+  // finding), which must not escape the callback: answered LOST, counted as a bad image.
+  ros::WallDuration(0.02).sleep();
+  const ros::Time empty_stamp = h.publishImage(cv::Mat(0, 0, CV_8UC3), "bgr8");
   ros::WallDuration(1.2).sleep();  // two diagnostics periods
   spinner.stop();
 
@@ -218,7 +223,7 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   for (const auto& m : h.lines_) {
     EXPECT_EQ(m.header.frame_id, "camera_optical");
     EXPECT_TRUE(h.image_stamps_.count(m.header.stamp.toSec())) << "a lines stamp is no image's";
-    if (m.header.stamp == bad_stamp) {
+    if (m.header.stamp == bad_stamp || m.header.stamp == empty_stamp) {
       ++bad_answered;
       EXPECT_EQ(m.status, pole_quad::PoleLines::STATUS_LOST);
       continue;
@@ -231,7 +236,7 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
     max_alpha_err = std::max({max_alpha_err, std::fabs(m.left.alpha - truth[0].alpha),
                               std::fabs(m.right.alpha - truth[1].alpha)});
   }
-  EXPECT_EQ(bad_answered, 1);
+  EXPECT_EQ(bad_answered, 2);
   ASSERT_FALSE(processing_s.empty());
   std::sort(processing_s.begin(), processing_s.end());
   EXPECT_GE(valid, 0.95 * (h.lines_.size() - 1)) << "frames with the pole tracked";
@@ -295,7 +300,7 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
 
   const auto* tracker = findStatus(h.diag_, "Pole tracker");
   ASSERT_NE(tracker, nullptr);
-  EXPECT_EQ(tracker->at("rejected_bad_image"), "1");
+  EXPECT_EQ(tracker->at("rejected_bad_image"), "2");
   EXPECT_GT(std::stoi(tracker->at("predicted_frames")), 0);
   const auto* ekf = findStatus(h.diag_, "Horizontal EKF");
   ASSERT_NE(ekf, nullptr);
