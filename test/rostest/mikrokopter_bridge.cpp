@@ -182,7 +182,11 @@ TEST(MikroKopterBridge, ImuRateIsTheLinkBudgetAndStampsPrecedeReception) {
   // Level hover: specific force -g along body z; sonar and battery from the FC's channels.
   EXPECT_NEAR(h->last_imu_.linear_acceleration.z, -9.80665, 0.16);
   EXPECT_NEAR(h->last_imu_.orientation.w, 1.0, 1e-6);
-  EXPECT_GT(h->ranges_, 100);
+  // The FC's altitude channel is held (the simulated FC's sonar never changes): one Range per
+  // 1 / sonar_rate_hz (20 Hz, config/mikrokopter.yaml), not one per 61 Hz D frame, over the
+  // 3 s above and the start-up before them.
+  EXPECT_GT(h->ranges_, 40);
+  EXPECT_LT(h->ranges_, 140);
   EXPECT_NEAR(h->last_range_, 1.0, 1e-6);
   EXPECT_GT(h->batteries_, 10);
   EXPECT_NEAR(h->last_voltage_, 12.0, 1e-5);
