@@ -92,6 +92,11 @@ install(TARGETS ${PROJECT_NAME}_core
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The demo, the long flight and their reports (README), and the regression-bag recorder.
+install(PROGRAMS bags/record_bags.sh scripts/long_flight scripts/run_demo
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/demo_report scripts/long_flight_summary
+  scripts/process_monitor DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------- tests (make test)
 if(CATKIN_ENABLE_TESTING)
@@ -147,17 +152,17 @@ endif()
 
 # ---------------------------------------------------------------- fuzzing (clang only)
 # The libFuzzer targets of test/fuzz/ (README "Fuzzing") are a separate CMake project built
-# with clang; `make tests` builds them and run_tests runs each for POLE_QUAD_FUZZ_TEST_SECONDS
+# with clang; `make tests` builds them and run_tests runs each for pole_quad_FUZZ_TEST_SECONDS
 # from its committed seeds (one test case fuzz_<target> each). Skipped without clang++ and
 # its libFuzzer runtime, and in sanitizer builds (make sanitize preloads gcc's ASan runtime,
 # which cannot share a process with clang's).
 if(CATKIN_ENABLE_TESTING)
   find_program(POLE_QUAD_CLANGXX NAMES clang++ clang++-14)
   file(GLOB POLE_QUAD_LIBFUZZER /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a)
-  set(POLE_QUAD_FUZZ_TEST_SECONDS 15 CACHE STRING "run time of each fuzz target in run_tests [s]")
+  set(${PROJECT_NAME}_FUZZ_TEST_SECONDS 15 CACHE STRING "run time of each fuzz target in run_tests [s]")
   if(POLE_QUAD_CLANGXX AND POLE_QUAD_LIBFUZZER AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
     include(ExternalProject)
-    ExternalProject_Add(${PROJECT_NAME}_fuzz
+    externalproject_add(${PROJECT_NAME}_fuzz
       SOURCE_DIR ${PROJECT_SOURCE_DIR}/test/fuzz
       BINARY_DIR ${CMAKE_CURRENT_BINARY_DIR}/fuzz
       CMAKE_ARGS -DCMAKE_CXX_COMPILER=${POLE_QUAD_CLANGXX}
@@ -174,11 +179,11 @@ if(CATKIN_ENABLE_TESTING)
       endif()
       # One string: catkin's run_tests.py would take the --options for its own.
       catkin_run_tests_target(fuzz ${target} fuzz-${target}.xml
-        COMMAND "${PROJECT_SOURCE_DIR}/test/fuzz/run_fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz/fuzz_${target} --seeds ${PROJECT_SOURCE_DIR}/test/fuzz/corpus/${target} --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/run_${target} --seconds ${POLE_QUAD_FUZZ_TEST_SECONDS} --max-len ${max_len} --seed 1 --fresh --junit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-${target}.xml"
+        COMMAND "${PROJECT_SOURCE_DIR}/test/fuzz/run_fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz/fuzz_${target} --seeds ${PROJECT_SOURCE_DIR}/test/fuzz/corpus/${target} --work ${CMAKE_CURRENT_BINARY_DIR}/fuzz/run_${target} --seconds ${${PROJECT_NAME}_FUZZ_TEST_SECONDS} --max-len ${max_len} --seed 1 --fresh --junit ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-${target}.xml"
         DEPENDENCIES ${PROJECT_NAME}_fuzz)
     endforeach()
   else()
-    message(STATUS "pole_quad: fuzz targets not built (needs clang++ and libclang-rt-14-dev; "
+    message(STATUS "${PROJECT_NAME}: fuzz targets not built (needs clang++ and libclang-rt-14-dev; "
       "not in sanitizer builds)")
   endif()
 endif()
