@@ -164,6 +164,9 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     st.add("sonar_without_imu", sonar_without_imu_);
     st.add("published", published_);
     st.add("predict", kf_.predictCounters().summary());
+    // IMU samples the core's gate refused (estimation/imu_gate.h): spikes and absurd values.
+    st.add("imu_gate", kf_.imuCounters().summary());
+    st.add("imu_rejected_by_gate", kf_.imuCounters().rejected());
     st.add("sonar", kf_.sonarCounters().summary());
     if (kf_.initialized()) st.add("height_m", -kf_.state()[0]);
     if (!have_imu_) {

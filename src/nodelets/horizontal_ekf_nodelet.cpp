@@ -233,6 +233,10 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     st.add("predict", ekf_.predictCounters().summary());
     st.add("lines", ekf_.lineCounters().summary());
     st.add("attitude", ekf_.attitudeCounters().summary());
+    // IMU samples the core's gate refused (estimation/imu_gate.h): spikes and absurd values.
+    st.add("imu_gate", ekf_.imuCounters().summary());
+    st.add("imu_rejected_by_gate", ekf_.imuCounters().rejected());
+    st.add("reinitialisations_from_gated_lines", ekf_.reinitializations());
     if (ekf_.initialized()) {
       st.add("x_m", ekf_.state()[0]);
       st.add("y_m", ekf_.state()[1]);

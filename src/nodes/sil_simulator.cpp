@@ -13,7 +13,7 @@
 //   pub /diagnostics; sub ~inject_fault (std_msgs/String, one command per message):
 //     blank_camera S | occlude S | drop_frames FRACTION | delay_frames MAX_S |
 //     corrupt_serial FRACTION | disconnect S | imu_absurd N | garbage N | bad_crc N |
-//     truncated N | hang S      (fractions and delays 0 = off)
+//     truncated N | hang S | imu_spike N      (fractions and delays 0 = off)
 #include <camera_info_manager/camera_info_manager.h>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -355,6 +355,8 @@ class SilSimulator {
       reopen_at_s_ = t_ + value;
     } else if (what == "imu_absurd") {
       world_->injectAbsurdImu(static_cast<int>(value));
+    } else if (what == "imu_spike") {
+      world_->injectImuSpike(static_cast<int>(value));
     } else if (what == "garbage") {
       fc_->injectGarbage(static_cast<std::size_t>(value));
     } else if (what == "bad_crc") {
@@ -402,6 +404,7 @@ class SilSimulator {
     st.add("frames_dropped", w.frames_dropped);
     st.add("frames_delayed", w.frames_delayed);
     st.add("absurd_imu_samples", w.absurd_samples);
+    st.add("spike_imu_samples", w.spike_samples);
     st.add("corrupted_bytes_sent", f.corrupted_bytes_sent);
     st.add("garbage_bytes_sent", f.garbage_bytes_sent);
     st.add("bad_crc_frames_sent", f.bad_crc_frames_sent);
@@ -422,6 +425,7 @@ class SilSimulator {
     if (fc_->byteCorruption() > 0.0) active += "corrupt_serial ";
     if (!pty_->isOpen()) active += "disconnect ";
     if (world_->absurdImuPending() > 0) active += "imu_absurd ";
+    if (world_->imuSpikePending() > 0) active += "imu_spike ";
     st.add("faults_active", active.empty() ? "none" : active);
     st.add("ground_contacts", w.ground_contacts);
     if (world_->onGround()) {

@@ -8,6 +8,7 @@
 #include "pole_quad/AltitudeKfConfig.h"
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/nodelets/config_check_ros.h"
+#include "pole_quad/nodelets/imu_gate_params_ros.h"
 #include "pole_quad/nodelets/param_validation.h"
 
 namespace pole_quad {
@@ -28,6 +29,7 @@ inline estimation::AltitudeKfParams loadAltitudeKfParams(const ros::NodeHandle& 
   pnh.param("gravity_mps2", p.gravity_mps2, p.gravity_mps2);
   pnh.param("sonar_scale", p.sonar_scale, p.sonar_scale);
   pnh.param("sonar_offset_m", p.sonar_offset_m, p.sonar_offset_m);
+  loadImuGateParams(pnh, &p.imu_gate);
   return p;
 }
 

@@ -9,6 +9,7 @@
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/nodelets/camera_intrinsics_ros.h"
 #include "pole_quad/nodelets/config_check_ros.h"
+#include "pole_quad/nodelets/imu_gate_params_ros.h"
 #include "pole_quad/nodelets/param_validation.h"
 
 namespace pole_quad {
@@ -37,6 +38,8 @@ inline estimation::HorizontalEkfParams loadHorizontalEkfParams(const ros::NodeHa
   pnh.param("initial_attitude_sigma_rad", p.initial_attitude_sigma_rad,
             p.initial_attitude_sigma_rad);
   pnh.param("gravity_mps2", p.gravity_mps2, p.gravity_mps2);
+  pnh.param("reinit_after_gated_s", p.reinit_after_gated_s, p.reinit_after_gated_s);
+  loadImuGateParams(pnh, &p.imu_gate);
   return p;
 }
 

@@ -41,6 +41,7 @@ struct SilWorldStats {
   std::uint64_t images = 0, images_blanked = 0, images_occluded = 0;
   std::uint64_t frames_dropped = 0, frames_delayed = 0;  // decisions taken by the caller's asks
   std::uint64_t samples = 0, absurd_samples = 0;
+  std::uint64_t spike_samples = 0;      // fault "imu_spike": plausible-looking corrupted samples
   std::uint64_t hand_backs = 0;         // external -> pilot transitions
   std::uint64_t non_finite_inputs = 0;  // ExternControl values refused (none expected)
   std::uint64_t ground_contacts = 0;    // steps ending at or below the ground (a crash)
@@ -74,6 +75,10 @@ class SilWorld {
   void setFrameDropFraction(double f) { drop_fraction_ = clamp01(f); }
   void setFrameDelayMax(double max_s) { delay_max_s_ = max_s > 0.0 ? max_s : 0.0; }
   void injectAbsurdImu(int n_samples) { absurd_pending_ += n_samples > 0 ? n_samples : 0; }
+  // The next n samples carry what a corrupted debug frame that passed the 12-bit sum CRC looks
+  // like: +3 g on acc nick and +256 counts (0.45 rad) on the nick angle, inside the bridge's
+  // 4 g / 80 deg limits (issue 9, fault_imu_spike).
+  void injectImuSpike(int n_samples) { spike_pending_ += n_samples > 0 ? n_samples : 0; }
   // Draws whether the next frame is dropped, and its delivery delay [s] (0 when off).
   bool drawFrameDropped();
   double drawFrameDelayS();
@@ -82,6 +87,7 @@ class SilWorld {
   double frameDropFraction() const { return drop_fraction_; }
   double frameDelayMaxS() const { return delay_max_s_; }
   int absurdImuPending() const { return absurd_pending_; }
+  int imuSpikePending() const { return spike_pending_; }
 
   double time() const { return t_; }
   const PlantState& truth() const { return plant_.state(); }
@@ -123,6 +129,7 @@ class SilWorld {
   double blank_until_s_ = -1e9, occlude_until_s_ = -1e9;
   double drop_fraction_ = 0.0, delay_max_s_ = 0.0;
   int absurd_pending_ = 0;
+  int spike_pending_ = 0;
   double ground_contact_t_ = -1e9;
   SilWorldStats stats_;
 };

@@ -159,6 +159,11 @@ mk::FlightCtrlSample SilWorld::flightCtrlSample() {
     s.acc_x_mps2 = s.acc_y_mps2 = big;
     s.acc_z_mps2 = -big;
     s.altitude_m = big;
+  } else if (spike_pending_ > 0) {
+    --spike_pending_;
+    ++stats_.spike_samples;
+    s.acc_x_mps2 += 3.0 * 9.80665;
+    s.pitch_rad += 256 * 0.00174532925;
   }
   return s;
 }
