@@ -237,6 +237,7 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     st.add("imu_gate", ekf_.imuCounters().summary());
     st.add("imu_rejected_by_gate", ekf_.imuCounters().rejected());
     st.add("reinitialisations_from_gated_lines", ekf_.reinitializations());
+    st.add("attitude_reanchors_to_imu", ekf_.attitudeReanchors());
     if (ekf_.initialized()) {
       st.add("x_m", ekf_.state()[0]);
       st.add("y_m", ekf_.state()[1]);

@@ -243,6 +243,30 @@ TEST(HorizontalEkfReinit, DisabledReinitKeepsGatingAndAFewGatedFramesDoNotRestar
   EXPECT_GE(good.lineCounters().count(Outcome::kGated), 20u);
 }
 
+TEST(HorizontalEkfReinit, PersistentlyGatedImuAttitudeIsReanchoredToTheImu) {
+  // Pitch 0.27 rad off with a tight covariance (what one corrupted 27 rad/s derived rate did in
+  // the SIL without the IMU gate): the eq. 19 update is gated; after 0.25 s the attitude is
+  // reset to the IMU's and the update is accepted again.
+  for (double reanchor_s : {0.0, 0.25}) {
+    estimation::HorizontalEkfParams p;
+    p.reanchor_attitude_after_gated_s = reanchor_s;
+    HorizontalEkf ekf(p);
+    HorizontalEkf::State x0;
+    x0 << -1.2, 0, 0, 0, 0, -0.27;
+    ekf.initialize(0.0, x0, HorizontalEkf::Covariance::Identity() * 1e-6);
+    for (int k = 1; k <= 60; ++k) ekf.step(0.01 * k, hoverImu(0.01 * k), nullptr);
+    if (reanchor_s > 0.0) {
+      EXPECT_EQ(ekf.attitudeReanchors(), 1u);
+      EXPECT_NEAR(ekf.state()[HorizontalEkf::kPitch], 0.0, 0.005);
+      EXPECT_GT(ekf.attitudeCounters().count(Outcome::kAccepted), 30u);
+    } else {
+      EXPECT_EQ(ekf.attitudeReanchors(), 0u);
+      EXPECT_LT(ekf.state()[HorizontalEkf::kPitch], -0.2) << "gated for good without it";
+      EXPECT_EQ(ekf.attitudeCounters().count(Outcome::kGated), 60u);
+    }
+  }
+}
+
 TEST(AltitudeKfImuGate, CorruptedVerticalAccelerationIsRefusedAndTheHeightHolds) {
   for (bool enabled : {false, true}) {
     estimation::AltitudeKfParams p;

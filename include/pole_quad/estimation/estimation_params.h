@@ -65,10 +65,14 @@ struct HorizontalEkfParams {
   double initial_velocity_sigma_mps = 0.1;
   double initial_attitude_sigma_rad = 0.02;
 
-  // Both edges gated (or kNoView) this long while offered (the tracker keeps tracking what the state no
-  // longer predicts, e.g. after an input that slipped past the IMU gate): step() restarts the
-  // filter from the lines instead of coasting until vision is declared lost [s]; 0 = never.
+  // Both edges gated (or kNoView) this long while offered (the tracker keeps tracking what the
+  // state no longer predicts, e.g. after an input that slipped past the IMU gate): step() restarts
+  // the filter from the lines instead of coasting until vision is declared lost [s]; 0 = never.
   double reinit_after_gated_s = 0.25;
+  // The IMU attitude update (eq. 19) gated this long: the estimated roll and pitch are reset to
+  // the IMU's (the flight controller's own attitude) with initial_attitude_sigma_rad, instead
+  // of the gate keeping a wrong attitude out for good [s]; 0 = never.
+  double reanchor_attitude_after_gated_s = 0.25;
   ImuGateParams imu_gate;
 
   double gravity_mps2 = 9.81;

@@ -81,6 +81,7 @@ class HorizontalEkf {
     Outcome attitude = Outcome::kNotInitialized;
     Outcome imu = Outcome::kAccepted;  // the IMU gate's verdict on latest_imu
     bool reinitialized = false;        // restarted from these lines (both edges gated too long)
+    bool attitude_reanchored = false;  // roll, pitch reset to the IMU's (attitude gated too long)
   };
   CycleResult step(double t, const ImuSample& latest_imu, const LineMeasurement* lines,
                    bool fuse_imu_attitude = true);
@@ -95,6 +96,8 @@ class HorizontalEkf {
   const OutcomeCounters& imuCounters() const { return imu_gate_.counters(); }
   // Restarts from the lines after persistent gating (step()).
   std::uint64_t reinitializations() const { return reinitializations_; }
+  // Roll and pitch reset to the IMU's after the attitude update stayed gated (step()).
+  std::uint64_t attitudeReanchors() const { return attitude_reanchors_; }
   // NIS of the last accepted update of each edge (for consistency checks).
   const std::array<double, 2>& lastLineNis() const { return last_line_nis_; }
 
@@ -118,6 +121,9 @@ class HorizontalEkf {
   bool gating_ = false;  // both edges gated since gated_since_s_
   double gated_since_s_ = 0.0;
   std::uint64_t reinitializations_ = 0;
+  bool attitude_gating_ = false;  // the attitude update gated since attitude_gated_since_s_
+  double attitude_gated_since_s_ = 0.0;
+  std::uint64_t attitude_reanchors_ = 0;
 };
 
 }  // namespace estimation

@@ -39,6 +39,8 @@ inline estimation::HorizontalEkfParams loadHorizontalEkfParams(const ros::NodeHa
             p.initial_attitude_sigma_rad);
   pnh.param("gravity_mps2", p.gravity_mps2, p.gravity_mps2);
   pnh.param("reinit_after_gated_s", p.reinit_after_gated_s, p.reinit_after_gated_s);
+  pnh.param("reanchor_attitude_after_gated_s", p.reanchor_attitude_after_gated_s,
+            p.reanchor_attitude_after_gated_s);
   loadImuGateParams(pnh, &p.imu_gate);
   return p;
 }

@@ -38,12 +38,14 @@ void HorizontalEkf::initialize(double t, const State& x, const Covariance& P) {
   P_ = 0.5 * (P + P.transpose());
   last_input_.setZero();
   gating_ = false;
+  attitude_gating_ = false;
   initialized_ = true;
 }
 
 void HorizontalEkf::reset() {
   initialized_ = false;
   gating_ = false;
+  attitude_gating_ = false;
   last_input_.setZero();
 }
 
@@ -318,6 +320,29 @@ HorizontalEkf::CycleResult HorizontalEkf::step(double t, const ImuSample& imu,
   if (fuse_imu_attitude) {
     if (imu_ok || !imu.finite()) {
       r.attitude = updateAttitude(t, imu.attitude_rad[0], imu.attitude_rad[1]);
+      if (r.attitude == Outcome::kGated) {
+        if (!attitude_gating_) {
+          attitude_gating_ = true;
+          attitude_gated_since_s_ = t;
+        } else if (params_.reanchor_attitude_after_gated_s > 0.0 &&
+                   t - attitude_gated_since_s_ >= params_.reanchor_attitude_after_gated_s) {
+          // The state's attitude left the IMU's (a bad input got in): the gate would keep the
+          // one attitude reference out for good and the wrong tilt would drive the velocity.
+          const double sa = params_.initial_attitude_sigma_rad;
+          x_[kRoll] = imu.attitude_rad[0];
+          x_[kPitch] = imu.attitude_rad[1];
+          P_.row(kRoll).setZero();
+          P_.col(kRoll).setZero();
+          P_.row(kPitch).setZero();
+          P_.col(kPitch).setZero();
+          P_(kRoll, kRoll) = P_(kPitch, kPitch) = sa * sa;
+          ++attitude_reanchors_;
+          r.attitude_reanchored = true;
+          attitude_gating_ = false;
+        }
+      } else if (r.attitude == Outcome::kAccepted) {
+        attitude_gating_ = false;
+      }
     } else {
       r.attitude = r.imu;
       attitude_counters_.add(r.attitude);
