@@ -83,15 +83,7 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
   const FaultSpec f = loadSpec();
   ASSERT_FALSE(f.fault.empty()) << "~fault is not set";
   sil_test::SilHarness h;
-  ASSERT_TRUE(h.waitForTracking(25.0));
-  ASSERT_TRUE(h.faultLinkUp(5.0));
-  h.setSetpoint(kStandoffM, 0.0, kHeightM);
-  h.sleep(0.3);
-  ASSERT_TRUE(h.enable());
-  // 8 cm in 30 s, as the SIL rostests (5 cm in 20 s was missed on a loaded machine before any
-  // fault was injected).
-  ASSERT_TRUE(h.waitFor([&] { return atStandoff(h, 0.08); }, 30.0))
-      << "never reached the stand-off";
+  ASSERT_TRUE(h.servoToStandoff(kStandoffM, kHeightM));
   h.sleep(2.0);
   if (!f.diag_key.empty()) {
     ASSERT_TRUE(h.waitFor([&] { return !h.diag(f.diag_status, f.diag_key).empty(); }, 3.0))

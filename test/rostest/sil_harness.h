@@ -95,6 +95,23 @@ class SilHarness {
 
   // Waits until the truth is within tol_m of (x, height) in x and height (y is not checked);
   // on a timeout prints where the vehicle is.
+  // The opening of every SIL flight test: the stack tracking, the fault link up, the set-point
+  // (x, 0, height) in the pole frame, both switches on, and the vehicle within 8 cm of it in
+  // 30 s (a loaded 2-core machine missed 5 cm in 20 s). A failure names the step.
+  ::testing::AssertionResult servoToStandoff(double x, double height) {
+    if (!waitForTracking(25.0)) return ::testing::AssertionFailure() << "the pole never tracked";
+    if (!faultLinkUp(5.0)) {
+      return ::testing::AssertionFailure() << "sil_simulator/inject_fault has no subscriber";
+    }
+    setSetpoint(x, 0.0, height);
+    sleep(0.3);
+    if (!enable()) return ::testing::AssertionFailure() << "an enable service call failed";
+    if (!waitForArrival(x, height, 0.08, 30.0)) {
+      return ::testing::AssertionFailure() << "never reached the stand-off";
+    }
+    return ::testing::AssertionSuccess();
+  }
+
   bool waitForArrival(double x, double height, double tol_m, double timeout_s) {
     const bool ok = waitFor(
         [&] {

@@ -12,12 +12,7 @@ constexpr double kSafetyRadiusM = 0.6;
 
 TEST(SilLostVision, BlankCameraHoldsLevelThenRecovers) {
   sil_test::SilHarness h;
-  ASSERT_TRUE(h.waitForTracking(25.0));
-  ASSERT_TRUE(h.faultLinkUp(5.0));
-  h.setSetpoint(kStandoffM, 0.0, kHeightM);
-  h.sleep(0.3);
-  ASSERT_TRUE(h.enable());
-  ASSERT_TRUE(h.waitForArrival(kStandoffM, kHeightM, 0.08, 30.0));
+  ASSERT_TRUE(h.servoToStandoff(kStandoffM, kHeightM));
   h.sleep(2.0);
   const double t_fault = h.now();
   h.inject("blank_camera 1");

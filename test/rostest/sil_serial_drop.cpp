@@ -17,12 +17,7 @@ constexpr double kSafetyRadiusM = 0.6;
 
 TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
   sil_test::SilHarness h;
-  ASSERT_TRUE(h.waitForTracking(25.0));
-  ASSERT_TRUE(h.faultLinkUp(5.0));
-  h.setSetpoint(kStandoffM, 0.0, kHeightM);
-  h.sleep(0.3);
-  ASSERT_TRUE(h.enable());
-  ASSERT_TRUE(h.waitForArrival(kStandoffM, kHeightM, 0.08, 30.0));
+  ASSERT_TRUE(h.servoToStandoff(kStandoffM, kHeightM));
   ASSERT_TRUE(
       h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "True"; }, 3.0));
   const std::string disconnects_before = h.diag("MikroKopter link", "disconnects");
