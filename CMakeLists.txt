@@ -16,6 +16,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(VISP QUIET COMPONENTS visp_core visp_me)
 find_package(Boost REQUIRED COMPONENTS system filesystem program_options)
 find_package(Threads REQUIRED)
+# The calibration-file check (camera/calibration_file_check.h) reads YAML with the parser that
+# camera_calibration_parsers uses, so that both see the same document.
+find_package(yaml-cpp REQUIRED)
 
 # Sources are collected by naming convention so that adding a component is adding a file:
 #   src/core/<area>/*.cpp      -> the ROS-free core library
@@ -59,6 +62,7 @@ add_library(${PROJECT_NAME}_core ${POLE_QUAD_CORE_SRCS})
 target_include_directories(${PROJECT_NAME}_core PUBLIC include ${EIGEN3_INCLUDE_DIR})
 # OpenCV's and ViSP's imported targets carry their include directories.
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OpenCV_LIBS} Threads::Threads)
+target_link_libraries(${PROJECT_NAME}_core PRIVATE yaml-cpp)
 if(VISP_FOUND)
   # ViSP's moving-edge tracker is the reference backend of the line tracker.
   target_link_libraries(${PROJECT_NAME}_core PUBLIC ${VISP_LIBRARIES})

@@ -44,6 +44,7 @@
   <depend>libopencv-dev</depend>
   <depend>visp</depend>
   <depend>boost</depend>
+  <depend>yaml-cpp</depend>  <!-- the calibration-file check in the core -->
 
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>  <!-- roslaunch_add_file_check -->

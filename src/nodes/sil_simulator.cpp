@@ -31,6 +31,7 @@
 #include <sstream>
 #include <thread>
 
+#include "pole_quad/nodelets/calibration_url_ros.h"
 #include "pole_quad/nodelets/mikrokopter_params_ros.h"
 #include "pole_quad/nodelets/ros_conventions.h"
 #include "pole_quad/sim/sil_pty_link.h"
@@ -100,6 +101,11 @@ class SilSimulator {
     pnh_.param<std::string>("camera_name", name, "ps3eye");
     ros::NodeHandle cam_nh(nh_, "camera");
     cinfo_ = std::make_unique<camera_info_manager::CameraInfoManager>(cam_nh, name, url);
+    // Its parser aborts on some malformed matrices: check the file's shapes first.
+    const std::vector<std::string> shape =
+        pole_quad::nodelets_ros::calibrationUrlErrors(*cinfo_, url, name);
+    for (const std::string& e : shape) ROS_FATAL("sil_simulator: %s", e.c_str());
+    if (!shape.empty()) return false;
     if (!cinfo_->isCalibrated()) {
       ROS_FATAL("sil_simulator: ~camera_info_url '%s' gives no calibration", url.c_str());
       return false;

@@ -47,11 +47,12 @@ file(GLOB FUZZ_CORE_SRCS
   ${POLE_QUAD_ROOT}/src/core/geometry/*.cpp ${POLE_QUAD_ROOT}/src/core/vision/*.cpp
   ${POLE_QUAD_ROOT}/src/core/mikrokopter/*.cpp ${POLE_QUAD_ROOT}/src/core/estimation/*.cpp
   ${POLE_QUAD_ROOT}/src/core/camera/pixel_conversion.cpp
+  ${POLE_QUAD_ROOT}/src/core/camera/calibration_file_check.cpp
   ${POLE_QUAD_ROOT}/src/core/evaluation/replay_config.cpp ${POLE_QUAD_ROOT}/src/core/bag/*.cpp)
 add_library(fuzz_core STATIC ${FUZZ_CORE_SRCS})
 target_compile_options(fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(fuzz_core PUBLIC ${POLE_QUAD_ROOT}/include ${EIGEN3_INCLUDE_DIR})
-target_link_libraries(fuzz_core PUBLIC ${OpenCV_LIBS} Threads::Threads)
+target_link_libraries(fuzz_core PUBLIC ${OpenCV_LIBS} Threads::Threads ${FUZZ_LIB_yaml_cpp})
 if(VISP_FOUND)
   target_link_libraries(fuzz_core PUBLIC ${VISP_LIBRARIES})
   target_compile_definitions(fuzz_core PUBLIC POLE_QUAD_HAVE_VISP=1)

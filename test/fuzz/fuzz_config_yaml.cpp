@@ -35,6 +35,7 @@
 
 #include <fstream>
 
+#include "pole_quad/camera/calibration_file_check.h"
 #include "pole_quad/estimation/altitude_kf.h"
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
@@ -44,6 +45,7 @@
 #include "pole_quad/vision/line_tracker.h"
 
 namespace est = pole_quad::estimation;
+namespace camera = pole_quad::camera;
 namespace geometry = pole_quad::geometry;
 namespace vision = pole_quad::vision;
 namespace pv = pole_quad::param_validation;
@@ -120,46 +122,14 @@ void cameraKeys(geometry::CameraIntrinsics* c, std::vector<Key>* keys) {
 // --- 0, 1: calibration files -----------------------------------------------------------------
 // FINDING (upstream, camera_calibration_parsers 1.12 as Debian ships it): readCalibrationYml
 // assert()s that each matrix's rows/cols are the expected ones (abort: the camera driver's
-// whole nodelet manager goes down on a calibration file with "rows: 2"), and sizes D from
+// whole nodelet manager went down on a calibration file with "rows: 2"), and sizes D from
 // rows * cols without a bound (a std::length_error / bad_alloc that its catch of
-// YAML::Exception does not stop). Reproducers: test/fuzz/findings/. This pre-check refuses
-// such files first; the camera driver needs the same check before camera_info_manager reads
-// the file (reported to the lead). With it in place the parser is fuzzed for everything else.
-bool calibrationShapeOk(const std::string& text) {
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception&) {
-    return true;  // malformed YAML: the parser's own catch refuses it
-  }
-  if (!doc.IsMap()) return true;
-  struct Shape {
-    const char* key;
-    int rows, max_cols;
-    bool exact_cols;
-  };
-  const Shape shapes[] = {{"camera_matrix", 3, 3, true},
-                          {"rectification_matrix", 3, 3, true},
-                          {"projection_matrix", 3, 4, true},
-                          {"distortion_coefficients", 1, 16, false}};
-  try {
-    for (const Shape& sh : shapes) {
-      const YAML::Node& d = doc;
-      const YAML::Node m = d[sh.key];
-      if (!m.IsDefined() || m.IsNull()) continue;
-      if (!m.IsMap()) return false;
-      const int rows = m["rows"].as<int>(), cols = m["cols"].as<int>();
-      if (rows != sh.rows || cols < 0 || cols > sh.max_cols) return false;
-      if (sh.exact_cols && cols != sh.max_cols) return false;
-    }
-  } catch (const YAML::Exception&) {
-    return false;  // rows or cols missing or not an integer
-  }
-  return true;
-}
-
+// YAML::Exception does not stop). Reproducers: test/fuzz/findings/. The product's check,
+// camera::calibrationYamlErrors (run by the camera driver and the simulator before
+// camera_info_manager reads the file), refuses such files; the parser is fuzzed behind it, so
+// any file the check passes that still crashes the parser is a finding against the check.
 void calibration(const std::string& text, bool ini) {
-  if (!ini && !calibrationShapeOk(text)) return;
+  if (!ini && !camera::calibrationYamlErrors(text).empty()) return;
   std::istringstream in(text);
   std::string name;
   sensor_msgs::CameraInfo info;

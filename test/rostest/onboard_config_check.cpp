@@ -56,6 +56,12 @@ std::string configDir() {
   return d;
 }
 
+std::string findingsDir() {
+  std::string d;
+  ros::NodeHandle("~").param<std::string>("findings_dir", d, "");
+  return d;
+}
+
 void ignore(const pole_quad::PoleLines::ConstPtr&) {}
 
 }  // namespace
@@ -74,6 +80,11 @@ TEST(OnboardConfigCheck, NodeletsWithAWrongValueAdvertiseNothing) {
   EXPECT_FALSE(ros::service::exists("/bad/pole_controller/enable", false));
   EXPECT_FALSE(advertised("/bad/mikrokopter/imu")) << "bridge with baud = 57601";
   EXPECT_FALSE(ros::service::exists("/bad/mikrokopter_bridge/enable_external_control", false));
+  EXPECT_FALSE(advertised("/bad/camera/image_raw"))
+      << "camera driver with a calibration whose camera_matrix has 2 rows";
+  // That calibration aborted the whole manager before the check: the good nodelet is still up.
+  ros::WallDuration(1.0).sleep();
+  EXPECT_TRUE(advertised("/bad/estimation/altitude")) << "the manager went down";
 }
 
 TEST(OnboardConfigCheck, StandaloneShellsExitWithStatusTwoAndNameTheValue) {
@@ -107,6 +118,24 @@ TEST(OnboardConfigCheck, StandaloneShellsExitWithStatusTwoAndNameTheValue) {
           "_camera_info_url:=file:///nonexistent/pole_quad_camera.yaml");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("(no calibration"), std::string::npos) << r.output;
+  // Calibrations whose matrix shapes make camera_calibration_parsers abort (a ROS_ASSERT on
+  // "rows: 2") or allocate 11 GB: refused before that parser reads them, for the live camera
+  // and for recorded footage alike (status 2, not the abort's 134 or a bad_alloc).
+  const std::string findings = findingsDir();
+  ASSERT_FALSE(findings.empty());
+  r =
+      run("camera_driver __name:=bad_camera3 _device:=/dev/pole_quad_none "
+          "_camera_info_url:=file://" +
+          findings + "/calibration_rows_assert.yaml");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("camera_matrix: rows = 2 (must be 3)"), std::string::npos) << r.output;
+  r =
+      run("camera_driver __name:=bad_camera4 _source:=file _file_path:=/nonexistent/%04d.pgm "
+          "_camera_info_url:=file://" +
+          findings + "/calibration_distortion_11GB.yaml");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("distortion_coefficients: rows = 100000 (must be 1)"), std::string::npos)
+      << r.output;
   // A baud rate no serial port takes.
   r =
       run("mikrokopter_bridge __name:=bad_bridge _device:=/dev/pole_quad_none "

@@ -1,5 +1,7 @@
-// Start-up check of the camera driver's configuration (issue 9): for the live camera the
-// calibration at ~camera_info_url must exist and be for the mode the driver streams
+// Start-up check of the camera driver's configuration (issue 9): the calibration file at
+// ~camera_info_url must have the matrix shapes camera_calibration_parsers can read (for every
+// source: the driver's own camera_info_manager parses it later, and a bad shape aborts the
+// manager process); for the live camera it must exist and be for the mode the driver streams
 // (~width x ~height). Recorded footage (~source file) keeps the driver's scaling of another
 // size's calibration, since the footage's size is only known once it is read.
 #pragma once
@@ -10,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pole_quad/nodelets/calibration_url_ros.h"
 #include "pole_quad/nodelets/param_validation.h"
 
 namespace pole_quad {
@@ -27,12 +30,16 @@ inline std::vector<std::string> cameraDriverConfigErrors(const ros::NodeHandle& 
     e.push_back("width x height = " + std::to_string(width) + "x" + std::to_string(height) +
                 " (not a camera mode)");
   }
-  if (source != "v4l2" || !pnh.param("require_matching_calibration", true)) return e;
   const std::string url = pnh.param<std::string>(
       "camera_info_url", "package://pole_quad/config/camera_ps3eye_320x240.yaml");
   const std::string name = pnh.param<std::string>("camera_name", "ps3eye");
-  // A short-lived manager: the same URL resolution and file parser the driver uses.
+  // A short-lived manager: the same URL resolution and file parser the driver uses. It loads
+  // nothing until asked, so the shapes are checked before its parser sees the file.
   camera_info_manager::CameraInfoManager manager(ros::NodeHandle(pnh, "calibration_check"), name);
+  const std::vector<std::string> shape = calibrationUrlErrors(manager, url, name);
+  e.insert(e.end(), shape.begin(), shape.end());
+  if (!shape.empty()) return e;
+  if (source != "v4l2" || !pnh.param("require_matching_calibration", true)) return e;
   sensor_msgs::CameraInfo info;
   if (manager.validateURL(url) && manager.loadCameraInfo(url)) info = manager.getCameraInfo();
   const std::vector<std::string> s = param_validation::validateCalibrationSize(
