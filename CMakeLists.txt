@@ -94,7 +94,9 @@ install(TARGETS ${PROJECT_NAME}_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The sample footage that camera_file.launch plays by default (616 kB), at the same relative path.
+install(DIRECTORY test/data/camera DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/data)
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The demo, the long flight and their reports (README), and the regression-bag recorder.
 install(PROGRAMS bags/record_bags.sh scripts/long_flight scripts/run_demo

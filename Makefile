@@ -39,6 +39,7 @@ test: build
 	$(CATKIN_MAKE) -j1 run_tests 2>&1 | tee $(WS_ABS)/run_tests.log | grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|FAILURE|Error|rostest' || true
 	@mkdir -p $(WS_ABS)/build/test_results/pole_quad
 	@/usr/bin/python3 $(ROOT)/scripts/catkin_lint_junit $(WS_ABS)/src $(WS_ABS)/build/test_results/pole_quad/lint-catkin_lint.xml
+	@/usr/bin/python3 $(ROOT)/scripts/check_install $(WS_ABS)/build/pole_quad $(WS_ABS)/build/test_results/pole_quad/install-space.xml
 	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(WS_ABS)/build/test_results
 
 bench: build
