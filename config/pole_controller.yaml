@@ -20,6 +20,7 @@ altitude_kd: 0.10
 altitude_integral_limit: 0.08
 lost_hold_after_s: 0.1
 lost_handback_after_s: 3.0
+resume_after_hand_back: false  # false: after a hand-back the pilot keeps it until ~enable again
 gain_transition_s: 0.5     # a reconfigured gain is blended in over this time (bumpless) [s]
 # Fixed
 gravity_mps2: 9.81

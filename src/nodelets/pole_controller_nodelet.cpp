@@ -14,7 +14,9 @@
 // control/desired_velocity (geometry_msgs/Vector3Stamped in ~paper_frame "pole_ned" = the
 // paper's W: the position loop's velocity set-point x, y, z = 0 (the altitude loop has none);
 // stamped like the command, at every cycle while enabled; zero while holding level).
-// Service ~enable (std_srvs/SetBool): never enabled at start. Bridge's external control is a
+// Service ~enable (std_srvs/SetBool): never enabled at start; after a hand-back (vision lost
+// beyond ~lost_handback_after_s, or altitude lost) the pilot keeps the vehicle until ~enable
+// true again (~resume_after_hand_back false, the default). Bridge's external control is a
 // separate switch (its ~enable_external_control).
 // Shared autonomy: sub joy (sensor_msgs/Joy). With ~setpoint_source "joystick" (or after
 // ~joystick_mode true, std_srvs/SetBool) the pad moves the set-point through
@@ -125,7 +127,9 @@ class PoleControllerNodelet : public nodelet::Nodelet {
       return;
     }
     if (!joystick_mode_ || !joystick_buttons_enable_) return;
-    if (r.request == ctl::JoystickRequest::kEnable && !controller_.enabled()) {
+    // Start also takes the vehicle back after a latched hand-back.
+    if (r.request == ctl::JoystickRequest::kEnable &&
+        (!controller_.enabled() || controller_.handBackLatched())) {
       NODELET_INFO("pole controller: enabled from the joystick");
       setEnabled(true);
     } else if (r.request == ctl::JoystickRequest::kDisable && controller_.enabled()) {
@@ -318,6 +322,8 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     st.add("watchdog_cycles", watchdog_cycles_);
     st.add("commands", commands_);
     st.add("mode_transitions", transitions_);
+    st.add("hand_backs", controller_.handBacks());
+    st.add("hand_back_latched", controller_.handBackLatched());
     st.add("setpoint_x_m", controller_.setpoint().x_m);
     st.add("setpoint_y_m", controller_.setpoint().y_m);
     st.add("setpoint_height_m", controller_.setpoint().height_m);
@@ -350,7 +356,9 @@ class PoleControllerNodelet : public nodelet::Nodelet {
         st.summary(DiagnosticStatus::WARN, "vision lost: holding level");
         break;
       case ctl::ServoMode::kHandedBack:
-        st.summary(DiagnosticStatus::ERROR, "handed back to the pilot");
+        st.summary(DiagnosticStatus::ERROR, controller_.handBackLatched()
+                                                ? "handed back to the pilot until ~enable"
+                                                : "handed back to the pilot");
         break;
     }
     last_diag_ = now;

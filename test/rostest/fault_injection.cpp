@@ -6,8 +6,8 @@
 //   - the vehicle never comes inside ~safety_radius_m (0.6 m) of the pole axis;
 //   - with ~must_stay_servoing the controller never leaves servoing (the fault is absorbed),
 //     otherwise it may hold level / hand back, and is back at the stand-off within
-//     ~recover_within_s of the fault's end (for kill_manager after re-enabling: a respawned
-//     stack starts idle, external control needs the explicit enable again);
+//     ~recover_within_s of the fault's end (after a hand-back, which is latched, and for
+//     kill_manager, whose respawned stack starts idle, after enabling again);
 //   - the onboard diagnostics name what happened: the counter ~diag_key of the status whose
 //     name contains ~diag_status grows (e.g. the bridge's rejected_bad_crc).
 // Parameters: ~fault, ~clear (command that ends the fault, sent ~fault_duration_s after it),
@@ -125,6 +125,19 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
         "tracking at %.2f s\n",
         t_handed_back, t_idle, h.now() - t_fault);
     ASSERT_TRUE(h.enable());
+  } else {
+    // A hand-back during the fault is latched (~resume_after_hand_back false): the pilot keeps
+    // the vehicle after the fault until the operator enables again, which the test then does.
+    bool handed_back = false;
+    for (const auto& m : h.modes()) handed_back |= m.t >= t_fault && m.mode == "handed_back";
+    if (handed_back) {
+      h.sleep(2.0);
+      EXPECT_EQ(h.mode(), "handed_back") << "a latched hand-back must not resume by itself";
+      EXPECT_EQ(h.diag("pole_controller", "hand_back_latched"), "True");
+      std::printf("fault '%s': handed back, still so 2 s after the fault ended: re-enabling\n",
+                  f.fault.c_str());
+      ASSERT_TRUE(h.enable());
+    }
   }
   const bool recovered = h.waitFor([&] { return atStandoff(h, 0.06); }, f.recover_within_s);
   const double t_end = h.now();

@@ -265,7 +265,8 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycleWithoutAJump) {
 }
 
 // Runs after GainChangeTakesEffectAtTheNextCycleWithoutAJump (same controller, still enabled; the
-// pause between the tests is itself a vision loss, so it starts from handed_back and recovers).
+// pause between the tests is itself a vision loss, which would hand back at the first cycle and
+// latch: so it disables and enables again, a fresh start).
 TEST(OnboardReconfigure, LostVisionHoldsLevelThenHandsBackAndDisableIsImmediate) {
   Feeder f;
   ros::AsyncSpinner spinner(1);
@@ -276,6 +277,7 @@ TEST(OnboardReconfigure, LostVisionHoldsLevelThenHandsBackAndDisableIsImmediate)
     ros::WallDuration(0.05).sleep();
   }
   ASSERT_TRUE(setGain("lost_handback_after_s", 0.6));  // hold 0.1 s .. 0.6 s, then hand back
+  ASSERT_TRUE(enable(false));
   ASSERT_TRUE(enable(true));
   f.run(0.5, nullptr);  // servoing on fresh fixes
   // Estimates keep coming (the EKF's IMU-only prediction) but no line update is accepted.

@@ -1,11 +1,11 @@
 // sil_serial_drop.test: the serial link gone for 2 s in the middle of a servoed hover. The
 // simulated FlightCtrl's watchdog (no ExternControl for extern_timeout_s = 0.5 s) hands the
-// vehicle back to the RC pilot; the bridge reopens the device when it reappears and, external
-// control still being enabled (its LinkState keeps the switch across reconnections), the
-// stack's commands take over again without a new enable: the vehicle returns to the stand-off.
-// The controller, without IMU data its altitude estimate goes stale, reports handed_back and
-// returns to servoing by itself once the data flows again. Throughout the vehicle stays
-// outside the 0.6 m safety radius around the pole.
+// vehicle back to the RC pilot; the bridge notices and reopens the device when it reappears.
+// The controller, without IMU data its altitude estimate goes stale, hands back too, and that
+// hand-back is latched (~resume_after_hand_back false): after the reconnection the pilot keeps
+// the vehicle, the controller stays handed_back and says so in its diagnostics, until the
+// operator enables it again; then the stack's commands take over and the vehicle returns to
+// the stand-off. Throughout the vehicle stays outside the 0.6 m safety radius around the pole.
 #include <cstdlib>
 
 #include "sil_harness.h"
@@ -15,7 +15,7 @@ constexpr double kStandoffM = -1.2, kHeightM = 1.0;
 constexpr double kSafetyRadiusM = 0.6;
 }  // namespace
 
-TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
+TEST(SilSerialDrop, WatchdogHandsBackTheBridgeReconnectsAndServoResumesOnlyWhenEnabledAgain) {
   sil_test::SilHarness h;
   ASSERT_TRUE(h.servoToStandoff(kStandoffM, kHeightM));
   ASSERT_TRUE(
@@ -38,9 +38,19 @@ TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
   // The bridge noticed and reconnects after the 2 s.
   EXPECT_TRUE(h.waitFor(
       [&] { return h.diag("MikroKopter link", "disconnects") != disconnects_before; }, 2.0));
+  ASSERT_TRUE(h.waitFor([&] { return h.diag("MikroKopter link", "summary") == "streaming"; }, 6.0))
+      << "the bridge did not reconnect: " << h.diag("MikroKopter link", "summary");
+  // Link and sensors back: the hand-back stays (latched), the pilot keeps the vehicle.
+  h.sleep(3.0);
+  EXPECT_EQ(h.mode(), "handed_back");
+  EXPECT_EQ(h.diag("pole_controller", "hand_back_latched"), "True");
+  EXPECT_EQ(h.diag("sil_simulator", "external_control_active"), "False")
+      << "the stack took the vehicle back without being enabled again";
+  const double t_reenable = h.now();
+  ASSERT_TRUE(h.enable());
   ASSERT_TRUE(
-      h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "True"; }, 6.0))
-      << "external control never came back after the reconnection";
+      h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "True"; }, 3.0))
+      << "external control did not come back after enabling";
   const double t_resumed = h.now();
   // Back at the stand-off by the stack's own servo.
   EXPECT_TRUE(h.waitFor(
@@ -55,13 +65,12 @@ TEST(SilSerialDrop, WatchdogHandsBackThenTheBridgeReconnectsAndServoResumes) {
   const double t_end = h.now();
   const sil_test::SilHarness::Score s = h.score(t_fault, t_end);
   std::printf(
-      "sil_serial_drop: hand-back %.2f s after the fault, external control again %.2f s "
-      "after it, back at the stand-off %.2f s after it; distance to the pole "
-      "%.3f..%.3f m; mode %s\n",
-      t_handback - t_fault, t_resumed - t_fault, t_end - t_fault, s.min_distance, s.max_distance,
-      h.mode().c_str());
+      "sil_serial_drop: hand-back %.2f s after the fault, still handed back at %.2f s, "
+      "re-enabled then, external control again %.2f s after the fault, back at the stand-off "
+      "%.2f s after it; distance to the pole %.3f..%.3f m; mode %s\n",
+      t_handback - t_fault, t_reenable - t_fault, t_resumed - t_fault, t_end - t_fault,
+      s.min_distance, s.max_distance, h.mode().c_str());
   std::fflush(stdout);
-  EXPECT_GT(t_resumed - t_fault, 1.9);  // not before the device is back
   bool handed_back = false;
   for (const auto& m : h.modes()) handed_back |= m.t > t_fault && m.mode == "handed_back";
   EXPECT_TRUE(handed_back) << "the controller never reported the hand-back";

@@ -155,10 +155,51 @@ TEST(PoleServo, LostVisionHoldsLevelThenHandsBack) {
   const ServoCommand back = servo.update(lost);
   EXPECT_EQ(back.mode, ServoMode::kHandedBack);
   EXPECT_FALSE(back.valid);
-  // Vision returns: servoing again.
-  EXPECT_EQ(servo.update(hovering(3.3)).mode, ServoMode::kServoing);
+  EXPECT_EQ(servo.handBacks(), 1u);
+  // Vision returns: the pilot keeps the vehicle (latched) until the operator enables again.
+  EXPECT_TRUE(servo.handBackLatched());
+  for (double t = 3.3; t < 5.0; t += 0.01) {
+    const ServoCommand c = servo.update(hovering(t));
+    ASSERT_EQ(c.mode, ServoMode::kHandedBack) << t;
+    ASSERT_FALSE(c.valid) << t;
+  }
+  servo.enable(true);  // already enabled: re-enabling takes the vehicle back
+  EXPECT_FALSE(servo.handBackLatched());
+  EXPECT_EQ(servo.update(hovering(5.0)).mode, ServoMode::kServoing);
   // Altitude lost: the controller cannot hold height, so the pilot takes over at once.
-  ServoInput no_alt = hovering(3.4);
+  ServoInput no_alt = hovering(5.1);
   no_alt.altitude_valid = false;
   EXPECT_EQ(servo.update(no_alt).mode, ServoMode::kHandedBack);
+  EXPECT_EQ(servo.handBacks(), 2u);
+  EXPECT_EQ(servo.update(hovering(5.2)).mode, ServoMode::kHandedBack) << "latched";
+}
+
+TEST(PoleServo, ResumeAfterHandBackTakesControlAgainAtTheNextFix) {
+  ServoParams p;
+  p.resume_after_hand_back = true;  // the behaviour before the latch, for who wants it
+  PoleServoController servo(p);
+  servo.enable(true);
+  servo.setSetpoint({-1.2, 0.0, 0.6});
+  servo.update(hovering(0.0, -1.4));
+  ServoInput lost = hovering(3.2, -1.4);
+  lost.horizontal_valid = false;
+  EXPECT_EQ(servo.update(lost).mode, ServoMode::kHandedBack);
+  EXPECT_FALSE(servo.handBackLatched());
+  EXPECT_EQ(servo.update(hovering(3.3)).mode, ServoMode::kServoing);
+}
+
+TEST(PoleServo, EnablingWithoutVisionArmsItAndDoesNotLatch) {
+  // Enabled before the tracker has the pole: invalid commands (the pilot flies) until the
+  // first fix, then servoing; this is not a hand-back, as nothing was commanded yet.
+  PoleServoController servo;
+  servo.enable(true);
+  ServoInput blind = hovering(0.0);
+  blind.horizontal_valid = false;
+  for (double t = 0.0; t < 4.0; t += 0.01) {
+    blind.stamp_s = t;
+    EXPECT_FALSE(servo.update(blind).valid);
+  }
+  EXPECT_FALSE(servo.handBackLatched());
+  EXPECT_EQ(servo.handBacks(), 0u);
+  EXPECT_EQ(servo.update(hovering(4.0)).mode, ServoMode::kServoing);
 }

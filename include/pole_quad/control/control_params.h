@@ -59,6 +59,12 @@ struct ServoParams {
   double lost_hold_after_s = 0.1;
   // ... and for longer than this: hand the vehicle back to the RC pilot [s].
   double lost_handback_after_s = 3.0;
+  // After a hand-back (vision lost beyond lost_handback_after_s, or altitude lost) the pilot
+  // keeps the vehicle: false (default) = stay handed back until the controller is enabled
+  // again, as external control needs the explicit enable at start; true = take control again
+  // at the next vision fix with altitude. A hand-back right after enabling, before the
+  // controller has commanded anything, does not latch (enabling arms it).
+  bool resume_after_hand_back = false;
   // Bumpless tuning (issue 6): new gains (position kp/ki, velocity kp, altitude kp/ki/kd) are
   // blended in linearly over this time while servoing, so the command changes by at most
   // 1/(rate x gain_transition_s) of the old-to-new difference per cycle (2% at 100 Hz);

@@ -38,7 +38,8 @@ enum class ServoMode : std::uint8_t {
   kIdle = 0,    // not enabled: no commands
   kServoing,    // vision and altitude valid: full control
   kHoldLevel,   // vision lost: level attitude, altitude held
-  kHandedBack,  // vision lost too long or altitude lost: command invalid, pilot flies
+  kHandedBack,  // vision lost too long or altitude lost: command invalid, pilot flies (latched
+                // until enable(true) unless ServoParams::resume_after_hand_back)
 };
 const char* servoModeName(ServoMode m);
 
@@ -70,7 +71,8 @@ class PoleServoController {
   // 1 when params()'s gains are in full force, in [0, 1) during a transition.
   double gainTransitionProgress() const { return blend_; }
 
-  // Enabling starts servoing bumplessly from the current hover thrust.
+  // Enabling starts servoing bumplessly from the current hover thrust; enable(true) while
+  // handed back is such a fresh start too (the operator takes the vehicle back).
   void enable(bool on);
   bool enabled() const { return enabled_; }
 
@@ -82,6 +84,10 @@ class PoleServoController {
   // One cycle; dt from the previous call's stamp (the first call only initialises).
   ServoCommand update(const ServoInput& in);
   ServoMode mode() const { return mode_; }
+  // Handed back and staying so until enable(true) (resume_after_hand_back false).
+  bool handBackLatched() const { return latched_; }
+  // Hand-backs since construction (each entry into kHandedBack after having commanded).
+  std::uint64_t handBacks() const { return hand_backs_; }
 
  private:
   static Gains gainsOf(const ServoParams& p);
@@ -97,6 +103,9 @@ class PoleServoController {
   double last_stamp_ = 0.0;
   double last_vision_stamp_ = -1e9;
   ServoMode mode_ = ServoMode::kIdle;
+  bool commanded_ = false;  // a valid command since the last fresh start
+  bool latched_ = false;
+  std::uint64_t hand_backs_ = 0;
   PiController position_[2];
   PiController altitude_;
   std::uint64_t clipped_setpoints_ = 0;

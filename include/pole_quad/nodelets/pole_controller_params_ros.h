@@ -47,6 +47,7 @@ inline control::ServoParams loadServoParams(const ros::NodeHandle& pnh) {
   pnh.param("envelope/max_height_m", e.max_height_m, e.max_height_m);
   pnh.param("lost_hold_after_s", p.lost_hold_after_s, p.lost_hold_after_s);
   pnh.param("lost_handback_after_s", p.lost_handback_after_s, p.lost_handback_after_s);
+  pnh.param("resume_after_hand_back", p.resume_after_hand_back, p.resume_after_hand_back);
   pnh.param("gain_transition_s", p.gain_transition_s, p.gain_transition_s);
   return p;
 }
@@ -95,6 +96,7 @@ inline void applyConfig(const PoleControllerConfig& c, control::ServoParams* p) 
   p->altitude.integral_limit = c.altitude_integral_limit;
   p->lost_hold_after_s = c.lost_hold_after_s;
   p->lost_handback_after_s = c.lost_handback_after_s;
+  p->resume_after_hand_back = c.resume_after_hand_back;
   p->gain_transition_s = c.gain_transition_s;
 }
 

@@ -75,7 +75,7 @@ void PoleServoController::applyGains() {
 }
 
 void PoleServoController::enable(bool on) {
-  if (on && !enabled_) {
+  if (on && (!enabled_ || mode_ == ServoMode::kHandedBack)) {
     from_ = active_ = gainsOf(params_);  // a fresh start: no transition pending
     blend_ = 1.0;
     applyGains();
@@ -83,6 +83,9 @@ void PoleServoController::enable(bool on) {
     altitude_.reset(0.0);
     have_time_ = false;
     last_vision_stamp_ = -1e9;
+    mode_ = ServoMode::kIdle;
+    commanded_ = false;
+    latched_ = false;
   }
   enabled_ = on;
   if (!on) mode_ = ServoMode::kIdle;
@@ -156,7 +159,15 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
   if (in.horizontal_valid && estimate_finite) last_vision_stamp_ = in.stamp_s;
   const double lost_for = in.stamp_s - last_vision_stamp_;
 
+  if (latched_) {
+    cmd.mode = mode_;  // the pilot keeps the vehicle until enable(true)
+    return cmd;
+  }
   if (!altitude_ok || lost_for > params_.lost_handback_after_s) {
+    if (mode_ != ServoMode::kHandedBack && commanded_) {
+      ++hand_backs_;
+      latched_ = !params_.resume_after_hand_back;
+    }
     mode_ = ServoMode::kHandedBack;
   } else if (!estimate_finite || lost_for > params_.lost_hold_after_s) {
     mode_ = ServoMode::kHoldLevel;
@@ -170,6 +181,7 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
   if (mode_ == ServoMode::kHandedBack) return cmd;
 
   cmd.valid = true;
+  commanded_ = true;
   cmd.thrust = altitudeThrust(in, dt);
   if (mode_ == ServoMode::kHoldLevel) return cmd;  // level attitude, altitude held
 
