@@ -61,8 +61,12 @@ demo: build
 	@echo "  fig6/ and hover/ (offline simulator: metrics.json, PNG figures)"
 
 # The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer in its own
-# workspace (.ws_sanitize); any report fails the run.
+# workspace (.ws_sanitize). Every process writes its reports to .ws_sanitize/sanitizer_logs/
+# (log_path), also the nodelet managers and simulators that rostest does not judge;
+# scripts/sanitizer_reports turns them into two test cases: no report in pole_quad's code, and
+# none from upstream code other than the reviewed ones it lists. Any other report fails the run.
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+SANITIZE_LOGS := $(ROOT)/.ws_sanitize/sanitizer_logs
 sanitize: deps
 	@mkdir -p $(ROOT)/.ws_sanitize/src
 	@[ -L $(ROOT)/.ws_sanitize/src/pole_quad ] || ln -sfn $(ROOT) $(ROOT)/.ws_sanitize/src/pole_quad
@@ -72,9 +76,16 @@ sanitize: deps
 	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SANITIZE_FLAGS)" -j$(JOBS) all tests
 	# The nodelet manager (/usr/lib/nodelet/nodelet) is not instrumented: preload the
 	# sanitizer runtimes so that it can load the instrumented plugin library.
-	cd $(ROOT)/.ws_sanitize && ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	@rm -rf $(SANITIZE_LOGS) $(ROOT)/.ws_sanitize/ros_home/log && mkdir -p $(SANITIZE_LOGS)
+	cd $(ROOT)/.ws_sanitize && ROS_HOME=$(ROOT)/.ws_sanitize/ros_home \
+	  ASAN_OPTIONS=detect_leaks=0:log_path=$(SANITIZE_LOGS)/asan \
+	  UBSAN_OPTIONS=print_stacktrace=1:log_path=$(SANITIZE_LOGS)/ubsan \
 	  LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libubsan.so)" \
 	  catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo -j1 run_tests > $(ROOT)/.ws_sanitize/run_tests.log 2>&1 || true
+	@mkdir -p $(ROOT)/.ws_sanitize/build/test_results/pole_quad
+	@/usr/bin/python3 $(ROOT)/scripts/sanitizer_reports \
+	  $(ROOT)/.ws_sanitize/build/test_results/pole_quad/sanitizer-reports.xml $(SANITIZE_LOGS) \
+	  $(ROOT)/.ws_sanitize/run_tests.log $(ROOT)/.ws_sanitize/ros_home/log
 	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(ROOT)/.ws_sanitize/build/test_results
 
 lint: workspace
