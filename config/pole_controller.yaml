@@ -18,6 +18,8 @@ altitude_kp: 0.12
 altitude_ki: 0.03
 altitude_kd: 0.10
 altitude_integral_limit: 0.08
+max_climb_rate_mps: 0.2    # the height reference ramps to a new set-point (0: a step) [m/s]
+max_climb_accel_mps2: 0.3  # ... in a trapezoidal profile, fed forward [m/s^2]
 lost_hold_after_s: 0.1
 lost_handback_after_s: 3.0
 resume_after_hand_back: false  # false: after a hand-back the pilot keeps it until ~enable again

@@ -68,6 +68,48 @@ TEST(ClosedLoop, StepResponseReproducesFig10) {
   }
 }
 
+// Climbing the pole in steps (the inspection's main motion; the demo mission climbs 0.4 m):
+// a 0.4 m height set-point step. With eq. 24's PID on the step itself (max_climb_rate_mps 0)
+// the peak was 0.07-0.11 m over the new height for seeds 1-3 (18-28%); with the trapezoidal
+// reference (0.2 m/s, 0.3 m/s^2) and its acceleration fed forward it is within the hover's
+// own noise. The bound, 4 cm (10% of the step), is half the best stepped run.
+TEST(ClosedLoop, HeightStepClimbsWithoutMuchOvershoot) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    for (const bool stepped : {false, true}) {
+      sim::ClosedLoopConfig c;
+      c.vision = sim::VisionMode::kPerturbedLines;
+      c.duration_s = 20.0;
+      c.start_position_m = Eigen::Vector3d(-1.2, 0, -1.0);
+      c.setpoints = {{0.0, {-1.2, 0.0, 1.0}}, {5.0, {-1.2, 0.0, 1.4}}};
+      if (stepped) c.servo.altitude.max_climb_rate_mps = 0.0;
+      const sim::ClosedLoopResult r = sim::runClosedLoop(c, seed);
+      double peak = 0.0, settled = -1.0;
+      for (const sim::ClosedLoopSample& s : r.trace) {
+        if (s.t < 5.0) continue;
+        const double h = -s.truth[2];
+        peak = std::max(peak, h);
+        if (std::abs(h - 1.4) > 0.04) {
+          settled = -1.0;
+        } else if (settled < 0.0) {
+          settled = s.t - 5.0;
+        }
+      }
+      std::printf(
+          "seed %u, %s: height step 1.0 -> 1.4 m: peak %.3f m (overshoot %.0f%%), "
+          "within 4 cm from %.2f s after the step\n",
+          seed, stepped ? "stepped PID" : "trapezoidal reference", peak, 100.0 * (peak - 1.4) / 0.4,
+          settled);
+      if (stepped) {
+        EXPECT_GT(peak - 1.4, 0.06) << "seed " << seed << ": the stepped PID's overshoot";
+      } else {
+        EXPECT_LT(peak - 1.4, 0.04) << "seed " << seed;
+        EXPECT_GT(settled, 1.5) << "seed " << seed << ": 0.4 m at 0.2 m/s takes 2 s";
+        EXPECT_LT(settled, 4.0) << "seed " << seed;
+      }
+    }
+  }
+}
+
 TEST(ClosedLoop, HoverWithVisionInTheLoopBeatsThePaperAt100Hz) {
   sim::ClosedLoopConfig c;
   c.duration_s = 25.0;

@@ -118,6 +118,44 @@ TEST(PoleServo, IdleUntilEnabledThenBumplessAtHoverThrust) {
   EXPECT_NEAR(first.pitch_rad, 0.0, 1e-12);
 }
 
+TEST(PoleServo, HeightReferenceFollowsATrapezoidToANewSetpoint) {
+  // max_climb_rate_mps 0.2, max_climb_accel_mps2 0.3: a 0.4 m step is a profile of 0.67 s
+  // accelerating, 1.33 s at 0.2 m/s, 0.67 s braking (2.67 s); thrust fed forward while the
+  // reference accelerates, and the reference never passes the set-point.
+  PoleServoController servo;
+  servo.enable(true);
+  servo.setSetpoint({-1.2, 0.0, 0.6});
+  servo.update(hovering(0.0, -1.2, 0.0, 0.6));
+  EXPECT_DOUBLE_EQ(servo.heightReference(), 0.6);
+  servo.setSetpoint({-1.2, 0.0, 1.0});
+  double max_step = 0.0, prev = servo.heightReference(), t = 0.0, first_thrust = 0.0;
+  for (int i = 1; i <= 400; ++i) {
+    t = 0.01 * i;
+    // The vehicle on the reference (the feedforward and the rate term alone act).
+    const ServoCommand c = servo.update(hovering(t, -1.2, 0.0, prev));
+    if (i == 1) first_thrust = c.thrust;
+    max_step = std::max(max_step, servo.heightReference() - prev);
+    EXPECT_LE(servo.heightReference(), 1.0 + 1e-12) << t;
+    prev = servo.heightReference();
+    if (i == 100) EXPECT_NEAR(prev, 0.6 + 0.5 * 0.3 * 0.667 * 0.667 + 0.2 * 0.333, 0.01);
+  }
+  EXPECT_DOUBLE_EQ(servo.heightReference(), 1.0);
+  EXPECT_NEAR(max_step, 0.002, 1e-9);  // 0.2 m/s x 10 ms
+  // Hover 0.5 at 11.1 V; accelerating at 0.3 m/s^2 adds 0.5 x 0.3 / 9.81 = 0.0153.
+  EXPECT_NEAR(first_thrust - 0.5, 0.0153, 0.002);
+}
+
+TEST(PoleServo, HeightSetpointStepsWithoutAProfileWhenTheRateIsZero) {
+  ServoParams p;
+  p.altitude.max_climb_rate_mps = 0.0;  // eq. 24 on the step itself
+  PoleServoController servo(p);
+  servo.enable(true);
+  servo.update(hovering(0.0));
+  servo.setSetpoint({-1.2, 0.0, 1.0});
+  servo.update(hovering(0.01));
+  EXPECT_DOUBLE_EQ(servo.heightReference(), 1.0);
+}
+
 TEST(PoleServo, CommandsTiltTowardsTheSetpoint) {
   PoleServoController servo;
   servo.enable(true);

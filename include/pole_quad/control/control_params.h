@@ -29,6 +29,14 @@ struct AltitudeControlParams {
   double integral_limit = 0.08;  // thrust authority of the integral [fraction]
   double min_thrust = 0.1;       // never idle the motors in flight [fraction]
   double max_thrust = 0.9;       // [fraction]
+  // The height reference of eq. 24 moves to a new set-point in a trapezoidal profile of at
+  // most this rate, the derivative term acts on the reference's rate minus the climb rate, and
+  // the reference's acceleration is fed forward (hover thrust x a / g). A set-point step (the
+  // demo's 0.4 m climb) overshot by 18-28% with the PID on the step (offline loop, seeds 1-3)
+  // and 5-6% with the profile. Not in the paper. 0 = steps as eq. 24 [m/s].
+  double max_climb_rate_mps = 0.2;
+  // ... and the profile's rate changing at most this fast [m/s^2].
+  double max_climb_accel_mps2 = 0.3;
 };
 
 // Hover thrust as a cubic in battery voltage (ref. [20]): u_off = c0 + c1 V + c2 V^2 + c3 V^3.

@@ -84,6 +84,9 @@ class PoleServoController {
   // One cycle; dt from the previous call's stamp (the first call only initialises).
   ServoCommand update(const ServoInput& in);
   ServoMode mode() const { return mode_; }
+  // The height eq. 24 regulates to at the last update: setpoint().height_m once reached,
+  // on the way to it at AltitudeControlParams::max_climb_rate_mps [m].
+  double heightReference() const { return height_ref_m_; }
   // Handed back and staying so until enable(true) (resume_after_hand_back false).
   bool handBackLatched() const { return latched_; }
   // Hand-backs since construction (each entry into kHandedBack after having commanded).
@@ -102,6 +105,9 @@ class PoleServoController {
   bool have_time_ = false;
   double last_stamp_ = 0.0;
   double last_vision_stamp_ = -1e9;
+  bool have_height_ref_ = false;
+  double height_ref_m_ = 0.0;     // eq. 24's reference, moving to setpoint_.height_m
+  double height_ref_rate_ = 0.0;  // its rate [m/s]
   ServoMode mode_ = ServoMode::kIdle;
   bool commanded_ = false;  // a valid command since the last fresh start
   bool latched_ = false;

@@ -31,6 +31,8 @@ inline control::ServoParams loadServoParams(const ros::NodeHandle& pnh) {
   pnh.param("altitude_ki", a.ki, a.ki);
   pnh.param("altitude_kd", a.kd, a.kd);
   pnh.param("altitude_integral_limit", a.integral_limit, a.integral_limit);
+  pnh.param("max_climb_rate_mps", a.max_climb_rate_mps, a.max_climb_rate_mps);
+  pnh.param("max_climb_accel_mps2", a.max_climb_accel_mps2, a.max_climb_accel_mps2);
   pnh.param("min_thrust", a.min_thrust, a.min_thrust);
   pnh.param("max_thrust", a.max_thrust, a.max_thrust);
   control::HoverThrustParams& t = p.hover;
@@ -94,6 +96,8 @@ inline void applyConfig(const PoleControllerConfig& c, control::ServoParams* p) 
   p->altitude.ki = c.altitude_ki;
   p->altitude.kd = c.altitude_kd;
   p->altitude.integral_limit = c.altitude_integral_limit;
+  p->altitude.max_climb_rate_mps = c.max_climb_rate_mps;
+  p->altitude.max_climb_accel_mps2 = c.max_climb_accel_mps2;
   p->lost_hold_after_s = c.lost_hold_after_s;
   p->lost_handback_after_s = c.lost_handback_after_s;
   p->resume_after_hand_back = c.resume_after_hand_back;

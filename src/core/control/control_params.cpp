@@ -55,6 +55,8 @@ std::vector<std::string> validate(const ServoParams& p) {
   c.range("altitude_ki", a.ki, 0.0, 2.0);
   c.range("altitude_kd", a.kd, 0.0, 2.0);
   c.range("altitude_integral_limit", a.integral_limit, 0.0, 0.5);
+  c.range("max_climb_rate_mps", a.max_climb_rate_mps, 0.0, 2.0);
+  c.positive("max_climb_accel_mps2", a.max_climb_accel_mps2, 5.0);
   c.range("min_thrust", a.min_thrust, 0.0, 1.0);
   c.range("max_thrust", a.max_thrust, 0.0, 1.0);
   if (a.min_thrust >= a.max_thrust) {

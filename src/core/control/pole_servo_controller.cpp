@@ -83,6 +83,7 @@ void PoleServoController::enable(bool on) {
     altitude_.reset(0.0);
     have_time_ = false;
     last_vision_stamp_ = -1e9;
+    have_height_ref_ = false;  // the reference starts from the height at the first cycle
     mode_ = ServoMode::kIdle;
     commanded_ = false;
     latched_ = false;
@@ -119,8 +120,46 @@ bool PoleServoController::setSetpoint(const Setpoint& sp_in) {
 
 double PoleServoController::altitudeThrust(const ServoInput& in, double dt) {
   const double hover = hoverThrust(params_.hover, in.battery_voltage_v);
-  const double u = altitude_.update(setpoint_.height_m - in.height_m, in.climb_rate_mps, dt);
-  return std::max(params_.altitude.min_thrust, std::min(params_.altitude.max_thrust, hover + u));
+  const double max_rate = params_.altitude.max_climb_rate_mps;
+  double ref_accel = 0.0;
+  const double max_accel = params_.altitude.max_climb_accel_mps2;
+  if (max_rate <= 0.0) {
+    height_ref_m_ = setpoint_.height_m;
+    height_ref_rate_ = 0.0;
+  } else {
+    if (!have_height_ref_) {  // bumpless: from where it is, at rest
+      height_ref_m_ = in.height_m;
+      height_ref_rate_ = 0.0;
+    }
+    // A trapezoidal profile: the reference's rate changes by at most max_accel, is at most
+    // max_rate, and is slow enough to stop at the set-point with max_accel.
+    const double h = std::max(0.0, dt);
+    const double to_go = setpoint_.height_m - height_ref_m_;
+    double target =
+        std::copysign(std::min(max_rate, std::sqrt(2.0 * max_accel * std::abs(to_go))), to_go);
+    const double dv = max_accel * h;
+    const double rate_before = height_ref_rate_;
+    height_ref_rate_ += std::max(-dv, std::min(dv, target - height_ref_rate_));
+    ref_accel = h > 0.0 ? (height_ref_rate_ - rate_before) / h : 0.0;
+    const double move = height_ref_rate_ * h;
+    if (std::abs(move) >= std::abs(to_go) ||
+        (move != 0.0 && (move > 0.0) != (to_go > 0.0) && std::abs(to_go) < 1e-4)) {
+      height_ref_m_ = setpoint_.height_m;  // arrived
+      height_ref_rate_ = 0.0;
+    } else {
+      height_ref_m_ += move;
+    }
+  }
+  have_height_ref_ = true;
+  const double ref_rate = height_ref_rate_;
+  // The derivative acts on (reference rate - climb rate): climbing at the ramp's rate is
+  // not damped as if it were an error.
+  const double u = altitude_.update(height_ref_m_ - in.height_m, in.climb_rate_mps - ref_rate, dt);
+  // The reference's acceleration fed forward: hover thrust balances g, so a fraction a / g
+  // more of it accelerates the vehicle at a.
+  const double feedforward = hover * ref_accel / params_.horizontal.gravity_mps2;
+  return std::max(params_.altitude.min_thrust,
+                  std::min(params_.altitude.max_thrust, hover + feedforward + u));
 }
 
 ServoCommand PoleServoController::update(const ServoInput& in) {
