@@ -54,6 +54,18 @@ class Harness {
     spinner_.start();
   }
 
+  // The spinner threads must stop before the members their callbacks use are destroyed
+  // (members go in reverse order, the spinner among the last): make sanitize found an IMU
+  // callback writing into the destroyed imu_stamps_ at exit.
+  ~Harness() {
+    spinner_.stop();
+    imu_sub_.shutdown();
+    range_sub_.shutdown();
+    battery_sub_.shutdown();
+    ext_sub_.shutdown();
+    diag_sub_.shutdown();
+  }
+
   void imu(const sensor_msgs::Imu::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mu_);
     imu_stamps_.push_back(m->header.stamp);
