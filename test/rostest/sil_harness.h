@@ -120,9 +120,18 @@ class SilHarness {
         },
         timeout_s);
     if (!ok) {
+      // What the stack believed, to tell an estimate off the truth from a set-point not
+      // received or a FlightCtrl not in external control.
       const TruthSample s = latestTruth();
-      std::printf("no arrival within %.1f s: truth x %.3f y %.3f height %.3f\n", timeout_s, s.x,
-                  s.y, s.z);
+      std::printf(
+          "no arrival within %.1f s: truth x %.3f y %.3f height %.3f; EKF x %s y %s; controller "
+          "mode %s, set-point x %s height %s; FC external control %s, hand-backs %s\n",
+          timeout_s, s.x, s.y, s.z, diag("Horizontal EKF", "x_m").c_str(),
+          diag("Horizontal EKF", "y_m").c_str(), mode().c_str(),
+          diag("pole_controller", "setpoint_x_m").c_str(),
+          diag("pole_controller", "setpoint_height_m").c_str(),
+          diag("sil_simulator", "external_control_active").c_str(),
+          diag("sil_simulator", "hand_backs_to_pilot").c_str());
       std::fflush(stdout);
     }
     return ok;

@@ -20,6 +20,9 @@ ServoParams noIntegrators() {
   ServoParams p;
   p.horizontal.position_ki = 0.0;  // a constant error then gives a constant command
   p.altitude.ki = 0.0;
+  // The height reference on the set-point at once (no climb profile), so that the 10 cm
+  // height error below is constant too.
+  p.altitude.max_climb_rate_mps = 0.0;
   return p;
 }
 
