@@ -65,6 +65,8 @@ demo: build
 # (log_path), also the nodelet managers and simulators that rostest does not judge;
 # scripts/sanitizer_reports turns them into two test cases: no report in pole_quad's code, and
 # none from upstream code other than the reviewed ones it lists. Any other report fails the run.
+# The SIL flights' timeouts are doubled (POLE_QUAD_TEST_TIME_SCALE=2): the instrumented stack
+# runs 2-3x slower; their accuracy bounds stay.
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 SANITIZE_LOGS := $(ROOT)/.ws_sanitize/sanitizer_logs
 sanitize: deps
@@ -78,6 +80,7 @@ sanitize: deps
 	# sanitizer runtimes so that it can load the instrumented plugin library.
 	@rm -rf $(SANITIZE_LOGS) $(ROOT)/.ws_sanitize/ros_home/log && mkdir -p $(SANITIZE_LOGS)
 	cd $(ROOT)/.ws_sanitize && ROS_HOME=$(ROOT)/.ws_sanitize/ros_home \
+	  ROS_LOG_DIR=$(ROOT)/.ws_sanitize/ros_home/log POLE_QUAD_TEST_TIME_SCALE=2 \
 	  ASAN_OPTIONS=detect_leaks=0:log_path=$(SANITIZE_LOGS)/asan \
 	  UBSAN_OPTIONS=print_stacktrace=1:log_path=$(SANITIZE_LOGS)/ubsan \
 	  LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libubsan.so)" \

@@ -22,7 +22,7 @@ max_climb_rate_mps: 0.2    # the height reference ramps to a new set-point (0: a
 max_climb_accel_mps2: 0.3  # ... in a trapezoidal profile, fed forward [m/s^2]
 lost_hold_after_s: 0.1
 lost_handback_after_s: 3.0
-resume_after_hand_back: false  # false: after a hand-back the pilot keeps it until ~enable again
+resume_after_hand_back: false  # false: after a hand-back the pilot keeps it until ~enable again (start-up only)
 gain_transition_s: 0.5     # a reconfigured gain is blended in over this time (bumpless) [s]
 # Fixed
 gravity_mps2: 9.81

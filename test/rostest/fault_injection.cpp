@@ -46,6 +46,7 @@ FaultSpec loadSpec() {
   pnh.getParam("must_stay_servoing", f.must_stay_servoing);
   pnh.getParam("diag_status", f.diag_status);
   pnh.getParam("diag_key", f.diag_key);
+  f.recover_within_s *= sil_test::SilHarness::timeScale();
   return f;
 }
 

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -112,7 +113,16 @@ class SilHarness {
     return ::testing::AssertionSuccess();
   }
 
+  // Timeouts of flights to a place scale with POLE_QUAD_TEST_TIME_SCALE (default 1; make sanitize
+  // sets 2: the instrumented stack runs 2-3x slower). Accuracy bounds do not scale.
+  static double timeScale() {
+    const char* s = std::getenv("POLE_QUAD_TEST_TIME_SCALE");
+    const double v = s ? std::atof(s) : 1.0;
+    return std::isfinite(v) ? std::max(1.0, std::min(10.0, v)) : 1.0;
+  }
+
   bool waitForArrival(double x, double height, double tol_m, double timeout_s) {
+    timeout_s *= timeScale();
     const bool ok = waitFor(
         [&] {
           const TruthSample s = latestTruth();

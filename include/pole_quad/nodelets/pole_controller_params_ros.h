@@ -100,7 +100,6 @@ inline void applyConfig(const PoleControllerConfig& c, control::ServoParams* p) 
   p->altitude.max_climb_accel_mps2 = c.max_climb_accel_mps2;
   p->lost_hold_after_s = c.lost_hold_after_s;
   p->lost_handback_after_s = c.lost_handback_after_s;
-  p->resume_after_hand_back = c.resume_after_hand_back;
   p->gain_transition_s = c.gain_transition_s;
 }
 
