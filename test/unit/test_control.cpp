@@ -145,6 +145,30 @@ TEST(PoleServo, HeightReferenceFollowsATrapezoidToANewSetpoint) {
   EXPECT_NEAR(first_thrust - 0.5, 0.0153, 0.002);
 }
 
+TEST(PoleServo, HeightSetpointChangedBehindAMovingReferenceBrakesAndReturns) {
+  // Climbing at 0.2 m/s past 0.73 m, the set-point drops to 0.7 m: the reference may not stop
+  // at once (at most 0.3 m/s^2), goes on a little, comes back and ends on 0.7 m, never jumping.
+  PoleServoController servo;
+  servo.enable(true);
+  servo.setSetpoint({-1.2, 0.0, 0.6});
+  servo.update(hovering(0.0, -1.2, 0.0, 0.6));
+  servo.setSetpoint({-1.2, 0.0, 1.0});
+  double t = 0.0;
+  for (int i = 1; i <= 100; ++i) servo.update(hovering(t = 0.01 * i, -1.2, 0.0, 0.7));
+  servo.setSetpoint({-1.2, 0.0, 0.7});
+  double prev = servo.heightReference(), peak = prev, max_step = 0.0;
+  for (int i = 1; i <= 400; ++i) {
+    servo.update(hovering(t += 0.01, -1.2, 0.0, 0.7));
+    max_step = std::max(max_step, std::abs(servo.heightReference() - prev));
+    peak = std::max(peak, servo.heightReference());
+    prev = servo.heightReference();
+  }
+  EXPECT_GT(peak, 0.74);  // braking from 0.2 m/s at 0.3 m/s^2 takes 6.7 cm
+  EXPECT_LT(peak, 0.81);
+  EXPECT_LE(max_step, 0.002 + 1e-12);
+  EXPECT_DOUBLE_EQ(servo.heightReference(), 0.7);
+}
+
 TEST(PoleServo, HeightSetpointStepsWithoutAProfileWhenTheRateIsZero) {
   ServoParams p;
   p.altitude.max_climb_rate_mps = 0.0;  // eq. 24 on the step itself

@@ -135,16 +135,18 @@ double PoleServoController::altitudeThrust(const ServoInput& in, double dt) {
     // max_rate, and is slow enough to stop at the set-point with max_accel.
     const double h = std::max(0.0, dt);
     const double to_go = setpoint_.height_m - height_ref_m_;
-    double target =
+    const double target =
         std::copysign(std::min(max_rate, std::sqrt(2.0 * max_accel * std::abs(to_go))), to_go);
     const double dv = max_accel * h;
     const double rate_before = height_ref_rate_;
     height_ref_rate_ += std::max(-dv, std::min(dv, target - height_ref_rate_));
     ref_accel = h > 0.0 ? (height_ref_rate_ - rate_before) / h : 0.0;
     const double move = height_ref_rate_ * h;
-    if (std::abs(move) >= std::abs(to_go) ||
-        (move != 0.0 && (move > 0.0) != (to_go > 0.0) && std::abs(to_go) < 1e-4)) {
-      height_ref_m_ = setpoint_.height_m;  // arrived
+    // Arrived when this step would reach or pass the set-point in its direction; moving away
+    // (the set-point changed behind a moving reference), it brakes at max_accel and returns.
+    const bool toward = (move > 0.0) == (to_go > 0.0);
+    if (toward && std::abs(move) >= std::abs(to_go)) {
+      height_ref_m_ = setpoint_.height_m;
       height_ref_rate_ = 0.0;
     } else {
       height_ref_m_ += move;
