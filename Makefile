@@ -54,8 +54,8 @@ bench: build
 demo: build
 	@mkdir -p $(ROOT)/demo_output
 	bash $(ROOT)/scripts/run_demo $(WS_ABS) $(ROOT)/demo_output
-	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6 > $(ROOT)/demo_output/fig6.log
-	$(DEVEL) && rosrun pole_quad pole_quad_sim --scenario hover --seed 1 --duration 70 --out $(ROOT)/demo_output/hover > $(ROOT)/demo_output/hover.log
+	$(DEVEL) && $(SIM) --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6 > $(ROOT)/demo_output/fig6.log
+	$(DEVEL) && $(SIM) --scenario hover --seed 1 --duration 70 --out $(ROOT)/demo_output/hover > $(ROOT)/demo_output/hover.log
 	@echo "demo outputs: $(ROOT)/demo_output/report.md (the mission: Tables I and II, latency, CPU),"
 	@echo "  evaluation_mission/ and evaluation_hold/ (tables, Fig. 12-style plots), the bag demo_*.bag,"
 	@echo "  fig6/ and hover/ (offline simulator: metrics.json, PNG figures)"
