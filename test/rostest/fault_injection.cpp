@@ -143,6 +143,9 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
   const bool recovered = h.waitFor([&] { return atStandoff(h, 0.06); }, f.recover_within_s);
   const double t_end = h.now();
   const sil_test::SilHarness::Score s = h.score(t_fault, t_end);
+  // Diagnostics arrive about once a second: the count may show up to a period after the
+  // vehicle is back (fault_imu_absurd once read 0 -> 0 right at its 1 s fault's end).
+  if (!f.diag_key.empty()) h.waitFor([&] { return counter(h, f) > before; }, 3.0);
   const long after = counter(h, f);
   bool left_servoing = false;
   std::string modes_seen;
