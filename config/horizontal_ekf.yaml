@@ -24,12 +24,7 @@ accel_noise_density: 0.06
 euler_rate_noise_density: 0.01
 position_random_walk: 0.001
 velocity_random_walk: 0.01
-# The FlightCtrl's angles are not white per sample: gyro-integrated with a slow accelerometer
-# correction, their error wanders (the SIL: 0.5 deg, 2 s correlation). Fused at 61 Hz as if
-# white, the filter averaged them down and claimed a tenth of its real attitude error (SIL
-# replays: NEES 7-35 against 6, roll/pitch inside 3 sigma 27-96%); this random walk keeps
-# the attitude sigma at the angles' own error (NEES 4.5-9, 97-99%; x, y, v unchanged).
-attitude_random_walk: 0.05
+attitude_random_walk: 0.001
 line_alpha_sigma_rad: 0.002
 line_beta_sigma_px: 0.2
 use_tracker_covariance: false
