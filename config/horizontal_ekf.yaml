@@ -30,6 +30,9 @@ line_beta_sigma_px: 0.2
 use_tracker_covariance: false
 imu_attitude_sigma_rad: 0.0087
 yaw_sigma_rad: 0.005
+# true: the yaw error as one error shared by both edges (3x better range in a hover; follows a
+# tracker edge caught by background clutter 3x more: estimation_params.h). Start-up only.
+yaw_error_shared_by_edges: false
 gate_probability: 0.9999
 fuse_imu_attitude: true
 # Start-up and limits

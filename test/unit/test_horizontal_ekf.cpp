@@ -244,3 +244,102 @@ TEST(HorizontalEkf, CovarianceStaysSymmetricPositiveDefiniteOverTenMinutes) {
   EXPECT_LT(ekf.lineCounters().count(Outcome::kGated),
             0.01 * ekf.lineCounters().count(Outcome::kAccepted));
 }
+
+namespace {
+
+// One frame's update from a filter that knows x and y to 10 cm, with the configured yaw
+// uncertainty (config/horizontal_ekf.yaml: 0.005 rad, the tracker's 0.2 px per edge).
+HorizontalEkf afterOneFrame(double yaw_sigma_rad, const estimation::LineMeasurement& z,
+                            bool shared = true) {
+  estimation::HorizontalEkfParams p;
+  p.yaw_error_shared_by_edges = shared;
+  p.line_alpha_sigma_rad = 0.002;
+  p.line_beta_sigma_px = 0.2;
+  p.yaw_sigma_rad = yaw_sigma_rad;
+  HorizontalEkf ekf(p);
+  HorizontalEkf::State x0;
+  x0 << -1.5, 0.0, 0, 0, 0, 0;
+  HorizontalEkf::Covariance P0 = HorizontalEkf::Covariance::Zero();
+  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-4, 1e-4;
+  ekf.initialize(z.stamp_s, x0, P0);
+  const auto out = ekf.updateLines(z, 0.0);
+  EXPECT_EQ(out[0], Outcome::kAccepted);
+  EXPECT_EQ(out[1], Outcome::kAccepted);
+  return ekf;
+}
+
+}  // namespace
+
+TEST(HorizontalEkf, YawErrorBlursTheBearingButNotTheRange) {
+  // The heading is not estimated: its error shifts both edges together (fx * 0.005 rad =
+  // 1.35 px), i.e. moves the bearing y; the range x lives in the edges' separation, which
+  // yaw leaves alone. So the posterior sigma of x must stay close to the yaw-free one
+  // (bound 15%: the residual is yaw's small second-order effect on the separation), while y
+  // must be visibly blurred (factor > 2). Treating the 1.35 px as independent per edge (the
+  // default, yaw_error_shared_by_edges false) widens sigma x by a factor of about 5.
+  const auto z = linesAt(0.0, -1.5, 0.0);
+  const HorizontalEkf exact = afterOneFrame(0.0, z);
+  const HorizontalEkf blurred = afterOneFrame(0.005, z);
+  const double sx0 = std::sqrt(exact.covariance()(0, 0)),
+               sx = std::sqrt(blurred.covariance()(0, 0));
+  const double sy0 = std::sqrt(exact.covariance()(1, 1)),
+               sy = std::sqrt(blurred.covariance()(1, 1));
+  EXPECT_LT(sx, 1.15 * sx0) << "sigma x " << sx << " m against " << sx0 << " m without yaw error";
+  EXPECT_GT(sy, 2.0 * sy0) << "sigma y " << sy << " m against " << sy0 << " m without yaw error";
+
+  // The same frame with the 1.35 px added to each edge as independent noise, by hand.
+  estimation::HorizontalEkfParams p;
+  geometry::PoleView view;
+  ASSERT_TRUE(geometry::projectPoleEdges(p.camera, p.pole, -1.5, 0.0, 0.0, 0.0, 0.0, &view));
+  Eigen::Matrix<double, 4, 6> H = Eigen::Matrix<double, 4, 6>::Zero();
+  H.leftCols<2>() = view.jacobian.leftCols<2>();
+  H.rightCols<2>() = view.jacobian.rightCols<2>();
+  const double yaw_px = p.camera.fx * 0.005;
+  Eigen::Vector4d r_diag(0.002 * 0.002, 0.04 + yaw_px * yaw_px, 0.002 * 0.002,
+                         0.04 + yaw_px * yaw_px);
+  Eigen::Matrix<double, 6, 6> P0 = Eigen::Matrix<double, 6, 6>::Zero();
+  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-4, 1e-4;
+  const Eigen::Matrix<double, 6, 6> P_indep =
+      (P0.inverse() + H.transpose() * r_diag.cwiseInverse().asDiagonal() * H).inverse();
+  EXPECT_GT(std::sqrt(P_indep(0, 0)), 3.0 * sx) << "the independent model is not the blur claimed";
+  // ... which is what the filter does with yaw_error_shared_by_edges false (the default).
+  const HorizontalEkf independent = afterOneFrame(0.005, z, false);
+  EXPECT_NEAR(std::sqrt(independent.covariance()(0, 0)), std::sqrt(P_indep(0, 0)),
+              1e-3 * std::sqrt(P_indep(0, 0)));
+}
+
+TEST(HorizontalEkf, TwoEdgeUpdateEqualsOneJointUpdateWithCorrelatedYawNoise) {
+  // The filter updates edge by edge (each with its own gate) with the yaw error as a shared
+  // nuisance; with both edges accepted that must be the textbook joint 4-D update whose
+  // noise is R + sigma_yaw^2 g g^T, g = d(alpha1, beta1, alpha2, beta2)/d yaw. Computed here
+  // in information form, independently of the filter's code; the frame is exact, so the
+  // filter's re-linearisation between the edges changes nothing measurable.
+  const auto z = linesAt(0.0, -1.5, 0.0);
+  const HorizontalEkf ekf = afterOneFrame(0.005, z);
+  estimation::HorizontalEkfParams p;
+  geometry::PoleView view, ahead, behind;
+  const double h = 1e-6;
+  ASSERT_TRUE(geometry::projectPoleEdges(p.camera, p.pole, -1.5, 0.0, 0.0, 0.0, 0.0, &view));
+  ASSERT_TRUE(geometry::projectPoleEdges(p.camera, p.pole, -1.5, 0.0, 0.0, 0.0, h, &ahead));
+  ASSERT_TRUE(geometry::projectPoleEdges(p.camera, p.pole, -1.5, 0.0, 0.0, 0.0, -h, &behind));
+  Eigen::Matrix<double, 4, 6> H = Eigen::Matrix<double, 4, 6>::Zero();
+  H.leftCols<2>() = view.jacobian.leftCols<2>();
+  H.rightCols<2>() = view.jacobian.rightCols<2>();
+  Eigen::Vector4d g;
+  for (int i = 0; i < 2; ++i) {
+    g[2 * i] = (ahead.lines[i].alpha - behind.lines[i].alpha) / (2 * h);
+    g[2 * i + 1] = (ahead.lines[i].beta - behind.lines[i].beta) / (2 * h);
+  }
+  EXPECT_GT(std::abs(g[1]), 0.9 * p.camera.fx) << "beta must move by about fx per radian of yaw";
+  Eigen::Matrix4d R = Eigen::Vector4d(0.002 * 0.002, 0.04, 0.002 * 0.002, 0.04).asDiagonal();
+  R += 0.005 * 0.005 * g * g.transpose();
+  Eigen::Matrix<double, 6, 6> P0 = Eigen::Matrix<double, 6, 6>::Zero();
+  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-4, 1e-4;
+  const Eigen::Matrix<double, 6, 6> P_joint =
+      (P0.inverse() + H.transpose() * R.inverse() * H).inverse();
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(std::sqrt(ekf.covariance()(i, i)), std::sqrt(P_joint(i, i)),
+                1e-3 * std::sqrt(P_joint(i, i)))
+        << "state " << i;
+  }
+}

@@ -51,8 +51,17 @@ struct HorizontalEkfParams {
   double line_sigma_floor_fraction = 0.05;
   double imu_attitude_sigma_rad = 0.0087;  // IMU roll/pitch (eq. 19) [rad]
   // Uncertainty of the yaw the line update is given (not estimated, eq. 16): it moves both
-  // edges by about fx * error, so it is added to each edge's beta variance [rad].
+  // edges by about fx * error, so it is added to each edge's beta variance [rad] ...
   double yaw_sigma_rad = 0.0;
+  // ... or, when true, enters as one error shared by the frame's two edges, which is what it is:
+  // it blurs the bearing y, not the edges' separation (the range x). Replays of the regression
+  // bags: range RMS 2.4 instead of 6.6 mm (100 Hz hover), 5.6 instead of 18.2 (30 Hz), 7.6
+  // instead of 23.1 (lost_vision); range velocity 23 instead of 34 mm/s; in the SIL approach the
+  // range-velocity error (1 s means) 0.013-0.025 instead of 0.042-0.055 m/s, no stalls. Off by
+  // default: the range then follows a tracker edge caught by a background edge (the SIL's
+  // building corner, passed in the demo's side-step) far more: the demo_mission replay 68 mm
+  // instead of 16 mm, a live flight 0.13 m off for 4 s. Wants the tracker to reject such captures.
+  bool yaw_error_shared_by_edges = false;
 
   // Innovation gate: probability of the chi-square region accepted (per 2-D measurement).
   double gate_probability = 0.9999;

@@ -30,6 +30,7 @@ inline estimation::HorizontalEkfParams loadHorizontalEkfParams(const ros::NodeHa
   pnh.param("line_sigma_floor_fraction", p.line_sigma_floor_fraction, p.line_sigma_floor_fraction);
   pnh.param("imu_attitude_sigma_rad", p.imu_attitude_sigma_rad, p.imu_attitude_sigma_rad);
   pnh.param("yaw_sigma_rad", p.yaw_sigma_rad, p.yaw_sigma_rad);
+  pnh.param("yaw_error_shared_by_edges", p.yaw_error_shared_by_edges, p.yaw_error_shared_by_edges);
   pnh.param("gate_probability", p.gate_probability, p.gate_probability);
   pnh.param("max_predict_dt_s", p.max_predict_dt_s, p.max_predict_dt_s);
   pnh.param("initial_position_sigma_m", p.initial_position_sigma_m, p.initial_position_sigma_m);

@@ -210,6 +210,24 @@ std::array<Outcome, 2> HorizontalEkf::updateLines(const LineMeasurement& z, doub
   std::array<Outcome, 2> out = {Outcome::kAccepted, Outcome::kAccepted};
   Outcome pre = bringTo(z.stamp_s);
   if (pre == Outcome::kAccepted && !std::isfinite(yaw_rad)) pre = Outcome::kNonFinite;
+  // The heading is not estimated (eq. 16). Its error moves BOTH edges of a frame the same way;
+  // with yaw_error_shared_by_edges it enters as a nuisance state d_yaw ~ N(0, yaw_sigma^2)
+  // shared by the frame's two edge updates and dropped afterwards (marginalised: the next
+  // frame's error is independent). Each edge keeps its own 2-D update and gate; when both pass,
+  // this equals one 4-D update whose noise correlates the two betas. Otherwise (the default)
+  // fx * yaw_sigma is added to each beta independently, which also blurs the edges' separation,
+  // the range x (estimation_params.h says why that is still the default).
+  using AugState = Eigen::Matrix<double, kStateSize + 1, 1>;
+  using AugCov = Eigen::Matrix<double, kStateSize + 1, kStateSize + 1>;
+  constexpr int kYaw = kStateSize;
+  AugState xa = AugState::Zero();
+  AugCov Pa = AugCov::Zero();
+  xa.head<kStateSize>() = x_;
+  Pa.topLeftCorner<kStateSize, kStateSize>() = P_;
+  const bool shared = params_.yaw_error_shared_by_edges;
+  const double yaw_px = params_.camera.fx * params_.yaw_sigma_rad;
+  Pa(kYaw, kYaw) = shared ? params_.yaw_sigma_rad * params_.yaw_sigma_rad : 0.0;
+  bool changed = false;
   for (int i = 0; i < 2; ++i) {
     if (!z.valid[i]) {
       out[i] = Outcome::kNotInitialized;  // nothing offered for this edge: not counted
@@ -233,32 +251,51 @@ std::array<Outcome, 2> HorizontalEkf::updateLines(const LineMeasurement& z, doub
                           params_.line_beta_sigma_px * params_.line_beta_sigma_px)
               .asDiagonal();
     }
-    const double yaw_px = params_.camera.fx * params_.yaw_sigma_rad;
-    R(1, 1) += yaw_px * yaw_px;
-    if (!std::isfinite(l.alpha) || !std::isfinite(l.beta) || !R.allFinite()) {
+    if (!shared) R(1, 1) += yaw_px * yaw_px;
+    if (!std::isfinite(l.alpha) || !std::isfinite(l.beta) || !R.allFinite() ||
+        !std::isfinite(Pa(kYaw, kYaw))) {
       out[i] = Outcome::kNonFinite;
       line_counters_.add(out[i]);
       continue;
     }
     // Re-linearise for each edge: the second sees the first's correction.
-    geometry::PoleView view;
-    if (!geometry::projectPoleEdges(params_.camera, params_.pole, x_[kX], x_[kY], x_[kRoll],
-                                    x_[kPitch], yaw_rad, &view)) {
+    const double yaw = yaw_rad + xa[kYaw];
+    geometry::PoleView view, ahead, behind;
+    // d(alpha, beta)/d yaw by central difference: yaw is an input of projectPoleEdges, not
+    // one of the variables its analytic Jacobian is for. 1e-5 rad moves beta by ~3e-3 px.
+    constexpr double kDyaw = 1e-5;
+    if (!geometry::projectPoleEdges(params_.camera, params_.pole, xa[kX], xa[kY], xa[kRoll],
+                                    xa[kPitch], yaw, &view) ||
+        (shared && (!geometry::projectPoleEdges(params_.camera, params_.pole, xa[kX], xa[kY],
+                                                xa[kRoll], xa[kPitch], yaw + kDyaw, &ahead) ||
+                    !geometry::projectPoleEdges(params_.camera, params_.pole, xa[kX], xa[kY],
+                                                xa[kRoll], xa[kPitch], yaw - kDyaw, &behind)))) {
       out[i] = Outcome::kNoView;
       line_counters_.add(out[i]);
       continue;
     }
     const Eigen::Vector2d innovation(wrapHalfPi(l.alpha - view.lines[i].alpha),
                                      l.beta - view.lines[i].beta);
-    Eigen::Matrix<double, 2, 6> H = Eigen::Matrix<double, 2, 6>::Zero();
+    Eigen::Matrix<double, 2, kStateSize + 1> H = Eigen::Matrix<double, 2, kStateSize + 1>::Zero();
     H.col(kX) = view.jacobian.block<2, 1>(2 * i, 0);
     H.col(kY) = view.jacobian.block<2, 1>(2 * i, 1);
     H.col(kRoll) = view.jacobian.block<2, 1>(2 * i, 2);
     H.col(kPitch) = view.jacobian.block<2, 1>(2 * i, 3);
-    const auto r = kalmanUpdate<6, 2>(&x_, &P_, innovation, H, R, gate2_);
+    if (shared) {
+      H(0, kYaw) = wrapHalfPi(ahead.lines[i].alpha - behind.lines[i].alpha) / (2.0 * kDyaw);
+      H(1, kYaw) = (ahead.lines[i].beta - behind.lines[i].beta) / (2.0 * kDyaw);
+    }
+    const auto r = kalmanUpdate<kStateSize + 1, 2>(&xa, &Pa, innovation, H, R, gate2_);
     out[i] = r.outcome;
-    if (r.outcome == Outcome::kAccepted) last_line_nis_[i] = r.nis;
+    if (r.outcome == Outcome::kAccepted) {
+      last_line_nis_[i] = r.nis;
+      changed = true;
+    }
     line_counters_.add(out[i]);
+  }
+  if (changed) {
+    x_ = xa.head<kStateSize>();
+    P_ = Pa.topLeftCorner<kStateSize, kStateSize>();
   }
   return out;
 }

@@ -194,7 +194,9 @@ static bool loadReplayConfigOrThrow(const std::string& dir, ReplayParams* p, std
   if (!get(child(H, "use_tracker_covariance"), &e.use_tracker_covariance, "use_tracker_covariance",
            error) ||
       !get(child(H, "fuse_imu_attitude"), &p->fuse_imu_attitude, "fuse_imu_attitude", error) ||
-      !get(child(H, "use_imu_yaw"), &p->use_imu_yaw, "use_imu_yaw", error))
+      !get(child(H, "use_imu_yaw"), &p->use_imu_yaw, "use_imu_yaw", error) ||
+      !get(child(H, "yaw_error_shared_by_edges"), &e.yaw_error_shared_by_edges,
+           "yaw_error_shared_by_edges", error))
     return false;
 
   // Altitude KF (altitude_kf_params_ros.h).
