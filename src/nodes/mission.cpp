@@ -5,7 +5,12 @@
 // control/setpoint (geometry_msgs/PointStamped in ~frame_id) at ~rate_hz, and at ~end_s hands
 // back (disables both) and exits. Phases go out on mission/phase (std_msgs/String, latched)
 // and, with ~result_file, into a YAML file with their start stamps for the evaluation.
-// Exit status: 0 flown to the end, 1 stack not ready or a service refused, 2 invalid plan.
+// The stack is ready when the pole is tracked and both estimates (estimation/horizontal and
+// estimation/altitude) are arriving; control/mode is watched while flying, and the time spent
+// servoing goes into the result (servoing_s) and the log.
+// Exit status: 0 flown to the end, 1 stack not ready, a service refused or the controller never
+// servoing (e.g. handed back from the start: a plan "flown" without control is no flight),
+// 2 invalid plan.
 #include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
@@ -74,6 +79,8 @@ class MissionNode {
     phase_pub_ = nh.advertise<std_msgs::String>("mission/phase", 5, true);
     lines_sub_ = nh.subscribe("pole/lines", 5, &MissionNode::linesCallback, this);
     state_sub_ = nh.subscribe("estimation/horizontal", 5, &MissionNode::stateCallback, this);
+    altitude_sub_ = nh.subscribe("estimation/altitude", 5, &MissionNode::altitudeCallback, this);
+    mode_sub_ = nh.subscribe("control/mode", 5, &MissionNode::modeCallback, this);
   }
 
   int run() {
@@ -98,9 +105,13 @@ class MissionNode {
     const ros::Time t0 = ros::Time::now();
     enable_stamp_ = t0;
     int active = -2;
+    ros::Time last = t0;
     while (ros::ok()) {
       ros::spinOnce();
-      const double t = (ros::Time::now() - t0).toSec();
+      const ros::Time now_stamp = ros::Time::now();
+      if (mode_ == "servoing") servoing_s_ += (now_stamp - last).toSec();
+      last = now_stamp;
+      const double t = (now_stamp - t0).toSec();
       if (plan_.finished(t)) break;
       const int now = plan_.activeStep(t);
       if (now != active && now >= 0) {
@@ -115,9 +126,16 @@ class MissionNode {
     // Both switches go off even if the first call fails.
     const bool controller_off = call(controller_srv_, false);
     const bool bridge_off = call(bridge_srv_, false);
-    const bool ok = controller_off && bridge_off;
     writeResult();
-    ROS_INFO("mission: flown to the end (%.1f s), handed back to the pilot", plan_.endS());
+    if (servoing_s_ <= 0.0) {
+      ROS_ERROR("mission: the controller never servoed in %.1f s (control/mode: %s); handed back",
+                plan_.endS(), mode_.empty() ? "never received" : mode_.c_str());
+      ros::Duration(0.5).sleep();
+      return 1;
+    }
+    const bool ok = controller_off && bridge_off;
+    ROS_INFO("mission: flown to the end (%.1f s, servoing for %.1f s), handed back to the pilot",
+             plan_.endS(), servoing_s_);
     ros::Duration(0.5).sleep();  // let the latched phase reach the recorder
     return ok ? 0 : 1;
   }
@@ -127,13 +145,20 @@ class MissionNode {
     tracking_ = m->status == pole_quad::PoleLines::STATUS_TRACKING;
   }
   void stateCallback(const pole_quad::FilterState::ConstPtr&) { last_state_ = ros::Time::now(); }
-
-  bool ready() const {
-    return tracking_ && !last_state_.isZero() && (ros::Time::now() - last_state_).toSec() < 0.5;
+  void altitudeCallback(const pole_quad::FilterState::ConstPtr&) {
+    last_altitude_ = ros::Time::now();
   }
+  void modeCallback(const std_msgs::String::ConstPtr& m) { mode_ = m->data; }
+
+  static bool recent(const ros::Time& t) {
+    return !t.isZero() && (ros::Time::now() - t).toSec() < 0.5;
+  }
+  bool ready() const { return tracking_ && recent(last_state_) && recent(last_altitude_); }
   std::string readiness() const {
     return std::string(tracking_ ? "pole tracked" : "pole not tracked on pole/lines") + ", " +
-           (last_state_.isZero() ? "no estimation/horizontal" : "estimation/horizontal seen");
+           (recent(last_state_) ? "estimation/horizontal arriving" : "no estimation/horizontal") +
+           ", " +
+           (recent(last_altitude_) ? "estimation/altitude arriving" : "no estimation/altitude");
   }
 
   bool call(const std::string& name, bool on) {
@@ -176,7 +201,7 @@ class MissionNode {
     if (result_file_.empty()) return;
     std::ofstream f(result_file_);
     f << std::fixed << std::setprecision(3) << "enable_stamp: " << enable_stamp_.toSec()
-      << "\nend_s: " << plan_.endS() << "\nphases:\n";
+      << "\nend_s: " << plan_.endS() << "\nservoing_s: " << servoing_s_ << "\nphases:\n";
     for (const auto& p : phases_) {
       f << "  - {label: " << p.first << ", stamp: " << p.second.toSec() << "}\n";
     }
@@ -188,9 +213,11 @@ class MissionNode {
   std::string frame_id_, result_file_, controller_srv_, bridge_srv_;
   double settle_s_, ready_timeout_s_, rate_hz_;
   ros::Publisher setpoint_pub_, phase_pub_;
-  ros::Subscriber lines_sub_, state_sub_;
+  ros::Subscriber lines_sub_, state_sub_, altitude_sub_, mode_sub_;
   bool tracking_ = false;
-  ros::Time last_state_, enable_stamp_;
+  std::string mode_;  // the controller's, from control/mode (latched)
+  double servoing_s_ = 0.0;
+  ros::Time last_state_, last_altitude_, enable_stamp_;
   std::vector<std::pair<std::string, ros::Time>> phases_;
 };
 
