@@ -68,13 +68,15 @@ if(VISP_FOUND)
   target_link_libraries(${PROJECT_NAME}_core PUBLIC ${VISP_LIBRARIES})
   target_compile_definitions(${PROJECT_NAME}_core PUBLIC POLE_QUAD_HAVE_VISP=1)
 endif()
-# The core must not see ROS: it is compiled without catkin's include directories.
-
-include_directories(include ${catkin_INCLUDE_DIRS})
+# The core must not see ROS: catkin's include directories are given to each ROS-side target
+# (POLE_QUAD_ROS_INCLUDES), never globally, so a ROS header in src/core/ fails to compile.
+# src/ holds the private ROS adapter headers (src/ros_adapters/), not installed.
+set(POLE_QUAD_ROS_INCLUDES ${PROJECT_SOURCE_DIR}/src ${catkin_INCLUDE_DIRS})
 
 # ---------------------------------------------------------------- ROS adapters
 if(POLE_QUAD_NODELET_SRCS)
   add_library(${PROJECT_NAME}_nodelets ${POLE_QUAD_NODELET_SRCS})
+  target_include_directories(${PROJECT_NAME}_nodelets PRIVATE ${POLE_QUAD_ROS_INCLUDES})
   target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${Boost_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_nodelets ${POLE_QUAD_GENERATED})
   install(TARGETS ${PROJECT_NAME}_nodelets
@@ -85,6 +87,7 @@ endif()
 foreach(src ${POLE_QUAD_TOOL_SRCS} ${POLE_QUAD_NODE_SRCS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${POLE_QUAD_ROS_INCLUDES})
   target_link_libraries(${name} ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${Boost_LIBRARIES})
   add_dependencies(${name} ${POLE_QUAD_GENERATED})
   install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -123,6 +126,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} ${PROJECT_NAME}_core gtest_main)
     # test_ros_*: tests of ROS-side tools that need the ROS libraries (bags), not a master.
     if(name MATCHES "^test_ros_")
+      target_include_directories(${name} PRIVATE ${POLE_QUAD_ROS_INCLUDES})
       target_link_libraries(${name} ${catkin_LIBRARIES})
       add_dependencies(${name} ${POLE_QUAD_GENERATED})
     endif()
@@ -135,6 +139,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(name ${launch} NAME_WE)
     if(EXISTS ${PROJECT_SOURCE_DIR}/test/rostest/${name}.cpp)
       add_rostest_gtest(rostest_${name} ${launch} test/rostest/${name}.cpp)
+      target_include_directories(rostest_${name} PRIVATE ${POLE_QUAD_ROS_INCLUDES})
       target_link_libraries(rostest_${name} ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${Boost_LIBRARIES})
       add_dependencies(rostest_${name} ${POLE_QUAD_GENERATED})
     else()

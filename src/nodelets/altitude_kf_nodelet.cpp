@@ -26,9 +26,9 @@
 #include "pole_quad/AltitudeKfConfig.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/estimation/altitude_kf.h"
-#include "pole_quad/nodelets/altitude_kf_params_ros.h"
-#include "pole_quad/nodelets/filter_state_msg.h"
-#include "pole_quad/nodelets/ros_conventions.h"
+#include "ros_adapters/altitude_kf_params_ros.h"
+#include "ros_adapters/filter_state_msg.h"
+#include "ros_adapters/ros_conventions.h"
 
 namespace pole_quad {
 

@@ -33,8 +33,8 @@
 #include "pole_quad/camera/frame_source.h"
 #include "pole_quad/camera/frame_stamper.h"
 #include "pole_quad/camera/v4l2_capture.h"
-#include "pole_quad/nodelets/camera_driver_config_ros.h"
-#include "pole_quad/nodelets/config_check_ros.h"
+#include "ros_adapters/camera_driver_config_ros.h"
+#include "ros_adapters/config_check_ros.h"
 
 namespace pole_quad {
 

@@ -32,9 +32,9 @@
 #include "pole_quad/HorizontalEkfConfig.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
-#include "pole_quad/nodelets/filter_state_msg.h"
-#include "pole_quad/nodelets/horizontal_ekf_params_ros.h"
-#include "pole_quad/nodelets/ros_conventions.h"
+#include "ros_adapters/filter_state_msg.h"
+#include "ros_adapters/horizontal_ekf_params_ros.h"
+#include "ros_adapters/ros_conventions.h"
 
 namespace pole_quad {
 

@@ -50,8 +50,8 @@
 #include "pole_quad/mikrokopter/flight_ctrl_sample.h"
 #include "pole_quad/mikrokopter/link_state.h"
 #include "pole_quad/mikrokopter/stream_decoder.h"
-#include "pole_quad/nodelets/config_check_ros.h"
-#include "pole_quad/nodelets/mikrokopter_params_ros.h"
+#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/mikrokopter_params_ros.h"
 
 namespace pole_quad {
 

@@ -47,8 +47,8 @@
 #include "pole_quad/PoleControllerConfig.h"
 #include "pole_quad/control/joystick_mapping.h"
 #include "pole_quad/control/pole_servo_controller.h"
-#include "pole_quad/nodelets/pole_controller_params_ros.h"
-#include "pole_quad/nodelets/ros_conventions.h"
+#include "ros_adapters/pole_controller_params_ros.h"
+#include "ros_adapters/ros_conventions.h"
 
 namespace pole_quad {
 

@@ -33,8 +33,8 @@
 #include "pole_quad/PoleTrackerConfig.h"
 #include "pole_quad/camera/stamp_gap_counter.h"
 #include "pole_quad/geometry/pole_projection.h"
-#include "pole_quad/nodelets/camera_intrinsics_ros.h"
-#include "pole_quad/nodelets/pole_tracker_params_ros.h"
+#include "ros_adapters/camera_intrinsics_ros.h"
+#include "ros_adapters/pole_tracker_params_ros.h"
 #include "pole_quad/vision/line_tracker.h"
 
 namespace pole_quad {

@@ -4,8 +4,8 @@
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
-#include "pole_quad/nodelets/camera_driver_config_ros.h"
-#include "pole_quad/nodelets/config_check_ros.h"
+#include "ros_adapters/camera_driver_config_ros.h"
+#include "ros_adapters/config_check_ros.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "camera_driver");

@@ -4,8 +4,8 @@
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
-#include "pole_quad/nodelets/config_check_ros.h"
-#include "pole_quad/nodelets/horizontal_ekf_params_ros.h"
+#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/horizontal_ekf_params_ros.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "horizontal_ekf");

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "pole_quad/nodelets/config_check_ros.h"
-#include "pole_quad/nodelets/mikrokopter_params_ros.h"
+#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/mikrokopter_params_ros.h"
 
 namespace {
 

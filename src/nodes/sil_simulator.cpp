@@ -31,9 +31,9 @@
 #include <sstream>
 #include <thread>
 
-#include "pole_quad/nodelets/calibration_url_ros.h"
-#include "pole_quad/nodelets/mikrokopter_params_ros.h"
-#include "pole_quad/nodelets/ros_conventions.h"
+#include "ros_adapters/calibration_url_ros.h"
+#include "ros_adapters/mikrokopter_params_ros.h"
+#include "ros_adapters/ros_conventions.h"
 #include "pole_quad/sim/sil_pty_link.h"
 #include "pole_quad/sim/sil_world.h"
 #include "pole_quad/sim/simulated_flight_ctrl.h"

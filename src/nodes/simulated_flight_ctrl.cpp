@@ -25,7 +25,7 @@
 #include <sstream>
 #include <thread>
 
-#include "pole_quad/nodelets/mikrokopter_params_ros.h"
+#include "ros_adapters/mikrokopter_params_ros.h"
 #include "pole_quad/sim/simulated_flight_ctrl.h"
 
 namespace {

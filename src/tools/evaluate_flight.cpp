@@ -21,7 +21,7 @@
 
 #include "pole_quad/evaluation/flight_evaluation.h"
 #include "pole_quad/evaluation/report_writer.h"
-#include "pole_quad/tools/flight_bag.h"
+#include "ros_adapters/flight_bag.h"
 
 namespace po = boost::program_options;
 namespace ev = pole_quad::evaluation;

@@ -31,8 +31,8 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_replayer.h"
-#include "pole_quad/nodelets/ros_conventions.h"
-#include "pole_quad/tools/flight_bag.h"
+#include "ros_adapters/ros_conventions.h"
+#include "ros_adapters/flight_bag.h"
 
 namespace po = boost::program_options;
 namespace ev = pole_quad::evaluation;

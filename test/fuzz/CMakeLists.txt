@@ -52,6 +52,8 @@ file(GLOB FUZZ_CORE_SRCS
 add_library(fuzz_core STATIC ${FUZZ_CORE_SRCS})
 target_compile_options(fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(fuzz_core PUBLIC ${POLE_QUAD_ROOT}/include ${EIGEN3_INCLUDE_DIR})
+# The harnesses also reach the private adapter headers (src/ros_adapters/).
+target_include_directories(fuzz_core PUBLIC ${POLE_QUAD_ROOT}/src)
 target_link_libraries(fuzz_core PUBLIC ${OpenCV_LIBS} Threads::Threads ${FUZZ_LIB_yaml_cpp})
 if(VISP_FOUND)
   target_link_libraries(fuzz_core PUBLIC ${VISP_LIBRARIES})

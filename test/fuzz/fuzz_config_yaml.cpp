@@ -41,7 +41,7 @@
 #include "pole_quad/estimation/horizontal_ekf.h"
 #include "pole_quad/evaluation/replay_config.h"
 #include "pole_quad/geometry/pole_projection.h"
-#include "pole_quad/nodelets/param_validation.h"
+#include "ros_adapters/param_validation.h"
 #include "pole_quad/vision/line_tracker.h"
 
 namespace est = pole_quad::estimation;

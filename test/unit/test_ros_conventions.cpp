@@ -1,5 +1,5 @@
 // The frame conversion between the paper's z-down W/B and REP-103's z-up frames
-// (include/pole_quad/nodelets/ros_conventions.h): S = Rx(pi), the IMU message in both
+// (src/ros_adapters/ros_conventions.h): S = Rx(pi), the IMU message in both
 // conventions, Odometry and tf from a paper-frame state, and refused malformed messages.
 #include <gtest/gtest.h>
 #include <tf2/LinearMath/Matrix3x3.h>
@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "pole_quad/geometry/rotations.h"
-#include "pole_quad/nodelets/ros_conventions.h"
+#include "ros_adapters/ros_conventions.h"
 
 namespace rc = pole_quad::ros_conventions;
 namespace geo = pole_quad::geometry;

@@ -19,7 +19,7 @@
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/evaluation/flight_evaluation.h"
-#include "pole_quad/tools/flight_bag.h"
+#include "ros_adapters/flight_bag.h"
 #include "test_evaluation_synthetic.h"
 
 namespace ev = pole_quad::evaluation;

@@ -1,11 +1,11 @@
-// param_validation (include/pole_quad/nodelets/param_validation.h): the start-up checks of the
+// param_validation (src/ros_adapters/param_validation.h): the start-up checks of the
 // camera intrinsics, the pole, both filters and the MikroKopter link (issue 9). ROS-free.
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "pole_quad/nodelets/param_validation.h"
+#include "ros_adapters/param_validation.h"
 
 namespace pv = pole_quad::param_validation;
 

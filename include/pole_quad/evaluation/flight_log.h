@@ -1,7 +1,7 @@
 // A recorded flight as the evaluator sees it, free of ROS types: the filters' states with
 // their covariances (paper frame W, z down), Vicon marker poses in the Vicon world, the
 // set-points, the tracker status and controller mode over time. The bag reader
-// (include/pole_quad/tools/flight_bag.h) fills it; everything after it is ROS-free.
+// (src/ros_adapters/flight_bag.h) fills it; everything after it is ROS-free.
 #pragma once
 
 #include <Eigen/Dense>

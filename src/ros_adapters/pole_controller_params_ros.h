@@ -9,7 +9,7 @@
 #include "pole_quad/control/control_params.h"
 #include "pole_quad/control/joystick_mapping.h"
 #include "pole_quad/control/pole_servo_controller.h"
-#include "pole_quad/nodelets/config_check_ros.h"
+#include "ros_adapters/config_check_ros.h"
 
 namespace pole_quad {
 namespace nodelets_ros {

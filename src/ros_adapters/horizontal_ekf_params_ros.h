@@ -7,10 +7,10 @@
 
 #include "pole_quad/HorizontalEkfConfig.h"
 #include "pole_quad/estimation/estimation_params.h"
-#include "pole_quad/nodelets/camera_intrinsics_ros.h"
-#include "pole_quad/nodelets/config_check_ros.h"
-#include "pole_quad/nodelets/imu_gate_params_ros.h"
-#include "pole_quad/nodelets/param_validation.h"
+#include "ros_adapters/camera_intrinsics_ros.h"
+#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/imu_gate_params_ros.h"
+#include "ros_adapters/param_validation.h"
 
 namespace pole_quad {
 namespace nodelets_ros {

@@ -7,9 +7,9 @@
 
 #include "pole_quad/AltitudeKfConfig.h"
 #include "pole_quad/estimation/estimation_params.h"
-#include "pole_quad/nodelets/config_check_ros.h"
-#include "pole_quad/nodelets/imu_gate_params_ros.h"
-#include "pole_quad/nodelets/param_validation.h"
+#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/imu_gate_params_ros.h"
+#include "ros_adapters/param_validation.h"
 
 namespace pole_quad {
 namespace nodelets_ros {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "pole_quad/nodelets/calibration_url_ros.h"
-#include "pole_quad/nodelets/param_validation.h"
+#include "ros_adapters/calibration_url_ros.h"
+#include "ros_adapters/param_validation.h"
 
 namespace pole_quad {
 namespace nodelets_ros {

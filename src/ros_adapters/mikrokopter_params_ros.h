@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pole_quad/mikrokopter/mikrokopter_params.h"
-#include "pole_quad/nodelets/param_validation.h"
+#include "ros_adapters/param_validation.h"
 
 namespace pole_quad {
 namespace mikrokopter_ros {

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "pole_quad/PoleTrackerConfig.h"
-#include "pole_quad/nodelets/camera_intrinsics_ros.h"
-#include "pole_quad/nodelets/config_check_ros.h"
-#include "pole_quad/nodelets/param_validation.h"
+#include "ros_adapters/camera_intrinsics_ros.h"
+#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/param_validation.h"
 #include "pole_quad/vision/vision_params.h"
 
 namespace pole_quad {
