@@ -13,7 +13,7 @@
        rosservice call mikrokopter/mikrokopter_bridge/enable_external_control true
      Launched inside a group namespace, pass manager_path:=/<ns>/onboard_manager (the bridge's
      launch file lives one namespace deeper and needs the absolute name).
-     Respawn (issue 9): the manager and every loader have respawn="true" (arg
+     Respawn: the manager and every loader have respawn="true" (arg
      respawn_delay, default 1 s). A dead manager breaks each loader's bond, the loaders exit and are
      respawned, and load their nodelets into the respawned manager; the controller and the
      bridge then start as at boot: idle, external control off, until enabled again. A nodelet

@@ -1,5 +1,5 @@
-<!-- Records what replay_flight and evaluate_flight need to replay and judge a flight
-     (issue 7): camera images and camera_info, IMU, sonar, battery, tracker lines, filter
+<!-- Records what replay_flight and evaluate_flight need to replay and judge a flight:
+     camera images and camera_info, IMU, sonar, battery, tracker lines, filter
      states, commands, set-points, controller mode, Vicon, diagnostics, tf, and the
      simulator's exact truth when it exists. Include it from sim.launch (record:=true) or
      vehicle.launch, or launch it beside a running stack:

@@ -1,4 +1,4 @@
-<!-- Live replay (issue 7): plays a recorded flight with rosbag play clock through the real
+<!-- Live replay: plays a recorded flight with rosbag play clock through the real
      onboard nodelets (launch/onboard.launch without the MikroKopter bridge), on simulated
      time (use_sim_time), to check the ROS wiring itself. The deterministic, faster-than-
      real-time replay is rosrun pole_quad replay_flight.

@@ -1,4 +1,4 @@
-# The demo mission of issue 6, flown by `rosrun pole_quad mission` (launch/sim.launch with
+# The demo mission, flown by `rosrun pole_quad mission` (launch/sim.launch with
 # mission:=true, or `make demo`). The vehicle starts in the RC pilot's hover about 2 m from the
 # pole; times are seconds after external control is enabled; set-points are in the pole frame
 # (REP-103: x towards the pole's far side, y left, z up = height above the ground) [m].

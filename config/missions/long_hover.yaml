@@ -1,4 +1,4 @@
-# The long flight of issue 9 (scripts/long_flight): servo in to the 1.2 m stand-off and hold
+# The long flight (scripts/long_flight): servo in to the 1.2 m stand-off and hold
 # for 30 minutes, to check that memory, rates and latency do not drift. Frame and times as in
 # demo.yaml; end_s is overridden by long_flight's duration.
 frame_id: pole

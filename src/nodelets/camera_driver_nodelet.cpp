@@ -1,4 +1,4 @@
-// Camera driver nodelet (issue 8): the paper's 100 Hz 320x240 USB camera through V4L2, or
+// Camera driver nodelet: the paper's 100 Hz 320x240 USB camera through V4L2, or
 // recorded footage through the same path, published with image_transport as
 // camera/image_raw + camera/camera_info. A thin adapter over pole_quad::camera: it reads
 // parameters, runs the capture thread, stamps frames with their capture time converted from

@@ -338,7 +338,7 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     st.add("joy_timeouts", jc.timeouts);
     st.add("setpoints_ignored_joystick", setpoints_ignored_joystick_);
     st.add("position_kp", controller_.params().horizontal.position_kp);
-    // Issue 6: a reconfigured gain is blended in over gain_transition_s (1 = in full force).
+    // A reconfigured gain is blended in over gain_transition_s (1 = in full force).
     st.add("position_kp_in_force", controller_.gainsInForce().position_kp);
     st.add("gain_transition_progress", controller_.gainTransitionProgress());
     st.add("last_roll_rad", last_command_.roll);

@@ -6,7 +6,7 @@
 // Parameters: config/pole_tracker.yaml (backend ransac|visp, camera/*, tracker and bootstrap
 // thresholds); cfg/PoleTracker.cfg tunes the thresholds in flight: a change is handed to
 // LineTracker::setParams before the next frame, which keeps the track (no re-bootstrap).
-// Stream faults (issue 9), from the image stamps (camera::StampGapCounter): "frames_missing"
+// Stream faults, from the image stamps (camera::StampGapCounter): "frames_missing"
 // (an interval above 1.5x the median interval, ~expected_rate_hz before there is one, adds
 // round(interval / nominal) - 1) and "images_out_of_order" (a stamp not newer than the newest
 // seen); a late image counts first as missing, then as out of order. While either grew in the

@@ -1,4 +1,4 @@
-// Start-up check of the camera driver's configuration (issue 9): the calibration file at
+// Start-up check of the camera driver's configuration: the calibration file at
 // ~camera_info_url must have the matrix shapes camera_calibration_parsers can read (for every
 // source: the driver's own camera_info_manager parses it later, and a bad shape aborts the
 // manager process); for the live camera it must exist and be for the mode the driver streams

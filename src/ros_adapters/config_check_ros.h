@@ -1,4 +1,4 @@
-// Start-up configuration checks (issue 9), the ROS side: which required keys are missing, and
+// Start-up configuration checks, the ROS side: which required keys are missing, and
 // the one way a node refuses to start - every wrong value logged as FATAL with the parameter's
 // name and value, then nothing advertised or subscribed (nodelets) or a non-zero exit (the
 // standalone shells in src/nodes/, which run the same check before loading the nodelet).

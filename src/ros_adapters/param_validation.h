@@ -1,4 +1,4 @@
-// Start-up configuration checks (issue 9) for the parameter structs of the areas whose core
+// Start-up configuration checks for the parameter structs of the areas whose core
 // headers this adapter layer does not own: camera intrinsics, the pole, the horizontal EKF and
 // altitude KF, and the MikroKopter link. ROS-free (unit-tested without a master); each returns
 // one "name = value (must be ...)" message per wrong value, empty when all is well. The control

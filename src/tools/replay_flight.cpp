@@ -1,4 +1,4 @@
-// replay_flight: deterministic replay of a recorded flight (issue 7). Reads BAG with the
+// replay_flight: deterministic replay of a recorded flight. Reads BAG with the
 // rosbag C++ API in recorded order, feeds mikrokopter/imu, mikrokopter/sonar and either
 // camera/image_raw (--retrack: the core tracker runs again) or the recorded pole/lines to
 // evaluation::FlightReplayer (the onboard nodelets' cycle, no threads, no clock) and writes a

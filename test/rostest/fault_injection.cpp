@@ -1,4 +1,4 @@
-// Fault injection in the software-in-the-loop flight (issue 9), one fault per .test file
+// Fault injection in the software-in-the-loop flight, one fault per .test file
 // (test/rostest/fault_*.test), all with this gtest node. The vehicle servos at the 1.2 m
 // stand-off, the fault is injected through sil_simulator's ~inject_fault (or, for
 // "kill_manager", the nodelet manager is killed with SIGKILL and respawned by roslaunch), and

@@ -1,5 +1,5 @@
 // onboard_latency.test: the image stamp -> ExternControl write latency the bridge measures,
-// through the whole onboard stack against the simulated FlightCtrl (issue 6, Timing).
+// through the whole onboard stack against the simulated FlightCtrl (Timing).
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
@@ -219,7 +219,7 @@ TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
       "median %s ms, p99 %s ms)\n",
       1e3 * median, 1e3 * p99, 1e3 * max, lat.size(), h.images_, diag["latency_median_ms"].c_str(),
       diag["latency_p99_ms"].c_str());
-  std::printf("onboard manager CPU at 100 Hz: %.1f%% of one core (issue 6 target < 10%%)\n",
+  std::printf("onboard manager CPU at 100 Hz: %.1f%% of one core (target < 10%%)\n",
               100.0 * cpu_fraction);
   // Loose bound: the machine is shared; the figure is what the report quotes.
   EXPECT_GT(manager, 0) << "onboard_manager process not found";

@@ -1,5 +1,5 @@
 // onboard_reconfigure.test: a dynamic_reconfigure change of a controller gain takes effect at
-// the next cycle without a jump in the command (issue 6: blended in over gain_transition_s),
+// the next cycle without a jump in the command (blended in over gain_transition_s),
 // commands are stamped with the estimate's stamp, nothing before ~enable; control/
 // desired_velocity carries the position loop's velocity set-point with the command's stamp.
 #include <dynamic_reconfigure/Reconfigure.h>

@@ -1,4 +1,4 @@
-// StampGapCounter: missing frames and out-of-order images from header stamps (issue 9).
+// StampGapCounter: missing frames and out-of-order images from header stamps.
 #include <gtest/gtest.h>
 
 #include <cmath>

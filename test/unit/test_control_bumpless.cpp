@@ -1,4 +1,4 @@
-// Issue 6: a gain change (dynamic_reconfigure) takes effect at the next cycle WITHOUT A JUMP in
+// A gain change (dynamic_reconfigure) takes effect at the next cycle WITHOUT A JUMP in
 // the command. PoleServoController::setParams blends the new gains in over gain_transition_s;
 // these tests hold the estimate still so that any change in the command is the gains' doing.
 #include <gtest/gtest.h>
@@ -75,7 +75,7 @@ double maxStep(const std::vector<ServoCommand>& c, size_t from, double ServoComm
 
 TEST(ControlBumpless, WithoutTransitionTheGainChangeIsAStep) {
   // The reference: gain_transition_s 0 applies the new gains in full at the next cycle, which
-  // is the jump issue 6 forbids by default (pitch halves from 0.0204 to ~0.0077 rad at once).
+  // is the jump forbidden by default (pitch halves from 0.0204 to ~0.0077 rad at once).
   ServoParams p = noIntegrators();
   p.gain_transition_s = 0.0;
   PoleServoController c = enabled(p);

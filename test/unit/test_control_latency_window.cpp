@@ -1,5 +1,5 @@
 // control::LatencyWindow: the rolling median / p99 the bridge reports for the image-stamp ->
-// ExternControl-write latency (issue 6, Timing).
+// ExternControl-write latency (Timing).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // control::validate: the controller's and the joystick's configuration checked at start
-// (issue 9). Each bad value is named with its value; the shipped defaults pass.
+//. Each bad value is named with its value; the shipped defaults pass.
 #include <gtest/gtest.h>
 
 #include <cmath>

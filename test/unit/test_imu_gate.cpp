@@ -1,7 +1,7 @@
 // IMU plausibility gate (imu_gate.h) and what it buys the filters: a corrupted debug frame that
 // slipped past the MikroKopter 12-bit sum CRC (a plausible-looking acceleration or angle spike)
 // is refused and counted, and the EKF and the altitude KF stay on the truth; the horizontal EKF
-// restarts from the lines when both edges stay gated (issue 9, fault_serial_corrupt).
+// restarts from the lines when both edges stay gated (fault_serial_corrupt).
 #include <gtest/gtest.h>
 
 #include <cmath>

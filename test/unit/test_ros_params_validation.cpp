@@ -1,5 +1,5 @@
 // param_validation (src/ros_adapters/param_validation.h): the start-up checks of the
-// camera intrinsics, the pole, both filters and the MikroKopter link (issue 9). ROS-free.
+// camera intrinsics, the pole, both filters and the MikroKopter link. ROS-free.
 #include <gtest/gtest.h>
 
 #include <string>

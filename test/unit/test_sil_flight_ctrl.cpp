@@ -1,6 +1,6 @@
 // The simulated FlightCtrl's software-in-the-loop hooks: a sample source replaces what the D
 // frames report (the FC's own model unused), ExternControl still reaches the command handler,
-// and the byte-corruption fault of issue 9 alters the requested fraction of the wire's bytes,
+// and the byte-corruption fault alters the requested fraction of the wire's bytes,
 // which the bridge's decoder counts as bad frames instead of delivering them.
 #include <gtest/gtest.h>
 

@@ -278,7 +278,7 @@ TEST(LineTracker, ExposureChangesRollingShutterAndMotionBlur) {
   EXPECT_EQ(wrong, 0);
 }
 
-// vision::validate: the tracker's configuration checked at start (issue 9).
+// vision::validate: the tracker's configuration checked at start.
 TEST(VisionParamsValidation, DefaultsPassAndEachBadValueIsNamed) {
   EXPECT_TRUE(vision::validate(vision::VisionParams()).empty());
   vision::VisionParams p;

@@ -1,6 +1,6 @@
 // Counts images missing from a stream and images delivered out of order, from their header
 // stamps (the exposure times): at the paper's 100 Hz (Sec. VI) a missing frame is a missed EKF
-// line update, so the tracker reports both (issue 9: dropped and delayed frames).
+// line update, so the tracker reports both (dropped and delayed frames).
 // SequenceGapCounter does the same from V4L2 sequence numbers, which a topic does not carry.
 #pragma once
 

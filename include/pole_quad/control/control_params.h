@@ -73,7 +73,7 @@ struct ServoParams {
   // at the next vision fix with altitude. A hand-back right after enabling, before the
   // controller has commanded anything, does not latch (enabling arms it).
   bool resume_after_hand_back = false;
-  // Bumpless tuning (issue 6): new gains (position kp/ki, velocity kp, altitude kp/ki/kd) are
+  // Bumpless tuning: new gains (position kp/ki, velocity kp, altitude kp/ki/kd) are
   // blended in linearly over this time while servoing, so the command changes by at most
   // 1/(rate x gain_transition_s) of the old-to-new difference per cycle (2% at 100 Hz);
   // limits and envelope apply at once. 0: the new gains apply at the next cycle in full [s].
@@ -106,7 +106,7 @@ struct JoystickParams {
   double max_dt_s = 0.1;  // a longer step between updates integrates only this much [s]
 };
 
-// Configuration checks at start (issue 9): one message per wrong value, naming the parameter
+// Configuration checks at start: one message per wrong value, naming the parameter
 // as config/pole_controller.yaml spells it, its value and the allowed range; empty when all is
 // well. The ranges are cfg/PoleController.cfg's where a value is reconfigurable.
 std::vector<std::string> validate(const ServoParams& p);

@@ -1,5 +1,5 @@
 // Rolling window of the end-to-end control latency: per ExternControl frame written, the time
-// from the image stamp the command was computed from to the write (issue 6, "Timing"; the paper
+// from the image stamp the command was computed from to the write ("Timing"; the paper
 // lumps 20 ms of acquisition and processing, Sec. VI). Median, p99 and max over the last
 // `capacity` samples; bad samples (non-finite, negative: a stamp from the future) are counted.
 #pragma once

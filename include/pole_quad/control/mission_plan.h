@@ -1,4 +1,4 @@
-// A scripted flight (the demo mission of issue 6 and the software-in-the-loop tests): a list of
+// A scripted flight (the demo mission and the software-in-the-loop tests): a list of
 // set-points, each held from its time on, counted from the moment external control is
 // enabled, and an end time at which control is handed back. Points are in whatever frame the
 // caller names (the mission node publishes them as geometry_msgs/PointStamped).

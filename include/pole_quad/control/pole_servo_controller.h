@@ -2,7 +2,7 @@
 // at the camera rate (Fig. 9), altitude PID (eq. 24) with the battery hover offset, the
 // safety envelope on set-points, and the lost-vision policy: hold level attitude and
 // altitude instead of acting on a stale horizontal estimate, then hand back to the pilot.
-// It sees only the estimators' output, never the truth. Gain changes are bumpless (issue 6):
+// It sees only the estimators' output, never the truth. Gain changes are bumpless:
 // blended in over ServoParams::gain_transition_s.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Parameters of the software-in-the-loop world (sil_world.h): the simulated RC pilot who
 // flies the vehicle whenever external control is off, the Vicon motion-capture model, and the
-// fault switches of issue 9. The vehicle, sensors and camera reuse the offline simulator's
+// fault switches. The vehicle, sensors and camera reuse the offline simulator's
 // structs (plant_params.h, pole_renderer_params.h), so both simulators share one set of models.
 #pragma once
 

@@ -1,7 +1,7 @@
 // The simulator's end of a pseudo-terminal that the onboard bridge opens as its serial port
 // (POSIX only, no ROS): opens a PTY pair, publishes its slave under a fixed path through an
 // atomically replaced symlink, moves bytes without blocking, and can be closed and reopened to
-// play an unplugged cable (issue 9, "the serial device gone for 2 s").
+// play an unplugged cable ("the serial device gone for 2 s").
 #pragma once
 
 #include <cstddef>

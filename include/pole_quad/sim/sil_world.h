@@ -2,7 +2,7 @@
 // quadrotor plant (eq. 23 attitude, white disturbance, battery), the FlightCtrl's IMU and the
 // sonar (sensor_models.h), the front camera (pole_renderer.h) at the true pose, the RC pilot
 // (sil_pilot.h) who flies whenever external control is off, and the Vicon system (sil_vicon.h);
-// plus the camera and IMU faults of issue 9. No ROS, no clock: time is passed in as seconds.
+// plus the camera and IMU faults. No ROS, no clock: time is passed in as seconds.
 // The ground is at height 0 (W z = 0): a vehicle reaching it stops there, level and still, and
 // every such step is counted (stats().ground_contacts): the plant itself has no ground.
 #pragma once
@@ -69,7 +69,7 @@ class SilWorld {
   // The next Vicon sample deliverable by now, if any.
   bool pollVicon(ViconPose* out) { return vicon_.poll(t_, out); }
 
-  // --- faults (issue 9); times are world seconds
+  // --- faults; times are world seconds
   void blankCamera(double duration_s) { blank_until_s_ = t_ + duration_s; }
   void occludePole(double duration_s) { occlude_until_s_ = t_ + duration_s; }
   void setFrameDropFraction(double f) { drop_fraction_ = clamp01(f); }
@@ -77,7 +77,7 @@ class SilWorld {
   void injectAbsurdImu(int n_samples) { absurd_pending_ += n_samples > 0 ? n_samples : 0; }
   // The next n samples carry what a corrupted debug frame that passed the 12-bit sum CRC looks
   // like: +3 g on acc nick and +256 counts (0.45 rad) on the nick angle, inside the bridge's
-  // 4 g / 80 deg limits (issue 9, fault_imu_spike).
+  // 4 g / 80 deg limits (fault_imu_spike).
   void injectImuSpike(int n_samples) { spike_pending_ += n_samples > 0 ? n_samples : 0; }
   // Draws whether the next frame is dropped, and its delivery delay [s] (0 when off).
   bool drawFrameDropped();

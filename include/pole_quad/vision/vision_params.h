@@ -81,7 +81,7 @@ struct VisionParams {
   TrackerParams tracker;
 };
 
-// Configuration checks at start (issue 9): one "name = value (must be ...)" message per wrong
+// Configuration checks at start: one "name = value (must be ...)" message per wrong
 // value, named as config/pole_tracker.yaml spells it; empty when all is well. Ranges are
 // cfg/PoleTracker.cfg's where a value is reconfigurable.
 std::vector<std::string> validate(const VisionParams& p);
