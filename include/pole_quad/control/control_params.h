@@ -86,6 +86,14 @@ struct ServoParams {
 // F710 in XInput mode or an Xbox pad (joy_node): axes 0 left stick left+, 1 left stick up+,
 // 2 LT, 3 right stick left+, 4 right stick up+, 5 RT, 6/7 d-pad; buttons 0 A, 1 B, 2 X, 3 Y,
 // 4 LB, 5 RB, 6 Back, 7 Start. An index of -1 switches that input off.
+// The controller's cycle (servo_cycle.h): how fresh the estimates must be, and how often the
+// watchdog checks while no estimate arrives.
+struct ServoCycleParams {
+  double horizontal_timeout_s = 0.05;  // horizontal estimate older than this: no fix (5 frames) [s]
+  double altitude_timeout_s = 0.2;     // altitude estimate older than this at a cycle: stale [s]
+  double watchdog_period_s = 0.01;     // check for a missing estimate this often [s]
+};
+
 struct JoystickParams {
   int axis_height = 1;       // left stick up: climb [axis index]
   double height_sign = 1.0;  // +1: axis positive = up [-]

@@ -87,6 +87,16 @@ struct HorizontalEkfParams {
   double gravity_mps2 = 9.81;
 };
 
+// The cycle around the horizontal EKF (horizontal_estimator.h): which IMU sample a camera
+// frame is fused with, and when the filter starts and restarts.
+struct HorizontalCycleParams {
+  // The line update (eq. 16) uses the IMU's yaw; false: yaw 0, the paper's assumption of a
+  // vehicle held facing the pole.
+  bool use_imu_yaw = false;
+  bool fuse_imu_attitude = true;     // the IMU attitude update (eq. 19) at every cycle
+  double reinit_after_lost_s = 1.0;  // vision lost this long: restart from the next lines [s]
+};
+
 struct AltitudeKfParams {
   // White acceleration input noise [m/s^2/sqrt(Hz)] on the rotated IMU z-acceleration;
   // 0.08 covers the paper's 0.5 m/s^2 per sample at 70 Hz (0.06) with a margin.

@@ -83,6 +83,15 @@ struct LinkParams {
   bool query_labels = false;         // [-] query the 32 analog labels after connecting
 };
 
+// What the bridge does to each FlightCtrl sample before publishing it (sample_conditioner.h).
+struct SampleConditionerParams {
+  double sonar_rate_hz = 20.0;  // sonar republished at most this often; 0 = every D frame [Hz]
+  double max_plausible_angle_rad =
+      1.4;  // |nick|, |roll| beyond this: the sample is refused (80 deg) [rad]
+  double max_plausible_acc_mps2 =
+      39.24;  // any axis beyond this: the sample is refused (4 g) [m/s^2]
+};
+
 struct MikroKopterParams {
   AnalogMap analog;
   CommandScaling command;

@@ -75,6 +75,12 @@ struct TrackerParams {
   double max_line_angle_deg = 40.0;  // |alpha| beyond this is not the pole [deg]
 };
 
+// Where the tracker looks in the next frame (line_predictor.h): the horizontal EKF's estimate
+// projected to the frame's stamp, while it is recent enough.
+struct LinePredictorParams {
+  double prediction_max_age_s = 0.05;  // an estimate older than this is not used [s]
+};
+
 struct VisionParams {
   TrackerBackend backend = TrackerBackend::kRansac;
   BootstrapParams bootstrap;
