@@ -1,6 +1,7 @@
-// Altitude KF nodelet: a thin adapter over estimation::AltitudeKf (section IV-B, eq. 21-22).
-// Each IMU sample predicts (its z specific force rotated by the IMU's roll and pitch); each
-// sonar echo corrects; the filter starts at the first acceptable echo.
+// Altitude KF nodelet: a thin adapter over estimation::AltitudeEstimator (section IV-B,
+// eq. 21-22), the cycle that the replay and the offline simulator run too. Each IMU sample
+// predicts (its z specific force rotated by the IMU's roll and pitch); each sonar echo
+// corrects, in stamp order; the filter starts at the first acceptable echo.
 //
 // Topics (node namespace): sub mikrokopter/imu (sensor_msgs/Imu, converted in
 // ros_conventions.h; ~imu_frame as the horizontal EKF's), mikrokopter/sonar (sensor_msgs/Range,
@@ -19,13 +20,14 @@
 #include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
 
 #include "pole_quad/AltitudeKfConfig.h"
 #include "pole_quad/FilterState.h"
-#include "pole_quad/estimation/altitude_kf.h"
+#include "pole_quad/estimation/altitude_estimator.h"
 #include "ros_adapters/altitude_kf_params_ros.h"
 #include "ros_adapters/filter_state_msg.h"
 #include "ros_adapters/ros_conventions.h"
@@ -42,7 +44,7 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     // A wrong value: FATAL naming it, then nothing advertised or subscribed.
     if (nodelets_ros::refuseToStart(getName(), nodelets_ros::altitudeKfConfigErrors(pnh))) return;
     params_ = nodelets_ros::loadAltitudeKfParams(pnh);
-    kf_.setParams(params_);
+    estimator_ = est::AltitudeEstimator(params_);
     std::string imu_frame;
     if (!ros_conventions::readImuFrameParam(pnh, &imu_frame_, &imu_frame)) {
       NODELET_ERROR(
@@ -65,7 +67,7 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     reconfigure_->setCallback([this](AltitudeKfConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
       nodelets_ros::applyConfig(c, &params_);
-      params_changed_ = true;  // applied at the next cycle
+      estimator_.setParams(params_);  // applied at the next input
     });
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -73,12 +75,6 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     updater_->add("Altitude KF", this, &AltitudeKfNodelet::diagnose);
     diag_timer_ =
         nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
-  }
-
-  void applyPendingParams() {
-    if (!params_changed_) return;
-    kf_.setParams(params_);
-    params_changed_ = false;
   }
 
   void imuCallback(const sensor_msgs::Imu::ConstPtr& m) {
@@ -90,54 +86,44 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
       ++imu_refused_;
       return;
     }
-    applyPendingParams();
-    latest_imu_ = s;
-    have_imu_ = true;
-    if (!kf_.initialized()) return;
-    const est::Outcome o = kf_.predict(s.stamp_s, s, s.attitude_rad.x(), s.attitude_rad.y());
-    if (o == est::Outcome::kOutOfRange) {
-      kf_.reset();  // a gap too long to integrate: restart from the next echo
-      ++resets_;
-      return;
+    const bool was_initialized = estimator_.filter().initialized();
+    publishAll(estimator_.addImu(s), m->header.stamp);
+    if (was_initialized && !estimator_.filter().initialized()) {
+      NODELET_WARN("altitude KF: a gap too long to predict over; restarting from the next echo");
     }
-    if (o == est::Outcome::kAccepted) publish(m->header.stamp);
   }
 
   void sonarCallback(const sensor_msgs::Range::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++sonar_received_;
-    applyPendingParams();
-    if (!have_imu_) {
-      ++sonar_without_imu_;  // the tilt correction needs the attitude
-      return;
-    }
-    const double t = m->header.stamp.toSec();
-    const double roll = latest_imu_.attitude_rad.x(), pitch = latest_imu_.attitude_rad.y();
-    if (!kf_.initialized()) {
-      if (kf_.initializeFromSonar(t, m->range, roll, pitch)) {
-        ++inits_;
-        NODELET_INFO("altitude KF: initialised at height %.2f m", -kf_.state()[0]);
-        publish(m->header.stamp);
+    publishAll(estimator_.addSonar(m->header.stamp.toSec(), m->range), m->header.stamp);
+  }
+
+  // msg_stamp: the input's own stamp, published unchanged for updates at that instant (a
+  // double holds a ROS wall time only to ~0.2 us).
+  void publishAll(const std::deque<est::AltitudeEstimator::Update>& updates,
+                  const ros::Time& msg_stamp) {
+    for (const est::AltitudeEstimator::Update& u : updates) {
+      if (u.initialized) {
+        NODELET_INFO("altitude KF: initialised at height %.2f m", -estimator_.filter().state()[0]);
       }
-      return;
-    }
-    if (kf_.updateSonar(t, m->range, roll, pitch) == est::Outcome::kAccepted) {
-      publish(m->header.stamp);
+      publish(u.stamp_s == msg_stamp.toSec() ? msg_stamp : ros::Time(u.stamp_s), u);
     }
   }
 
-  void publish(const ros::Time& stamp) {
-    const est::AltitudeKf::State& x = kf_.state();
-    const est::AltitudeKf::Covariance& P = kf_.covariance();
+  void publish(const ros::Time& stamp, const est::AltitudeEstimator::Update& u) {
+    const est::AltitudeKf& kf = estimator_.filter();
+    const est::AltitudeKf::State& x = u.x;
+    const est::AltitudeKf::Covariance& P = u.P;
     const FilterStatePtr s = nodelets_ros::makeFilterState(stamp, paper_frame_, {"z_m", "vz_mps"},
-                                                           x, P, kf_.sonarCounters());
+                                                           x, P, kf.sonarCounters());
     state_pub_.publish(s);
-    ++published_;
 
     ros_conventions::PaperPose pose;
     pose.position_m << 0.0, 0.0, x[0];
     pose.velocity_mps << 0.0, 0.0, x[1];
-    pose.attitude_rad << latest_imu_.attitude_rad.x(), latest_imu_.attitude_rad.y(), 0.0;
+    pose.attitude_rad << estimator_.latestImu().attitude_rad.x(),
+        estimator_.latestImu().attitude_rad.y(), 0.0;
     pose.position_cov = Eigen::Vector3d(1e6, 1e6, P(0, 0)).asDiagonal();
     pose.velocity_cov = Eigen::Vector3d(1e6, 1e6, P(1, 1)).asDiagonal();
     pose.attitude_var << 1e6, 1e6, 1e6;  // this filter does not estimate attitude
@@ -155,28 +141,33 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
     const double imu_rate = span > 0.0 ? (imu_received_ - last_imu_) / span : 0.0;
     const double sonar_rate = span > 0.0 ? (sonar_received_ - last_sonar_) / span : 0.0;
+    const est::AltitudeKf& kf = estimator_.filter();
+    const est::AltitudeEstimator::Counters& n = estimator_.counters();
     st.add("imu_rate_hz", imu_rate);
     st.add("sonar_rate_hz", sonar_rate);
-    st.add("initialized", kf_.initialized());
-    st.add("initialisations", inits_);
-    st.add("restarts", resets_);
+    st.add("initialized", kf.initialized());
+    st.add("initialisations", n.initialisations);
+    st.add("restarts", n.restarts_after_gap);
     st.add("imu_refused", imu_refused_);
-    st.add("sonar_without_imu", sonar_without_imu_);
-    st.add("published", published_);
-    st.add("predict", kf_.predictCounters().summary());
+    st.add("sonar_without_imu", n.echoes_without_imu);
+    // Echoes that came before the IMU sample of their stamp and waited for it (stamp order).
+    st.add("sonar_held_for_imu", n.echoes_held);
+    st.add("sonar_dropped_no_imu", n.echoes_dropped);
+    st.add("published", n.published);
+    st.add("predict", kf.predictCounters().summary());
     // IMU samples the core's gate refused (estimation/imu_gate.h): spikes and absurd values.
-    st.add("imu_gate", kf_.imuCounters().summary());
-    st.add("imu_rejected_by_gate", kf_.imuCounters().rejected());
-    st.add("sonar", kf_.sonarCounters().summary());
-    if (kf_.initialized()) st.add("height_m", -kf_.state()[0]);
-    if (!have_imu_) {
+    st.add("imu_gate", kf.imuCounters().summary());
+    st.add("imu_rejected_by_gate", kf.imuCounters().rejected());
+    st.add("sonar", kf.sonarCounters().summary());
+    if (kf.initialized()) st.add("height_m", -kf.state()[0]);
+    if (!estimator_.haveImu()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no IMU");
-    } else if (!kf_.initialized()) {
+    } else if (!kf.initialized()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for a sonar echo");
     } else if (span > 0.0 && sonar_rate == 0.0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no sonar: IMU-only prediction");
     } else {
-      st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "height %.2f m", -kf_.state()[0]);
+      st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "height %.2f m", -kf.state()[0]);
     }
     last_diag_ = now;
     last_imu_ = imu_received_;
@@ -185,14 +176,11 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
 
   std::mutex mutex_;  // guards the filter and the state below against the callback threads
   est::AltitudeKfParams params_;
-  est::AltitudeKf kf_;
-  bool params_changed_ = false;
+  est::AltitudeEstimator estimator_;
   ros_conventions::ImuFrame imu_frame_ = ros_conventions::ImuFrame::kPaperFrd;
   std::string pole_frame_ = "pole", paper_frame_ = "pole_ned", base_frame_ = "base_link";
-  est::ImuSample latest_imu_;
-  bool have_imu_ = false;
-  uint64_t imu_received_ = 0, imu_refused_ = 0, sonar_received_ = 0, sonar_without_imu_ = 0;
-  uint64_t inits_ = 0, resets_ = 0, published_ = 0, last_imu_ = 0, last_sonar_ = 0;
+  uint64_t imu_received_ = 0, imu_refused_ = 0, sonar_received_ = 0;
+  uint64_t last_imu_ = 0, last_sonar_ = 0;
   ros::WallTime last_diag_;
 
   ros::Publisher state_pub_, odom_pub_;

@@ -1,8 +1,8 @@
-// Horizontal EKF nodelet: a thin adapter over estimation::HorizontalEkf (section IV-A).
-// The paper's synchronous cycle runs at each pole/lines message (one per camera frame): predict
-// to the image's stamp with the latest IMU sample, fuse the two edges (none when the tracker
-// lost the pole: an IMU-only step) and the IMU attitude. The filter starts from the lines
-// (HorizontalEkf::initializeFromLines) and restarts from them after vision has been lost for
+// Horizontal EKF nodelet: a thin adapter over estimation::HorizontalEstimator (section IV-A),
+// the cycle that the replay and the offline simulator run too. At each pole/lines message (one
+// per camera frame) it predicts to the image's stamp with the latest IMU sample and fuses the
+// two edges (none when the tracker lost the pole: an IMU-only step) and the IMU attitude; it
+// starts from the lines and restarts from them after vision has been lost for
 // ~reinit_after_lost_s or a gap too long to predict over.
 //
 // Topics (node namespace): sub pole/lines (pole_quad/PoleLines), mikrokopter/imu
@@ -31,7 +31,7 @@
 #include "pole_quad/FilterState.h"
 #include "pole_quad/HorizontalEkfConfig.h"
 #include "pole_quad/PoleLines.h"
-#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/estimation/horizontal_estimator.h"
 #include "ros_adapters/filter_state_msg.h"
 #include "ros_adapters/horizontal_ekf_params_ros.h"
 #include "ros_adapters/ros_conventions.h"
@@ -50,15 +50,17 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
       return;
     }
     params_ = nodelets_ros::loadHorizontalEkfParams(pnh);
-    ekf_.setParams(params_);
     std::string imu_frame;
     if (!ros_conventions::readImuFrameParam(pnh, &imu_frame_, &imu_frame)) {
       NODELET_ERROR(
           "horizontal EKF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
           imu_frame.c_str());
     }
-    pnh.param("use_imu_yaw", use_imu_yaw_, use_imu_yaw_);
-    pnh.param("reinit_after_lost_s", reinit_after_lost_s_, reinit_after_lost_s_);
+    pnh.param("use_imu_yaw", cycle_params_.use_imu_yaw, cycle_params_.use_imu_yaw);
+    pnh.param("reinit_after_lost_s", cycle_params_.reinit_after_lost_s,
+              cycle_params_.reinit_after_lost_s);
+    pnh.param("imu_delay_s", cycle_params_.imu_delay_s, cycle_params_.imu_delay_s);
+    estimator_ = est::HorizontalEstimator(params_, cycle_params_);
     pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
     pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
     pnh.param<std::string>("base_frame", base_frame_, base_frame_);
@@ -95,8 +97,8 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     reconfigure_->setCallback([this](HorizontalEkfConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
       nodelets_ros::applyConfig(c, &params_);
-      fuse_imu_attitude_ = c.fuse_imu_attitude;
-      params_changed_ = true;  // applied at the next cycle
+      cycle_params_.fuse_imu_attitude = c.fuse_imu_attitude;
+      estimator_.setParams(params_, cycle_params_);  // applied at the next cycle
     });
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -115,9 +117,7 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
       ++imu_refused_;
       return;
     }
-    if (!use_imu_yaw_) s.attitude_rad.z() = 0.0;
-    latest_imu_ = s;
-    have_imu_ = true;
+    estimator_.addImu(s);
   }
 
   void altitudeCallback(const FilterState::ConstPtr& m) {
@@ -131,75 +131,47 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
 
   void linesCallback(const PoleLines::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++cycles_;
-    if (params_changed_) {
-      ekf_.setParams(params_);
-      params_changed_ = false;
-    }
-    if (!have_imu_) {
-      ++skipped_no_imu_;
-      return;
-    }
-    const double t = m->header.stamp.toSec();
-    const bool have_lines = m->status != PoleLines::STATUS_LOST;
     est::LineMeasurement z;
-    z.stamp_s = t;
+    z.stamp_s = m->header.stamp.toSec();
     const PoleLine* edges[2] = {&m->left, &m->right};
     for (int i = 0; i < 2; ++i) {
       z.lines[i].alpha = edges[i]->alpha;
       z.lines[i].beta = edges[i]->beta;
       for (int k = 0; k < 4; ++k) z.covariance[i](k / 2, k % 2) = edges[i]->covariance[k];
     }
-    if (have_lines) last_lines_t_ = t;
-    if (ekf_.initialized() && !have_lines && t - last_lines_t_ > reinit_after_lost_s_) {
-      ekf_.reset();
-      ++resets_;
+    const est::HorizontalEstimator::FrameResult r =
+        estimator_.addFrame(z, m->status != PoleLines::STATUS_LOST);
+    if (r.restarted_after_lost) {
       NODELET_WARN("horizontal EKF: vision lost for %.2f s; restarting from the next lines",
-                   t - last_lines_t_);
+                   r.lost_for_s);
     }
-    if (!ekf_.initialized()) {
-      if (!have_lines) return;
-      if (!ekf_.initializeFromLines(z, latest_imu_)) {
-        ++init_failures_;
-        return;
-      }
-      ++inits_;
+    if (r.outcome == est::HorizontalEstimator::FrameOutcome::kInitialized) {
       NODELET_INFO("horizontal EKF: initialised from the lines at x %.2f m, y %.2f m",
-                   ekf_.state()[0], ekf_.state()[1]);
-    } else {
-      const est::HorizontalEkf::CycleResult r =
-          ekf_.step(t, latest_imu_, have_lines ? &z : nullptr, fuse_imu_attitude_);
-      if (r.predict == est::Outcome::kOutOfRange) {
-        // A gap too long to integrate over: start again from the next lines.
-        ekf_.reset();
-        ++resets_;
-        return;
-      }
-      if (r.predict != est::Outcome::kAccepted) return;  // stale or non-finite: counted by the core
+                   estimator_.filter().state()[0], estimator_.filter().state()[1]);
     }
-    publish(m->header.stamp);
+    if (r.publish()) publish(m->header.stamp);
   }
 
   void publish(const ros::Time& stamp) {
-    const est::HorizontalEkf::State& x = ekf_.state();
-    const est::HorizontalEkf::Covariance& P = ekf_.covariance();
+    const est::HorizontalEkf& ekf = estimator_.filter();
+    const est::HorizontalEkf::State& x = ekf.state();
+    const est::HorizontalEkf::Covariance& P = ekf.covariance();
     const FilterStatePtr s = nodelets_ros::makeFilterState(
         stamp, paper_frame_, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"}, x, P,
-        ekf_.lineCounters());
+        ekf.lineCounters());
     state_pub_.publish(s);
-    ++published_;
 
     ros_conventions::PaperPose pose;
     pose.position_m << x[0], x[1], have_altitude_ ? altitude_z_m_ : 0.0;
     pose.velocity_mps << x[2], x[3], have_altitude_ ? altitude_vz_mps_ : 0.0;
-    pose.attitude_rad << x[4], x[5], latest_imu_.attitude_rad.z();
+    pose.attitude_rad << x[4], x[5], estimator_.latestImu().attitude_rad.z();
     pose.position_cov.setZero();
     pose.position_cov.topLeftCorner<2, 2>() = P.topLeftCorner<2, 2>();
     pose.position_cov(2, 2) = have_altitude_ ? altitude_var_ : 1e6;
     pose.velocity_cov.setZero();
     pose.velocity_cov.topLeftCorner<2, 2>() = P.block<2, 2>(2, 2);
     pose.velocity_cov(2, 2) = 1e6;
-    pose.attitude_var << P(4, 4), P(5, 5), use_imu_yaw_ ? 0.01 : 1e6;
+    pose.attitude_var << P(4, 4), P(5, 5), cycle_params_.use_imu_yaw ? 0.01 : 1e6;
     nav_msgs::OdometryPtr o(new nav_msgs::Odometry);
     o->header.stamp = stamp;
     o->header.frame_id = pole_frame_;
@@ -219,58 +191,57 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::WallTime now = ros::WallTime::now();
     const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
-    const double cycle_rate = span > 0.0 ? (cycles_ - last_cycles_) / span : 0.0;
+    const est::HorizontalEkf& ekf = estimator_.filter();
+    const est::HorizontalEstimator::Counters& n = estimator_.counters();
+    const double cycle_rate = span > 0.0 ? (n.frames - last_cycles_) / span : 0.0;
     const double imu_rate = span > 0.0 ? (imu_received_ - last_imu_) / span : 0.0;
     st.add("cycle_rate_hz", cycle_rate);
     st.add("imu_rate_hz", imu_rate);
-    st.add("initialized", ekf_.initialized());
-    st.add("initialisations", inits_);
-    st.add("restarts", resets_);
-    st.add("init_failures", init_failures_);
-    st.add("cycles_without_imu", skipped_no_imu_);
+    st.add("initialized", ekf.initialized());
+    st.add("initialisations", n.initialisations);
+    st.add("restarts", n.restarts_after_lost + n.restarts_after_gap);
+    st.add("restarts_after_lost_vision", n.restarts_after_lost);
+    st.add("restarts_after_gap", n.restarts_after_gap);
+    st.add("init_failures", n.init_failures);
+    st.add("cycles_without_imu", n.frames_without_imu);
+    // Frames whose IMU sample was younger than ~imu_delay_s (none older kept, or a slow link).
+    st.add("cycles_with_recent_imu", n.frames_with_recent_imu);
     st.add("imu_refused", imu_refused_);
-    st.add("published", published_);
-    st.add("predict", ekf_.predictCounters().summary());
-    st.add("lines", ekf_.lineCounters().summary());
-    st.add("attitude", ekf_.attitudeCounters().summary());
+    st.add("published", n.published);
+    st.add("predict", ekf.predictCounters().summary());
+    st.add("lines", ekf.lineCounters().summary());
+    st.add("attitude", ekf.attitudeCounters().summary());
     // IMU samples the core's gate refused (estimation/imu_gate.h): spikes and absurd values.
-    st.add("imu_gate", ekf_.imuCounters().summary());
-    st.add("imu_rejected_by_gate", ekf_.imuCounters().rejected());
-    st.add("reinitialisations_from_gated_lines", ekf_.reinitializations());
-    st.add("attitude_reanchors_to_imu", ekf_.attitudeReanchors());
-    if (ekf_.initialized()) {
-      st.add("x_m", ekf_.state()[0]);
-      st.add("y_m", ekf_.state()[1]);
+    st.add("imu_gate", ekf.imuCounters().summary());
+    st.add("imu_rejected_by_gate", ekf.imuCounters().rejected());
+    st.add("reinitialisations_from_gated_lines", ekf.reinitializations());
+    st.add("attitude_reanchors_to_imu", ekf.attitudeReanchors());
+    if (ekf.initialized()) {
+      st.add("x_m", ekf.state()[0]);
+      st.add("y_m", ekf.state()[1]);
     }
-    if (!have_imu_) {
+    if (!estimator_.haveImu()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no IMU");
-    } else if (!ekf_.initialized()) {
+    } else if (!ekf.initialized()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for pole lines");
     } else {
       st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "running at %.0f Hz", cycle_rate);
     }
     last_diag_ = now;
-    last_cycles_ = cycles_;
+    last_cycles_ = n.frames;
     last_imu_ = imu_received_;
   }
 
   std::mutex mutex_;  // guards the filter and the state below against the callback threads
   est::HorizontalEkfParams params_;
-  est::HorizontalEkf ekf_;
-  bool params_changed_ = false;
-  bool fuse_imu_attitude_ = true;
+  est::HorizontalCycleParams cycle_params_;
+  est::HorizontalEstimator estimator_;
   ros_conventions::ImuFrame imu_frame_ = ros_conventions::ImuFrame::kPaperFrd;
-  bool use_imu_yaw_ = false;
-  double reinit_after_lost_s_ = 1.0;
   std::string pole_frame_ = "pole", paper_frame_ = "pole_ned", base_frame_ = "base_link";
   bool publish_tf_ = true;
-  est::ImuSample latest_imu_;
-  bool have_imu_ = false;
   bool have_altitude_ = false;
   double altitude_z_m_ = 0.0, altitude_vz_mps_ = 0.0, altitude_var_ = 1e6;
-  double last_lines_t_ = 0.0;
-  uint64_t cycles_ = 0, imu_received_ = 0, imu_refused_ = 0, skipped_no_imu_ = 0;
-  uint64_t inits_ = 0, resets_ = 0, init_failures_ = 0, published_ = 0;
+  uint64_t imu_received_ = 0, imu_refused_ = 0;
   uint64_t last_cycles_ = 0, last_imu_ = 0;
   ros::WallTime last_diag_;
 

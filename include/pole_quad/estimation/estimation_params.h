@@ -95,6 +95,13 @@ struct HorizontalCycleParams {
   bool use_imu_yaw = false;
   bool fuse_imu_attitude = true;     // the IMU attitude update (eq. 19) at every cycle
   double reinit_after_lost_s = 1.0;  // vision lost this long: restart from the next lines [s]
+  // > 0: a frame is fused with the newest IMU sample stamped at least this long before it.
+  // Longer than the samples' transport delay (a 57600-baud D frame is 16.3 ms on the wire and
+  // is stamped with its first byte), the choice depends on the stamps alone, not on whether the
+  // sample or the lines arrived first, so a replay makes the same choice. It costs accuracy
+  // while the filter fuses the sample's attitude at the frame's time (0.02 on the regression
+  // bags: y and vy RMS 30% worse), hence off. 0 = the newest sample received [s].
+  double imu_delay_s = 0.0;
 };
 
 struct AltitudeKfParams {

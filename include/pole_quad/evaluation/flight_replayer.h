@@ -1,19 +1,20 @@
 // Deterministic replay of a recorded flight (DESIGN.md "Replay against Vicon"): the core
-// tracker (on recorded images, when re-tracking) and both estimators (horizontal EKF,
-// section IV-A, eq. 10-20; altitude KF, section IV-B, eq. 21-22) fed the recorded sensor
-// data in recorded order, with exactly the cycle logic of the onboard nodelets
-// (src/nodelets/{pole_tracker,horizontal_ekf,altitude_kf}_nodelet.cpp): one thread, no
-// clock, so a replay is bit-identical run to run. The bag side is src/tools/replay_flight.cpp.
+// tracker (on recorded images, when re-tracking) and the onboard estimation cycles
+// (estimation::HorizontalEstimator, section IV-A; estimation::AltitudeEstimator, section IV-B;
+// the same objects the nodelets run) fed the recorded sensor data in recorded order: one
+// thread, no clock, so a replay is bit-identical run to run. The bag side is
+// src/tools/replay_flight.cpp.
 #pragma once
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 
-#include "pole_quad/estimation/altitude_kf.h"
-#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/estimation/altitude_estimator.h"
+#include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/estimation/imu_sample.h"
 #include "pole_quad/evaluation/replay_config.h"
 #include "pole_quad/vision/line_tracker.h"
@@ -69,22 +70,20 @@ class FlightReplayer {
   void lines(const estimation::LineMeasurement& z, bool have_lines);
 
   const ReplayCounters& counters() const { return counters_; }
-  const estimation::HorizontalEkf& horizontal() const { return ekf_; }
-  const estimation::AltitudeKf& altitude() const { return kf_; }
+  const estimation::HorizontalEkf& horizontal() const { return horizontal_.filter(); }
+  const estimation::AltitudeKf& altitude() const { return altitude_.filter(); }
+  const estimation::HorizontalEstimator& horizontalEstimator() const { return horizontal_; }
+  const estimation::AltitudeEstimator& altitudeEstimator() const { return altitude_; }
   const vision::LineTracker& tracker() const { return *tracker_; }
 
  private:
   void horizontalCycle(const estimation::LineMeasurement& z, bool have_lines);
-  void publishAltitude(double t);
+  void publishAltitude(const std::deque<estimation::AltitudeEstimator::Update>& updates);
 
   ReplayParams params_;
   std::unique_ptr<vision::LineTracker> tracker_;
-  estimation::HorizontalEkf ekf_;
-  estimation::AltitudeKf kf_;
-  estimation::ImuSample latest_imu_h_;  // yaw zeroed unless use_imu_yaw (the EKF nodelet)
-  estimation::ImuSample latest_imu_a_;  // as received (the altitude nodelet)
-  bool have_imu_ = false;
-  double last_lines_t_ = 0.0;
+  estimation::HorizontalEstimator horizontal_;
+  estimation::AltitudeEstimator altitude_;
   ReplayCounters counters_;
 };
 

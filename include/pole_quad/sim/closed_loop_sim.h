@@ -57,6 +57,7 @@ struct ClosedLoopConfig {
   RenderParams render = fastRenderParams();
   vision::VisionParams vision_params;
   estimation::HorizontalEkfParams ekf = defaultEkfParams();
+  estimation::HorizontalCycleParams cycle;  // the onboard cycle's start and restart rules
   estimation::AltitudeKfParams altitude;
   control::ServoParams servo;
 

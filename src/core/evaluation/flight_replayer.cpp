@@ -5,43 +5,33 @@ namespace evaluation {
 
 namespace est = pole_quad::estimation;
 
+namespace {
+
+est::HorizontalCycleParams cycleParams(const ReplayParams& p) {
+  est::HorizontalCycleParams c;
+  c.reinit_after_lost_s = p.reinit_after_lost_s;
+  c.fuse_imu_attitude = p.fuse_imu_attitude;
+  c.use_imu_yaw = p.use_imu_yaw;
+  return c;
+}
+
+}  // namespace
+
 FlightReplayer::FlightReplayer(const ReplayParams& params)
     : params_(params),
       tracker_(new vision::LineTracker(params.vision, params.camera, params.pole_diameter_m)),
-      ekf_(params.ekf),
-      kf_(params.altitude) {}
+      horizontal_(params.ekf, cycleParams(params)),
+      altitude_(params.altitude) {}
 
-void FlightReplayer::imu(const est::ImuSample& in) {
+void FlightReplayer::imu(const est::ImuSample& s) {
   ++counters_.imu;
-  // The horizontal EKF nodelet keeps the latest sample for its next cycle.
-  est::ImuSample s = in;
-  if (!params_.use_imu_yaw) s.attitude_rad.z() = 0.0;
-  latest_imu_h_ = s;
-  latest_imu_a_ = in;
-  have_imu_ = true;
-  // The altitude KF nodelet predicts at every sample once started.
-  if (!kf_.initialized()) return;
-  const est::Outcome o = kf_.predict(in.stamp_s, in, in.attitude_rad.x(), in.attitude_rad.y());
-  if (o == est::Outcome::kOutOfRange) {
-    kf_.reset();
-    ++counters_.altitude_resets;
-    return;
-  }
-  if (o == est::Outcome::kAccepted) publishAltitude(in.stamp_s);
+  horizontal_.addImu(s);
+  publishAltitude(altitude_.addImu(s));
 }
 
 void FlightReplayer::sonar(double t, double raw_range_m) {
   ++counters_.sonar;
-  if (!have_imu_) {
-    ++counters_.sonar_without_imu;
-    return;
-  }
-  const double roll = latest_imu_a_.attitude_rad.x(), pitch = latest_imu_a_.attitude_rad.y();
-  if (!kf_.initialized()) {
-    if (kf_.initializeFromSonar(t, raw_range_m, roll, pitch)) publishAltitude(t);
-    return;
-  }
-  if (kf_.updateSonar(t, raw_range_m, roll, pitch) == est::Outcome::kAccepted) publishAltitude(t);
+  publishAltitude(altitude_.addSonar(t, raw_range_m));
 }
 
 void FlightReplayer::image(double t, const cv::Mat& mono8) {
@@ -65,54 +55,40 @@ void FlightReplayer::lines(const est::LineMeasurement& z, bool have_lines) {
 
 void FlightReplayer::horizontalCycle(const est::LineMeasurement& z, bool have_lines) {
   ++counters_.lines;
-  if (!have_imu_) {
-    ++counters_.cycles_without_imu;
-    return;
-  }
-  const double t = z.stamp_s;
-  if (have_lines) last_lines_t_ = t;
-  if (ekf_.initialized() && !have_lines && t - last_lines_t_ > params_.reinit_after_lost_s) {
-    ekf_.reset();
-    ++counters_.horizontal_resets;
-  }
-  if (!ekf_.initialized()) {
-    if (!have_lines) return;
-    if (!ekf_.initializeFromLines(z, latest_imu_h_)) {
-      ++counters_.init_failures;
-      return;
-    }
-    ++counters_.horizontal_inits;
-  } else {
-    const est::HorizontalEkf::CycleResult r =
-        ekf_.step(t, latest_imu_h_, have_lines ? &z : nullptr, params_.fuse_imu_attitude);
-    if (r.predict == est::Outcome::kOutOfRange) {
-      ekf_.reset();
-      ++counters_.horizontal_resets;
-      return;
-    }
-    if (r.predict != est::Outcome::kAccepted) return;
-  }
-  ++counters_.horizontal_published;
-  if (!on_horizontal) return;
+  const est::HorizontalEstimator::FrameResult r = horizontal_.addFrame(z, have_lines);
+  const est::HorizontalEstimator::Counters& n = horizontal_.counters();
+  counters_.cycles_without_imu = n.frames_without_imu;
+  counters_.horizontal_inits = n.initialisations;
+  counters_.horizontal_resets = n.restarts_after_lost + n.restarts_after_gap;
+  counters_.init_failures = n.init_failures;
+  counters_.horizontal_published = n.published;
+  if (!r.publish() || !on_horizontal) return;
+  const est::HorizontalEkf& ekf = horizontal_.filter();
   ReplayHorizontal h;
-  h.t = t;
-  h.x = ekf_.state();
-  h.P = ekf_.covariance();
-  h.updates = ekf_.lineCounters().count(est::Outcome::kAccepted);
-  h.rejections = ekf_.lineCounters().rejected();
+  h.t = z.stamp_s;
+  h.x = ekf.state();
+  h.P = ekf.covariance();
+  h.updates = ekf.lineCounters().count(est::Outcome::kAccepted);
+  h.rejections = ekf.lineCounters().rejected();
   on_horizontal(h);
 }
 
-void FlightReplayer::publishAltitude(double t) {
-  ++counters_.altitude_published;
+void FlightReplayer::publishAltitude(const std::deque<est::AltitudeEstimator::Update>& updates) {
+  const est::AltitudeEstimator::Counters& n = altitude_.counters();
+  counters_.sonar_without_imu = n.echoes_without_imu;
+  counters_.altitude_resets = n.restarts_after_gap;
+  counters_.altitude_published = n.published;
   if (!on_altitude) return;
-  ReplayAltitude a;
-  a.t = t;
-  a.x = kf_.state();
-  a.P = kf_.covariance();
-  a.updates = kf_.sonarCounters().count(est::Outcome::kAccepted);
-  a.rejections = kf_.sonarCounters().rejected();
-  on_altitude(a);
+  const est::AltitudeKf& kf = altitude_.filter();
+  for (const est::AltitudeEstimator::Update& u : updates) {
+    ReplayAltitude a;
+    a.t = u.stamp_s;
+    a.x = u.x;
+    a.P = u.P;
+    a.updates = kf.sonarCounters().count(est::Outcome::kAccepted);
+    a.rejections = kf.sonarCounters().rejected();
+    on_altitude(a);
+  }
 }
 
 }  // namespace evaluation

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "pole_quad/control/hover_thrust_model.h"
-#include "pole_quad/estimation/altitude_kf.h"
-#include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/estimation/altitude_estimator.h"
+#include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/geometry/pole_projection.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/quadrotor_plant.h"
@@ -21,7 +21,6 @@ namespace sim {
 namespace {
 
 using estimation::HorizontalEkf;
-using estimation::Outcome;
 
 // Frames in flight between exposure and the end of processing.
 struct PendingFrame {
@@ -97,8 +96,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
   estimation::HorizontalEkfParams ekf_params = c.ekf;
   ekf_params.camera = c.camera;
   ekf_params.pole = c.pole;
-  HorizontalEkf ekf(ekf_params);
-  estimation::AltitudeKf altitude(c.altitude);
+  // The onboard estimation cycles, as the nodelets and the replay run them.
+  estimation::HorizontalEstimator horizontal(ekf_params, c.cycle);
+  estimation::AltitudeEstimator altitude_cycle(c.altitude);
+  const HorizontalEkf& ekf = horizontal.filter();
+  const estimation::AltitudeKf& altitude = altitude_cycle.filter();
   control::PoleServoController servo(c.servo);
   servo.setSetpoint(setpointAt(c.setpoints, 0.0));
   servo.enable(true);
@@ -117,12 +119,9 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
   truth_history.reserve(steps + 1);
   truth_history.push_back(truthOf(plant.state()));
 
-  estimation::ImuSample latest_imu;
-  bool have_imu = false;
   double battery_v = c.plant.battery.full_v;
   StickCommand applied;
   applied.thrust = control::hoverThrust(c.servo.hover, plant.batteryVoltage(0.0));
-  int consecutive_gated = 0;
   Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero();
   int accel_samples = 0;
 
@@ -181,25 +180,23 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       next_frame += frame_dt;
     }
 
-    // Deliveries: IMU and sonar to the altitude filter, in stamp order.
-    while (!imu_queue.empty() && imu_queue.front().first <= t + 1e-9) {
-      // Sonar readings stamped before this IMU sample go first.
-      while (!sonar_queue.empty() && sonar_queue.front().first <= t + 1e-9 &&
-             sonar_queue.front().second.first <= imu_queue.front().second.stamp_s) {
+    // Deliveries of what the link has brought by now to the estimators, in stamp order; an
+    // IMU sample before an echo of the same instant, as the bridge publishes a FlightCtrl frame.
+    for (;;) {
+      const bool imu_due = !imu_queue.empty() && imu_queue.front().first <= t + 1e-9;
+      const bool sonar_due = !sonar_queue.empty() && sonar_queue.front().first <= t + 1e-9;
+      if (!imu_due && !sonar_due) break;
+      if (imu_due &&
+          (!sonar_due || imu_queue.front().second.stamp_s <= sonar_queue.front().second.first)) {
+        const estimation::ImuSample& imu = imu_queue.front().second;
+        altitude_cycle.addImu(imu);
+        horizontal.addImu(imu);
+        imu_queue.pop_front();
+      } else {
         const auto& so = sonar_queue.front().second;
-        const double roll = latest_imu.attitude_rad[0], pitch = latest_imu.attitude_rad[1];
-        if (!altitude.initialized()) {
-          altitude.initializeFromSonar(so.first, so.second, roll, pitch);
-        } else {
-          altitude.updateSonar(so.first, so.second, roll, pitch);
-        }
+        altitude_cycle.addSonar(so.first, so.second);
         sonar_queue.pop_front();
       }
-      latest_imu = imu_queue.front().second;
-      have_imu = true;
-      altitude.predict(latest_imu.stamp_s, latest_imu, latest_imu.attitude_rad[0],
-                       latest_imu.attitude_rad[1]);
-      imu_queue.pop_front();
     }
 
     // A processed frame: tracker, EKF, controller.
@@ -231,32 +228,19 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       else
         ++res.frames_lost;
 
-      bool accepted = false;
-      if (have_imu) {
-        if (!ekf.initialized() && have_lines) {
-          estimation::ImuSample at_frame = latest_imu;
-          ekf.initializeFromLines(z, at_frame);
-          if (ekf.initialized()) ++res.ekf_reinitialisations;
-          accepted = ekf.initialized();
-        } else if (ekf.initialized()) {
-          const auto r = ekf.step(f.stamp_s, latest_imu, have_lines ? &z : nullptr);
-          accepted = r.lines[0] == Outcome::kAccepted || r.lines[1] == Outcome::kAccepted;
-          const bool gated = r.lines[0] == Outcome::kGated && r.lines[1] == Outcome::kGated;
-          consecutive_gated = gated ? consecutive_gated + 1 : 0;
-          // The estimate drifted away from what the camera sees (after a long blackout):
-          // start again from the lines rather than rejecting them forever.
-          if (consecutive_gated >= 10 && ekf.initializeFromLines(z, latest_imu)) {
-            ++res.ekf_reinitialisations;
-            consecutive_gated = 0;
-          }
-        }
-      }
+      const bool accepted = horizontal.addFrame(z, have_lines).linesFused();
 
       control::ServoInput in;
       in.stamp_s = t;
       in.horizontal_valid = accepted && ekf.initialized();
-      in.position_m = ekf.state().head<2>();
-      in.velocity_mps = ekf.state().segment<2>(2);
+      if (ekf.initialized()) {
+        in.position_m = ekf.state().head<2>();
+        in.velocity_mps = ekf.state().segment<2>(2);
+      } else {
+        // Restarting (vision lost too long): no horizontal estimate, as onboard.
+        in.position_m.setConstant(std::nan(""));
+        in.velocity_mps.setConstant(std::nan(""));
+      }
       in.altitude_valid = altitude.initialized();
       in.height_m = -altitude.state()[0];
       in.climb_rate_mps = -altitude.state()[1];
@@ -340,6 +324,9 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
     res.within_3sigma /= static_cast<double>(est_n);
   }
   if (ctrl_n > 0) res.control_rms = (ctrl_sq / ctrl_n).cwiseSqrt();
+  // Every start from the lines: the first, after lost vision or a gap, and after persistent
+  // gating inside the filter's step.
+  res.ekf_reinitialisations = horizontal.counters().initialisations + ekf.reinitializations();
   res.line_outcomes = ekf.lineCounters();
   res.sonar_outcomes = altitude.sonarCounters();
   res.simulated_s = steps * dt;

@@ -1,0 +1,338 @@
+// The onboard estimation cycles (HorizontalEstimator, AltitudeEstimator) that the nodelets, the
+// replay and the offline simulator share: every start and restart rule, the IMU sample a frame
+// uses, and that the result depends on the inputs' stamps, not on which topic arrived first.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "pole_quad/estimation/altitude_estimator.h"
+#include "pole_quad/estimation/horizontal_estimator.h"
+#include "pole_quad/geometry/pole_projection.h"
+
+using namespace pole_quad;
+using estimation::AltitudeEstimator;
+using estimation::HorizontalEstimator;
+using Frame = estimation::HorizontalEstimator::FrameOutcome;
+
+namespace {
+
+constexpr double kG = 9.81;
+
+estimation::ImuSample hoverImu(double t, double pitch = 0.0) {
+  estimation::ImuSample s;
+  s.stamp_s = t;
+  s.attitude_rad = Eigen::Vector3d(0.0, pitch, 0.3);  // a yaw the cycle must not use by default
+  // Level and at rest: the specific force is -g along body z (tilted by pitch).
+  s.specific_force_mps2 = Eigen::Vector3d(kG * std::sin(pitch), 0, -kG * std::cos(pitch));
+  return s;
+}
+
+estimation::LineMeasurement linesAt(double t, double x, double y) {
+  geometry::PoleView view;
+  EXPECT_TRUE(geometry::projectPoleEdges(geometry::CameraIntrinsics(), geometry::PoleParams(), x, y,
+                                         0.0, 0.0, 0.0, &view));
+  estimation::LineMeasurement z;
+  z.stamp_s = t;
+  z.lines = view.lines;
+  return z;
+}
+
+estimation::HorizontalEkfParams trackerNoise() {
+  estimation::HorizontalEkfParams p;
+  p.line_alpha_sigma_rad = 0.002;
+  p.line_beta_sigma_px = 0.2;
+  return p;
+}
+
+}  // namespace
+
+TEST(HorizontalEstimator, WaitsForImuThenForLinesThenStartsFromThem) {
+  HorizontalEstimator h(trackerNoise());
+  // A frame before any IMU sample: nothing to predict with; counted, not started.
+  EXPECT_EQ(h.addFrame(linesAt(0.00, -1.2, 0.1), true).outcome, Frame::kNoImu);
+  EXPECT_EQ(h.counters().frames_without_imu, 1u);
+  h.addImu(hoverImu(0.0));
+  // The tracker has not found the pole: still waiting, nothing published.
+  const auto waiting = h.addFrame(linesAt(0.03, -1.2, 0.1), false);
+  EXPECT_EQ(waiting.outcome, Frame::kWaitingForLines);
+  EXPECT_FALSE(waiting.publish());
+  const auto start = h.addFrame(linesAt(0.04, -1.2, 0.1), true);
+  EXPECT_EQ(start.outcome, Frame::kInitialized);
+  EXPECT_TRUE(start.publish());
+  EXPECT_TRUE(start.linesFused());
+  EXPECT_NEAR(h.filter().state()[0], -1.2, 1e-3);
+  EXPECT_NEAR(h.filter().state()[1], 0.1, 1e-3);
+  EXPECT_EQ(h.counters().initialisations, 1u);
+}
+
+TEST(HorizontalEstimator, YawIsZeroUnlessAsked) {
+  HorizontalEstimator h;
+  h.addImu(hoverImu(0.0));
+  EXPECT_EQ(h.latestImu().attitude_rad.z(), 0.0);
+  estimation::HorizontalCycleParams c;
+  c.use_imu_yaw = true;
+  HorizontalEstimator with_yaw(estimation::HorizontalEkfParams(), c);
+  with_yaw.addImu(hoverImu(0.0));
+  EXPECT_DOUBLE_EQ(with_yaw.latestImu().attitude_rad.z(), 0.3);
+}
+
+TEST(HorizontalEstimator, RestartsAfterVisionLostLongerThanTheLimit) {
+  estimation::HorizontalCycleParams c;
+  c.reinit_after_lost_s = 1.0;
+  c.imu_delay_s = 0.0;
+  HorizontalEstimator h(trackerNoise(), c);
+  double t = 0.0;
+  h.addImu(hoverImu(t));
+  ASSERT_EQ(h.addFrame(linesAt(t, -1.2, 0.0), true).outcome, Frame::kInitialized);
+  // Blind at 100 Hz: IMU-only steps until 1.0 s after the last lines, then a restart.
+  int restarts_at = -1;
+  for (int k = 1; k <= 120; ++k) {
+    t = 0.01 * k;
+    h.addImu(hoverImu(t));
+    const auto r = h.addFrame(linesAt(t, -1.2, 0.0), false);
+    if (r.restarted_after_lost) {
+      restarts_at = k;
+      EXPECT_NEAR(r.lost_for_s, 1.01, 1e-9);
+      EXPECT_EQ(r.outcome, Frame::kWaitingForLines);
+      break;
+    }
+    EXPECT_EQ(r.outcome, Frame::kStepped) << "k " << k;
+    EXPECT_FALSE(r.linesFused());
+  }
+  EXPECT_EQ(restarts_at, 101);  // the first frame more than 1.0 s after the lines
+  EXPECT_FALSE(h.filter().initialized());
+  EXPECT_EQ(h.counters().restarts_after_lost, 1u);
+  // The next lines start it again, where they say the vehicle is.
+  h.addImu(hoverImu(t + 0.01));
+  EXPECT_EQ(h.addFrame(linesAt(t + 0.01, -1.4, 0.2), true).outcome, Frame::kInitialized);
+  EXPECT_NEAR(h.filter().state()[0], -1.4, 1e-3);
+}
+
+TEST(HorizontalEstimator, AGapTooLongToPredictOverRestartsFromTheNextLines) {
+  estimation::HorizontalCycleParams c;
+  c.imu_delay_s = 0.0;
+  HorizontalEstimator h(trackerNoise(), c);
+  h.addImu(hoverImu(0.0));
+  ASSERT_EQ(h.addFrame(linesAt(0.0, -1.2, 0.0), true).outcome, Frame::kInitialized);
+  // 0.8 s without a frame (max_predict_dt_s 0.5): not integrated over.
+  h.addImu(hoverImu(0.8));
+  const auto r = h.addFrame(linesAt(0.8, -1.2, 0.0), true);
+  EXPECT_EQ(r.outcome, Frame::kGapRestart);
+  EXPECT_FALSE(r.publish());
+  EXPECT_EQ(h.counters().restarts_after_gap, 1u);
+  EXPECT_EQ(h.addFrame(linesAt(0.81, -1.2, 0.0), true).outcome, Frame::kInitialized);
+}
+
+TEST(HorizontalEstimator, AStaleFrameIsRefusedAndChangesNothing) {
+  estimation::HorizontalCycleParams c;
+  c.imu_delay_s = 0.0;
+  HorizontalEstimator h(trackerNoise(), c);
+  h.addImu(hoverImu(0.0));
+  h.addFrame(linesAt(0.0, -1.2, 0.0), true);
+  h.addImu(hoverImu(0.02));
+  ASSERT_EQ(h.addFrame(linesAt(0.02, -1.2, 0.0), true).outcome, Frame::kStepped);
+  const auto x = h.filter().state();
+  // A frame stamped before the state (reordered transport): refused, state unchanged.
+  const auto r = h.addFrame(linesAt(0.01, -1.3, 0.0), true);
+  EXPECT_EQ(r.outcome, Frame::kRefused);
+  EXPECT_FALSE(r.publish());
+  EXPECT_EQ(h.filter().state(), x);
+  // A non-finite stamp: refused as well, never a NaN in the state.
+  EXPECT_EQ(h.addFrame(linesAt(std::nan(""), -1.3, 0.0), true).outcome, Frame::kRefused);
+  EXPECT_TRUE(h.filter().state().allFinite());
+}
+
+TEST(HorizontalEstimator, NewParametersApplyAtTheNextFrame) {
+  estimation::HorizontalCycleParams c;
+  c.imu_delay_s = 0.0;
+  HorizontalEstimator h(trackerNoise(), c);
+  h.addImu(hoverImu(0.0));
+  h.addFrame(linesAt(0.0, -1.2, 0.0), true);
+  h.addImu(hoverImu(0.01));
+  EXPECT_EQ(h.addFrame(linesAt(0.01, -1.2, 0.0), true).cycle.attitude,
+            estimation::Outcome::kAccepted);
+  c.fuse_imu_attitude = false;
+  h.setParams(trackerNoise(), c);
+  h.addImu(hoverImu(0.02));
+  // Not attempted any more: the outcome stays "not initialised" (no update made).
+  EXPECT_EQ(h.addFrame(linesAt(0.02, -1.2, 0.0), true).cycle.attitude,
+            estimation::Outcome::kNotInitialized);
+}
+
+TEST(HorizontalEstimator, AFrameUsesTheNewestSampleStampedImuDelayBeforeIt) {
+  estimation::HorizontalCycleParams c;
+  c.imu_delay_s = 0.02;
+  HorizontalEstimator h(trackerNoise(), c);
+  h.addImu(hoverImu(0.000));
+  h.addImu(hoverImu(0.016));
+  h.addImu(hoverImu(0.033));  // younger than 0.02 s at the frame of 0.050
+  h.addFrame(linesAt(0.050, -1.2, 0.0), true);
+  EXPECT_DOUBLE_EQ(h.frameImu().stamp_s, 0.016);
+  EXPECT_EQ(h.counters().frames_with_recent_imu, 0u);
+  // With no sample old enough, the oldest kept one is used, and that is counted.
+  HorizontalEstimator young(trackerNoise(), c);
+  young.addImu(hoverImu(0.045));
+  young.addImu(hoverImu(0.049));
+  young.addFrame(linesAt(0.050, -1.2, 0.0), true);
+  EXPECT_DOUBLE_EQ(young.frameImu().stamp_s, 0.045);
+  EXPECT_EQ(young.counters().frames_with_recent_imu, 1u);
+  // imu_delay_s 0: the newest sample received, whatever its stamp.
+  c.imu_delay_s = 0.0;
+  HorizontalEstimator newest(trackerNoise(), c);
+  newest.addImu(hoverImu(0.016));
+  newest.addImu(hoverImu(0.049));
+  newest.addFrame(linesAt(0.050, -1.2, 0.0), true);
+  EXPECT_DOUBLE_EQ(newest.frameImu().stamp_s, 0.049);
+}
+
+// The property that makes a replay reproduce the flight: a sample stamped within imu_delay_s of
+// a frame may reach the filter before or after that frame's lines, and the estimates are the
+// same to the last bit either way.
+TEST(HorizontalEstimator, EstimatesDoNotDependOnWhetherTheImuOrTheLinesArrivedFirst) {
+  estimation::HorizontalCycleParams c;
+  c.imu_delay_s = 0.02;
+  HorizontalEstimator early(trackerNoise(), c), late(trackerNoise(), c);
+  std::vector<double> imu_stamps, frame_stamps;
+  for (int k = 0; k < 100; ++k) imu_stamps.push_back(0.0164 * k);  // 61 Hz
+  for (int k = 3; k < 160; ++k) frame_stamps.push_back(0.01 * k);  // 100 Hz
+  std::size_t i_early = 0, i_late = 0;
+  int compared = 0;
+  for (double tf : frame_stamps) {
+    // "early": every sample stamped before the frame has arrived. "late": samples stamped in
+    // the last 15 ms before the frame arrive after its lines (a D frame's wire time).
+    while (i_early < imu_stamps.size() && imu_stamps[i_early] <= tf) {
+      early.addImu(hoverImu(imu_stamps[i_early], 0.01 * std::sin(imu_stamps[i_early])));
+      ++i_early;
+    }
+    while (i_late < imu_stamps.size() && imu_stamps[i_late] <= tf - 0.015) {
+      late.addImu(hoverImu(imu_stamps[i_late], 0.01 * std::sin(imu_stamps[i_late])));
+      ++i_late;
+    }
+    const double x = -1.2 + 0.05 * std::sin(tf);
+    const auto a = early.addFrame(linesAt(tf, x, 0.0), true);
+    const auto b = late.addFrame(linesAt(tf, x, 0.0), true);
+    ASSERT_EQ(a.outcome, b.outcome) << "frame " << tf;
+    ASSERT_EQ(early.frameImu().stamp_s, late.frameImu().stamp_s) << "frame " << tf;
+    ASSERT_EQ(early.filter().state(), late.filter().state()) << "frame " << tf;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 157);
+  // With imu_delay_s 0 the same two arrival orders give different estimates: the test can fail.
+  c.imu_delay_s = 0.0;
+  HorizontalEstimator e0(trackerNoise(), c), l0(trackerNoise(), c);
+  i_early = i_late = 0;
+  bool differed = false;
+  for (double tf : frame_stamps) {
+    while (i_early < imu_stamps.size() && imu_stamps[i_early] <= tf) {
+      e0.addImu(hoverImu(imu_stamps[i_early], 0.01 * std::sin(imu_stamps[i_early])));
+      ++i_early;
+    }
+    while (i_late < imu_stamps.size() && imu_stamps[i_late] <= tf - 0.015) {
+      l0.addImu(hoverImu(imu_stamps[i_late], 0.01 * std::sin(imu_stamps[i_late])));
+      ++i_late;
+    }
+    e0.addFrame(linesAt(tf, -1.2, 0.0), true);
+    l0.addFrame(linesAt(tf, -1.2, 0.0), true);
+    differed |= !(e0.filter().state() == l0.filter().state());
+  }
+  EXPECT_TRUE(differed);
+}
+
+TEST(AltitudeEstimator, AnEchoBeforeAnyImuIsRefusedAndTheFirstGoodOneStarts) {
+  AltitudeEstimator a;
+  // No attitude yet to correct the tilt with: counted, not used.
+  EXPECT_TRUE(a.addSonar(0.0, 0.6).empty());
+  EXPECT_EQ(a.counters().echoes_without_imu, 1u);
+  EXPECT_FALSE(a.filter().initialized());
+  // IMU samples alone do not start it.
+  EXPECT_TRUE(a.addImu(hoverImu(0.01)).empty());
+  const auto u = a.addSonar(0.01, 0.6);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_TRUE(u[0].initialized);
+  EXPECT_NEAR(u[0].x[0], -0.6, 1e-9);  // z down: height 0.6 m
+  EXPECT_EQ(a.counters().initialisations, 1u);
+}
+
+// The bridge publishes a FlightCtrl frame's IMU sample and its echo on two topics with one
+// stamp: whichever arrives first, the filter predicts first and corrects second.
+TEST(AltitudeEstimator, TheEchoOfAnImuSamplesInstantGivesTheSameStateInEitherArrivalOrder) {
+  AltitudeEstimator imu_first, echo_first;
+  for (AltitudeEstimator* a : {&imu_first, &echo_first}) {
+    a->addImu(hoverImu(0.0));
+    a->addSonar(0.0, 0.60);
+  }
+  std::size_t updates_a = 0, updates_b = 0;
+  for (int k = 1; k <= 200; ++k) {
+    const double t = 0.0164 * k;
+    // Climbing and sinking: height 0.6 + 0.01 sin(3t), so the vertical acceleration (z down)
+    // is 0.09 sin(3t) and the specific force along body z -g plus that.
+    estimation::ImuSample s = hoverImu(t);
+    s.specific_force_mps2.z() += 0.09 * std::sin(3.0 * t);
+    const double range = 0.60 + 0.01 * std::sin(3.0 * t);
+    updates_a += imu_first.addImu(s).size();
+    if (k % 3 == 0) updates_a += imu_first.addSonar(t, range).size();
+    if (k % 3 == 0) updates_b += echo_first.addSonar(t, range).size();  // held for its sample
+    updates_b += echo_first.addImu(s).size();
+    ASSERT_EQ(imu_first.filter().state(), echo_first.filter().state()) << "k " << k;
+    ASSERT_EQ(imu_first.filter().covariance(), echo_first.filter().covariance()) << "k " << k;
+  }
+  EXPECT_EQ(updates_a, updates_b);
+  EXPECT_EQ(updates_a, 200u + 66u);  // every prediction and every echo
+  EXPECT_EQ(echo_first.counters().echoes_held, 66u);
+  EXPECT_EQ(imu_first.counters().echoes_held, 0u);
+}
+
+// Why the order is enforced: the bare KF fed the two orders ends in different states.
+TEST(AltitudeEstimator, TheBareFilterDependsOnTheArrivalOrder) {
+  estimation::AltitudeKf imu_first, echo_first;
+  for (estimation::AltitudeKf* kf : {&imu_first, &echo_first}) {
+    kf->initializeFromSonar(0.0, 0.6, 0.0, 0.0);
+    kf->predict(0.0, hoverImu(0.0), 0.0, 0.0);
+  }
+  estimation::ImuSample s = hoverImu(0.0164);
+  s.specific_force_mps2.z() += 0.5;
+  imu_first.predict(s.stamp_s, s, 0.0, 0.0);
+  imu_first.updateSonar(s.stamp_s, 0.6, 0.0, 0.0);
+  echo_first.updateSonar(s.stamp_s, 0.6, 0.0, 0.0);
+  echo_first.predict(s.stamp_s, s, 0.0, 0.0);
+  EXPECT_GT(std::abs(imu_first.state()[1] - echo_first.state()[1]), 1e-4);
+}
+
+TEST(AltitudeEstimator, EchoesHeldForAnImuThatStoppedAreBoundedAndCounted) {
+  AltitudeEstimator a;
+  a.addImu(hoverImu(0.0));
+  a.addSonar(0.0, 0.6);
+  // The IMU stops; echoes keep coming, newer than its last sample.
+  for (int k = 1; k <= 20; ++k) EXPECT_TRUE(a.addSonar(0.05 * k, 0.6).empty());
+  EXPECT_EQ(a.counters().echoes_held, 20u);
+  EXPECT_EQ(a.counters().echoes_dropped, 20u - AltitudeEstimator::kMaxHeldEchoes);
+}
+
+TEST(AltitudeEstimator, AGapTooLongToPredictOverRestartsAtTheNextEcho) {
+  AltitudeEstimator a;
+  a.addImu(hoverImu(0.0));
+  a.addSonar(0.0, 0.6);
+  ASSERT_TRUE(a.filter().initialized());
+  // 1 s without IMU (max_predict_dt_s 0.5): not integrated over.
+  EXPECT_TRUE(a.addImu(hoverImu(1.0)).empty());
+  EXPECT_FALSE(a.filter().initialized());
+  EXPECT_EQ(a.counters().restarts_after_gap, 1u);
+  const auto u = a.addSonar(1.0, 0.8);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_TRUE(u[0].initialized);
+  EXPECT_NEAR(-a.filter().state()[0], 0.8, 1e-9);
+}
+
+TEST(AltitudeEstimator, NonFiniteInputsNeverReachTheState) {
+  AltitudeEstimator a;
+  a.addImu(hoverImu(0.0));
+  a.addSonar(0.0, 0.6);
+  estimation::ImuSample bad = hoverImu(0.02);
+  bad.specific_force_mps2.z() = std::nan("");
+  a.addImu(bad);  // refused by the KF's gate or as non-finite
+  a.addSonar(0.02, std::nan(""));
+  EXPECT_TRUE(a.filter().state().allFinite());
+  EXPECT_TRUE(a.filter().covariance().allFinite());
+  EXPECT_GE(a.filter().sonarCounters().count(estimation::Outcome::kNonFinite), 1u);
+}
