@@ -9,6 +9,7 @@
 
 #include "pole_quad/evaluation/flight_evaluation.h"
 #include "pole_quad/evaluation/flight_replayer.h"
+#include "pole_quad/geometry/frame_conventions.h"
 #include "pole_quad/geometry/rotations.h"
 #include "pole_quad/sim/closed_loop_sim.h"
 #include "pole_quad/sim/pole_renderer.h"
@@ -89,7 +90,7 @@ void BM_ViconAlignment60s(benchmark::State& state) {
   ev::FlightLog log;
   std::mt19937 rng(1);
   std::normal_distribution<double> n(0.0, 0.01);
-  const Eigen::Matrix3d S = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  const Eigen::Matrix3d S = pole_quad::geometry::paperToRep();
   const Eigen::Matrix3d R = S * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (int k = 0; k < 6000; ++k) {
     const double t = k * 0.01;

@@ -24,6 +24,7 @@
 #include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_log.h"
 #include "pole_quad/evaluation/vicon_alignment.h"
+#include "pole_quad/geometry/frame_conventions.h"
 
 namespace pole_quad {
 namespace tools {
@@ -47,11 +48,6 @@ inline std::string bareTopic(const std::string& t) {
 }
 
 namespace detail {
-
-inline const Eigen::Matrix3d& paperFromRep() {
-  static const Eigen::Matrix3d s = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-  return s;
-}
 
 template <int N>
 bool fillState(const FilterState& m, Eigen::Matrix<double, N, 1>* x,
@@ -193,10 +189,9 @@ inline bool readFlightBag(const std::string& path, const FlightBagTopics& topics
                                 m->twist.twist.linear.z);
         evaluation::TruthSample s;
         s.t = m->header.stamp.toSec();
-        s.position_m = detail::paperFromRep() * p;
-        s.velocity_mps = detail::paperFromRep() * (pole_r_base * v);
-        const Eigen::Vector2d rp =
-            evaluation::rollPitchOf(detail::paperFromRep() * pole_r_base * detail::paperFromRep());
+        s.position_m = geometry::vectorToPaper(p);
+        s.velocity_mps = geometry::vectorToPaper(pole_r_base * v);
+        const Eigen::Vector2d rp = evaluation::rollPitchOf(geometry::rotationToPaper(pole_r_base));
         s.roll_rad = rp[0];
         s.pitch_rad = rp[1];
         log->ground_truth.push_back(s);
@@ -209,7 +204,7 @@ inline bool readFlightBag(const std::string& path, const FlightBagTopics& topics
         // A set-point takes effect when it is sent; an unstamped one (stamp 0) at record time.
         s.t = m->header.stamp.isZero() ? mi.getTime().toSec() : m->header.stamp.toSec();
         if (m->header.frame_id == topics.pole_frame) {
-          s.position_m = detail::paperFromRep() * p;
+          s.position_m = geometry::vectorToPaper(p);
         } else if (m->header.frame_id == topics.paper_frame) {
           s.position_m = p;
         } else {

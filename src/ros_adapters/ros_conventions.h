@@ -1,7 +1,8 @@
-// The one place where the paper's frames meet ROS's: the paper's world W and body B are
+// Where the paper's frames meet ROS's messages: the paper's world W and body B are
 // z-down (eq. 1, W origin on the pole axis, B x forward / y right / z down); REP-103 wants
 // z-up frames (x forward / y left / z up). The two are related by a rotation of pi about x,
-// S = Rx(pi) = diag(1, -1, -1), its own inverse. Every nodelet converts through here.
+// S = Rx(pi) = diag(1, -1, -1), its own inverse (geometry/frame_conventions.h). Every nodelet
+// converts through here.
 //
 // Frames published (REP-105 style, the pole frame playing "odom"/"map"): "pole" = W turned
 // by S (x towards the pole's side the vehicle faces, z up, origin on the pole axis at the
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "pole_quad/estimation/imu_sample.h"
+#include "pole_quad/geometry/frame_conventions.h"
 #include "pole_quad/geometry/rotations.h"
 
 namespace pole_quad {
@@ -52,33 +54,16 @@ inline bool readImuFrameParam(const ros::NodeHandle& pnh, ImuFrame* frame, std::
   return parseImuFrame(*name, frame);
 }
 
-// S = Rx(pi), exact (no cos(pi) round-off).
-inline Eigen::Matrix3d paperToRep() { return Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal(); }
-
-// A vector (position, velocity, rate, force) between the z-down and z-up versions of the
-// same frame; the same map both ways.
-inline Eigen::Vector3d vectorToRep(const Eigen::Vector3d& v) { return paperToRep() * v; }
-inline Eigen::Vector3d vectorToPaper(const Eigen::Vector3d& v) { return paperToRep() * v; }
-
-// aRb between the z-down pair (W, B) and the z-up pair (pole, base_link): S R S.
-inline Eigen::Matrix3d rotationToRep(const Eigen::Matrix3d& r) {
-  return paperToRep() * r * paperToRep();
-}
-inline Eigen::Matrix3d rotationToPaper(const Eigen::Matrix3d& r) { return rotationToRep(r); }
-
-// A covariance of a 3-vector: S P S.
-inline Eigen::Matrix3d covarianceToRep(const Eigen::Matrix3d& p) {
-  return paperToRep() * p * paperToRep();
-}
-
-// Inverse of eq. 1 (WRB = Rx(roll) Ry(pitch) Rz(yaw)): (roll, pitch, yaw) with pitch in
-// [-pi/2, pi/2]. From the entries R02 = sin(pitch), R12 = -sin(roll) cos(pitch),
-// R22 = cos(roll) cos(pitch), R01 = -cos(pitch) sin(yaw), R00 = cos(pitch) cos(yaw).
-inline Eigen::Vector3d eulerFromWorldFromBody(const Eigen::Matrix3d& r) {
-  const double s = std::max(-1.0, std::min(1.0, r(0, 2)));
-  return Eigen::Vector3d(std::atan2(-r(1, 2), r(2, 2)), std::asin(s),
-                         std::atan2(-r(0, 1), r(0, 0)));
-}
+// S and eq. 1's inverse are defined once, in the core (geometry/frame_conventions.h), so the
+// nodelets, the simulators and the evaluator cannot disagree about them.
+using geometry::covarianceToPaper;
+using geometry::covarianceToRep;
+using geometry::eulerFromWorldFromBody;
+using geometry::paperToRep;
+using geometry::rotationToPaper;
+using geometry::rotationToRep;
+using geometry::vectorToPaper;
+using geometry::vectorToRep;
 
 // sensor_msgs/Imu -> the estimators' ImuSample (paper B, specific force, attitude of eq. 1).
 // False, with *out untouched, when the message has a non-finite or zero-norm orientation,

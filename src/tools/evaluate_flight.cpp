@@ -21,6 +21,7 @@
 
 #include "pole_quad/evaluation/flight_evaluation.h"
 #include "pole_quad/evaluation/report_writer.h"
+#include "pole_quad/geometry/frame_conventions.h"
 #include "ros_adapters/flight_bag.h"
 
 namespace po = boost::program_options;
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
       std::cerr << "evaluate_flight: --vicon-to-pole wants x,y,z,yaw_deg\n";
       return 1;
     }
-    const Eigen::Matrix3d s = Eigen::Vector3d(1, -1, -1).asDiagonal();
+    const Eigen::Matrix3d s = pole_quad::geometry::paperToRep();  // W = S pole
     const Eigen::Matrix3d rz =
         Eigen::AngleAxisd(v[3] * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     params.alignment.estimate_transform = false;

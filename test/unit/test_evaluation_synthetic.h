@@ -9,6 +9,7 @@
 #include <random>
 
 #include "pole_quad/evaluation/flight_log.h"
+#include "pole_quad/geometry/frame_conventions.h"
 #include "pole_quad/geometry/rotations.h"
 
 namespace pole_quad {
@@ -51,12 +52,12 @@ inline Truth truthAt(const Config& c, double t) {
   return tr;
 }
 
-inline Eigen::Matrix3d S() { return Eigen::Vector3d(1, -1, -1).asDiagonal(); }
 // W R vicon = S Rz(yaw)^T, W T = -S Rz(yaw)^T pole_in_vicon.
 inline Eigen::Matrix3d worldFromVicon(const Config& c) {
-  return S() * Eigen::AngleAxisd(c.yaw_vicon_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
-                   .toRotationMatrix()
-                   .transpose();
+  return geometry::paperToRep() *
+         Eigen::AngleAxisd(c.yaw_vicon_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
+             .toRotationMatrix()
+             .transpose();
 }
 inline Eigen::Vector3d worldTranslation(const Config& c) {
   return -worldFromVicon(c) * c.pole_in_vicon_m;
@@ -107,7 +108,7 @@ inline FlightLog make(const Config& c) {
     const double t = (k + 0.55) / c.vicon_rate_hz;  // Vicon's clock is not the camera's
     const Truth tr = truthAt(c, t);
     const Eigen::Matrix3d wrb = geometry::worldFromBody(tr.roll, tr.pitch, 0.0);
-    const Eigen::Matrix3d M = R.transpose() * wrb * S();
+    const Eigen::Matrix3d M = R.transpose() * wrb * geometry::paperToRep();  // marker = FLU
     PoseSample v;
     v.t = c.start_s + t + c.vicon_latency_s;
     v.position_m = R.transpose() * (tr.p - T) - M * c.marker_offset_m;

@@ -59,13 +59,14 @@ void writeBag(const std::string& path, const syn::Config& c, const BagOptions& o
     if (o.ground_truth) {
       const syn::Truth tr = syn::truthAt(c, h.t - c.start_s);
       const Eigen::Matrix3d wrb = pole_quad::geometry::worldFromBody(tr.roll, tr.pitch, 0.0);
-      const Eigen::Matrix3d pole_r_base = syn::S() * wrb * syn::S();
+      const Eigen::Matrix3d pole_r_base = pole_quad::geometry::rotationToRep(wrb);
       const Eigen::Quaterniond q(pole_r_base);
       nav_msgs::Odometry g;
       g.header.stamp = m.header.stamp;
       g.header.frame_id = "pole";
       g.child_frame_id = "base_link";
-      const Eigen::Vector3d p = syn::S() * tr.p, v = pole_r_base.transpose() * (syn::S() * tr.v);
+      const Eigen::Vector3d p = pole_quad::geometry::vectorToRep(tr.p),
+                            v = pole_r_base.transpose() * pole_quad::geometry::vectorToRep(tr.v);
       g.pose.pose.position.x = p.x();
       g.pose.pose.position.y = p.y();
       g.pose.pose.position.z = p.z();

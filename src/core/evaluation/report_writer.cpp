@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <sstream>
 
+#include "pole_quad/geometry/frame_conventions.h"
 #include "pole_quad/sim/time_series_plot.h"
 
 namespace pole_quad {
@@ -96,15 +97,13 @@ std::vector<ReportRow> reportRows(const std::vector<FlightEvaluation>& f) {
   // The pole frame (REP-103, z up) in the Vicon world, as sil_simulator and
   // --vicon-to-pole state it: p_vicon = Rz(yaw) p_pole + c, with W = S pole.
   auto poleYaw = [](const FlightEvaluation& e) {
-    const Eigen::Matrix3d pole_r_vicon =
-        Eigen::Vector3d(1, -1, -1).asDiagonal() * e.alignment.rotation;
-    return std::atan2(pole_r_vicon(0, 1), pole_r_vicon(0, 0));
+    // pole R vicon = Rz(yaw)^T = Rz(-yaw).
+    const Eigen::Matrix3d pole_r_vicon = geometry::paperToRep() * e.alignment.rotation;
+    return -geometry::eulerFromWorldFromBody(pole_r_vicon).z();
   };
   auto poleInVicon = [](const FlightEvaluation& e) -> Eigen::Vector3d {
-    const Eigen::Matrix3d pole_r_vicon =
-        Eigen::Vector3d(1, -1, -1).asDiagonal() * e.alignment.rotation;
-    return -pole_r_vicon.transpose() *
-           (Eigen::Vector3d(1, -1, -1).asDiagonal() * e.alignment.translation_m);
+    const Eigen::Matrix3d pole_r_vicon = geometry::paperToRep() * e.alignment.rotation;
+    return -pole_r_vicon.transpose() * geometry::vectorToRep(e.alignment.translation_m);
   };
   add("alignment", "pole_yaw_in_vicon", "deg",
       [=](const FlightEvaluation& e) { return aligned(e) ? kDeg * poleYaw(e) : nan; });

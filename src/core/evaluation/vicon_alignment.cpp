@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "pole_quad/evaluation/time_series.h"
+#include "pole_quad/geometry/frame_conventions.h"
 #include "pole_quad/geometry/rotations.h"
 
 namespace pole_quad {
@@ -14,11 +15,8 @@ namespace evaluation {
 
 namespace {
 
-// FLU (marker, REP-103 base_link) -> FRD (the paper's B): a rotation of pi about x.
-const Eigen::Matrix3d& fluFromFrd() {
-  static const Eigen::Matrix3d s = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
-  return s;
-}
+// FRD (the paper's B) -> FLU (marker, REP-103 base_link): S, a rotation of pi about x.
+Eigen::Matrix3d fluFromFrd() { return geometry::paperToRep(); }
 
 // The nearest rotation to a 3x3 matrix (chordal mean of a sum of rotations).
 Eigen::Matrix3d projectToRotation(const Eigen::Matrix3d& m) {
@@ -152,10 +150,7 @@ double secondExtent(const std::vector<EstimatePose>& est) {
 }  // namespace
 
 Eigen::Vector2d rollPitchOf(const Eigen::Matrix3d& r) {
-  // Eq. 1, W R B = Rx(roll) Ry(pitch) Rz(yaw): R02 = sin(pitch), R12 = -sin(roll) cos(pitch),
-  // R22 = cos(roll) cos(pitch).
-  const double s = std::max(-1.0, std::min(1.0, r(0, 2)));
-  return Eigen::Vector2d(std::atan2(-r(1, 2), r(2, 2)), std::asin(s));
+  return geometry::eulerFromWorldFromBody(r).head<2>();
 }
 
 bool interpolatePose(const std::vector<PoseSample>& vicon, const std::vector<double>& stamps,

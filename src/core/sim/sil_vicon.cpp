@@ -1,15 +1,10 @@
 #include "pole_quad/sim/sil_vicon.h"
 
+#include "pole_quad/geometry/frame_conventions.h"
 #include "pole_quad/geometry/rotations.h"
 
 namespace pole_quad {
 namespace sim {
-
-namespace {
-// The paper's z-down frames to REP-103's z-up ones: S = Rx(pi) = diag(1, -1, -1). The ROS
-// side has the same map in nodelets/ros_conventions.h, which the core cannot include (ROS).
-Eigen::Matrix3d paperToRep() { return Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal(); }
-}  // namespace
 
 SilVicon::SilVicon(const ViconParams& params, std::uint32_t seed) : p_(params), rng_(seed) {}
 
@@ -21,10 +16,10 @@ Eigen::Isometry3d SilVicon::viconFromPole() const {
 }
 
 Eigen::Isometry3d SilVicon::poleFromBase(const PlantState& s) {
-  const Eigen::Matrix3d S = paperToRep();
+  // The ROS frames (pole, base_link) of the paper's (W, B), as the nodelets publish them.
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = S * geometry::worldFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad) * S;
-  t.translation() = S * s.position_m;
+  t.linear() = geometry::rotationToRep(geometry::worldFromBody(s.roll_rad, s.pitch_rad, s.yaw_rad));
+  t.translation() = geometry::vectorToRep(s.position_m);
   return t;
 }
 
@@ -39,7 +34,7 @@ Eigen::Vector3d SilVicon::paperPositionFromVicon(const Eigen::Isometry3d& vicon_
   marker_from_base.translation() = -p_.marker_in_body_m;
   const Eigen::Isometry3d pole_from_base =
       viconFromPole().inverse() * vicon_from_marker * marker_from_base;
-  return paperToRep() * pole_from_base.translation();
+  return geometry::vectorToPaper(pole_from_base.translation());
 }
 
 void SilVicon::observe(double t_s, const PlantState& s) {
