@@ -27,12 +27,17 @@ namespace mk = pole_quad::mikrokopter;
 
 namespace {
 
-int usage() {
-  std::fprintf(stderr,
+void printUsage(std::FILE* f) {
+  std::fprintf(f,
                "usage: mk_tool encode ADDRESS COMMAND [HEXPAYLOAD]\n"
                "       mk_tool decode FRAME\n"
                "       mk_tool monitor --device DEV [--baud B] [--request-debug N] "
                "[--duration S]\n");
+}
+
+// A usage error: the usage on stderr, exit status 2.
+int usage() {
+  printUsage(stderr);
   return 2;
 }
 
@@ -223,6 +228,13 @@ int monitor(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Help is not an error, wherever it is asked for (no frame or option value is "-h").
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
+      printUsage(stdout);
+      return 0;
+    }
+  }
   if (argc < 2) return usage();
   const std::string cmd = argv[1];
   if (cmd == "encode") return encode(argc, argv);

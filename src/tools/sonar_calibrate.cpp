@@ -149,9 +149,13 @@ int main(int argc, char** argv) {
     std::cerr << "sonar_calibrate: " << e.what() << "\n" << opts;
     return 2;
   }
-  if (vm.count("help") || (vm.count("csv") == 0) == (vm.count("bag") == 0)) {
-    std::cerr << opts << "give exactly one of --csv or --bag\n";
-    return vm.count("help") ? 0 : 2;
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  if ((vm.count("csv") == 0) == (vm.count("bag") == 0)) {
+    std::cerr << "sonar_calibrate: give exactly one of --csv or --bag\n" << opts;
+    return 2;
   }
   std::vector<double> raw, truth;
   std::string error;

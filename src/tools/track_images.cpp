@@ -26,11 +26,16 @@ using namespace pole_quad;
 
 namespace {
 
+void printUsage(std::ostream& os) {
+  os << "usage: track_images --images PATTERN [--camera-info FILE.yaml] "
+        "[--backend ransac|visp] --out lines.csv [--overlay DIR]\n"
+     << "       track_images --synthetic N [--backend ransac|visp] [--out lines.csv]\n";
+}
+
+// A usage error: the reason and the usage on stderr, exit status 2.
 int usage(const char* msg) {
-  std::cerr << "error: " << msg << "\n"
-            << "usage: track_images --images PATTERN [--camera-info FILE.yaml] "
-               "[--backend ransac|visp] --out lines.csv [--overlay DIR]\n"
-            << "       track_images --synthetic N [--backend ransac|visp] [--out lines.csv]\n";
+  std::cerr << "error: " << msg << "\n";
+  printUsage(std::cerr);
   return 2;
 }
 
@@ -136,7 +141,7 @@ int main(int argc, char** argv) {
     else if (a == "--synthetic")
       synthetic = std::atoi(next("--synthetic").c_str());
     else if (a == "-h" || a == "--help")
-      return usage("help requested"), 0;
+      return printUsage(std::cout), 0;
     else
       return usage(("unknown argument " + a).c_str());
   }
