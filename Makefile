@@ -1,13 +1,30 @@
 # Entry points of pole_quad (see README.md). The catkin workspace lives in $(WS), with
 # this repository linked as $(WS)/src/pole_quad; several workspaces can coexist
-# (make test WS=.ws_other) so that parallel builds do not trample each other.
+# (make test WS=../other_ws) so that parallel builds do not trample each other.
+# Every workspace sits outside the checkout, by default beside it ($(ROOT)_ws, e.g.
+# ~/pole_quad -> ~/pole_quad_ws): rosrun searches the package directory with `find -L`, so a
+# workspace inside it, whose src/pole_quad links back to the checkout, makes every rosrun
+# print "File system loop detected" and, with a second workspace, find each tool twice
+# ("non-unique executable").
 SHELL := /bin/bash
 .SHELLFLAGS := -eo pipefail -c
-WS ?= .catkin_ws
+ROOT := $(abspath .)
+WS ?= $(ROOT)_ws
+SANITIZE_WS ?= $(ROOT)_ws_sanitize
 JOBS ?= 2
 BUILD_TYPE ?= Release
-ROOT := $(abspath .)
 WS_ABS := $(abspath $(WS))
+SAN_WS := $(abspath $(SANITIZE_WS))
+# Refuse a workspace in the source tree (see above) before anything is built into it.
+inside_root = $(filter $(ROOT)/%,$(1)/)
+ifneq ($(call inside_root,$(WS_ABS)),)
+$(error WS=$(WS) is inside the source tree $(ROOT): rosrun would loop through it; put the \
+  workspace outside, e.g. the default $(ROOT)_ws)
+endif
+ifneq ($(call inside_root,$(SAN_WS)),)
+$(error SANITIZE_WS=$(SANITIZE_WS) is inside the source tree $(ROOT); the default is \
+  $(ROOT)_ws_sanitize)
+endif
 # The ROS tools use /usr/bin/python3; a pyenv python3 earlier on PATH breaks catkin's generators.
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 export ROS_HOME ?= $(WS_ABS)/ros_home
@@ -40,6 +57,7 @@ test: build
 	@mkdir -p $(WS_ABS)/build/test_results/pole_quad
 	@/usr/bin/python3 $(ROOT)/scripts/catkin_lint_junit $(WS_ABS)/src $(WS_ABS)/build/test_results/pole_quad/lint-catkin_lint.xml
 	@/usr/bin/python3 $(ROOT)/scripts/check_install $(WS_ABS)/build/pole_quad $(WS_ABS)/build/test_results/pole_quad/install-space.xml
+	@/usr/bin/python3 $(ROOT)/scripts/check_rosrun $(WS_ABS) $(WS_ABS)/build/test_results/pole_quad/rosrun-tools.xml
 	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(WS_ABS)/build/test_results
 
 bench: build
@@ -61,35 +79,36 @@ demo: build
 	@echo "  fig6/ and hover/ (offline simulator: metrics.json, PNG figures)"
 
 # The whole suite built with AddressSanitizer and UndefinedBehaviorSanitizer in its own
-# workspace (.ws_sanitize). Every process writes its reports to .ws_sanitize/sanitizer_logs/
+# workspace ($(SANITIZE_WS), default $(ROOT)_ws_sanitize). Every process writes its reports to
+# $(SANITIZE_WS)/sanitizer_logs/
 # (log_path), also the nodelet managers and simulators that rostest does not judge;
 # scripts/sanitizer_reports turns them into two test cases: no report in pole_quad's code, and
 # none from upstream code other than the reviewed ones it lists. Any other report fails the run.
 # The SIL flights' timeouts are doubled (POLE_QUAD_TEST_TIME_SCALE=2): the instrumented stack
 # runs 2-3x slower; their accuracy bounds stay.
 SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-SANITIZE_LOGS := $(ROOT)/.ws_sanitize/sanitizer_logs
+SANITIZE_LOGS := $(SAN_WS)/sanitizer_logs
 sanitize: deps
-	@mkdir -p $(ROOT)/.ws_sanitize/src
-	@[ -L $(ROOT)/.ws_sanitize/src/pole_quad ] || ln -sfn $(ROOT) $(ROOT)/.ws_sanitize/src/pole_quad
-	@rm -rf $(ROOT)/.ws_sanitize/build/test_results
-	cd $(ROOT)/.ws_sanitize && catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	@mkdir -p $(SAN_WS)/src
+	@[ -L $(SAN_WS)/src/pole_quad ] || ln -sfn $(ROOT) $(SAN_WS)/src/pole_quad
+	@rm -rf $(SAN_WS)/build/test_results
+	cd $(SAN_WS) && catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" \
 	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SANITIZE_FLAGS)" -j$(JOBS) all tests
 	# The nodelet manager (/usr/lib/nodelet/nodelet) is not instrumented: preload the
 	# sanitizer runtimes so that it can load the instrumented plugin library.
-	@rm -rf $(SANITIZE_LOGS) $(ROOT)/.ws_sanitize/ros_home/log && mkdir -p $(SANITIZE_LOGS)
-	cd $(ROOT)/.ws_sanitize && ROS_HOME=$(ROOT)/.ws_sanitize/ros_home \
-	  ROS_LOG_DIR=$(ROOT)/.ws_sanitize/ros_home/log POLE_QUAD_TEST_TIME_SCALE=2 \
+	@rm -rf $(SANITIZE_LOGS) $(SAN_WS)/ros_home/log && mkdir -p $(SANITIZE_LOGS)
+	cd $(SAN_WS) && ROS_HOME=$(SAN_WS)/ros_home \
+	  ROS_LOG_DIR=$(SAN_WS)/ros_home/log POLE_QUAD_TEST_TIME_SCALE=2 \
 	  ASAN_OPTIONS=detect_leaks=0:log_path=$(SANITIZE_LOGS)/asan \
 	  UBSAN_OPTIONS=print_stacktrace=1:log_path=$(SANITIZE_LOGS)/ubsan \
 	  LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libubsan.so)" \
-	  catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo -j1 run_tests > $(ROOT)/.ws_sanitize/run_tests.log 2>&1 || true
-	@mkdir -p $(ROOT)/.ws_sanitize/build/test_results/pole_quad
+	  catkin_make -DCMAKE_BUILD_TYPE=RelWithDebInfo -j1 run_tests > $(SAN_WS)/run_tests.log 2>&1 || true
+	@mkdir -p $(SAN_WS)/build/test_results/pole_quad
 	@/usr/bin/python3 $(ROOT)/scripts/sanitizer_reports \
-	  $(ROOT)/.ws_sanitize/build/test_results/pole_quad/sanitizer-reports.xml $(SANITIZE_LOGS) \
-	  $(ROOT)/.ws_sanitize/run_tests.log $(ROOT)/.ws_sanitize/ros_home/log
-	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(ROOT)/.ws_sanitize/build/test_results
+	  $(SAN_WS)/build/test_results/pole_quad/sanitizer-reports.xml $(SANITIZE_LOGS) \
+	  $(SAN_WS)/run_tests.log $(SAN_WS)/ros_home/log
+	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(SAN_WS)/build/test_results
 
 lint: workspace
 	cd $(WS_ABS)/src && catkin_lint -W2 pole_quad

@@ -2,7 +2,7 @@
 # Records the regression bags of bags/README.md from the software-in-the-loop simulator
 # (launch/sim.launch) with launch/record.launch, each on its own ROS master port so that it
 # does not disturb other simulations on the machine.
-#   bags/record_bags.sh WS [NAME...]     (WS: a built catkin workspace, e.g. .ws_eval)
+#   bags/record_bags.sh WS [NAME...]     (WS: a built catkin workspace, e.g. ../pole_quad_ws)
 # NAMEs: hover_30hz hover_60hz hover_100hz demo_mission lost_vision images_100hz (default all)
 set -eo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
