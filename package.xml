@@ -42,13 +42,31 @@
   <depend>roslib</depend>  <!-- replay_flight finds config/ with ros::package -->
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
-  <depend>visp</depend>
+  <!-- visp (ViSP's moving-edge tracker) is optional: CMakeLists.txt finds it QUIET and builds
+       the "visp" tracker backend only when it is there; the default backend (ransac) and every
+       test run without it. Install it (rosdep key visp) to use tracker_backend:=visp. -->
   <depend>boost</depend>
   <depend>yaml-cpp</depend>  <!-- the calibration-file check in the core -->
+
+  <!-- roslaunch runs the launch files; the installed scripts call roslaunch (run_demo,
+       long_flight, record_bags.sh), rostopic and rosparam (record_bags.sh). -->
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rostopic</exec_depend>
+  <exec_depend>rosparam</exec_depend>
+  <!-- The ground-station side: sim.launch starts rviz with rviz:=true, vehicle.launch starts
+       rviz and joy_node on the ground station (ground_station:=HOST). Neither is needed to
+       build or test. joy is not packaged in Debian 12: a Debian ground station builds it from
+       source or runs vehicle.launch with joy:=false. -->
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>joy</exec_depend>
+  <!-- demo_report and long_flight_summary (rosbag's Python API comes with rosbag). -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>  <!-- roslaunch_add_file_check -->
   <test_depend>gtest</test_depend>
+  <test_depend>rosbash</test_depend>  <!-- scripts/check_rosrun runs every tool with rosrun -->
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

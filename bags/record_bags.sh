@@ -43,7 +43,7 @@ record() {  # name camera_rate seed mission images record_s [fault_at_s fault]
     sleep "$record_s"  # the pilot's hover only
   else
     rosparam load "$HERE/missions/$mission.yaml" /mission
-    # Not rosrun: other workspaces linked under the source tree make its lookup ambiguous.
+    # WS's own binary, named by path: the bags must come from the workspace given.
     "$WS/devel/lib/pole_quad/mission" __name:=mission > "$OUT/.$name.mission.log" 2>&1 &
     local mis=$!
     if [ -n "$fault" ]; then
