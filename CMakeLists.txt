@@ -101,7 +101,7 @@ install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINAT
 # The sample footage that camera_file.launch plays by default (616 kB), at the same relative path.
 install(DIRECTORY test/data/camera DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/data)
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-# The demo, the long flight and their reports (README), and the regression-bag recorder.
+# The demo, the long flight and their reports (docs/simulators.md), and the regression-bag recorder.
 install(PROGRAMS bags/record_bags.sh scripts/long_flight scripts/run_demo
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/demo_report scripts/long_flight_summary
@@ -162,7 +162,7 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ---------------------------------------------------------------- fuzzing (clang only)
-# The libFuzzer targets of test/fuzz/ (README "Fuzzing") are a separate CMake project built
+# The libFuzzer targets of test/fuzz/ (docs/testing.md "Fuzzing") are a separate CMake project built
 # with clang; `make tests` builds them and run_tests runs each for pole_quad_FUZZ_TEST_SECONDS
 # from its committed seeds (one test case fuzz_<target> each). Skipped without clang++ and
 # its libFuzzer runtime, and in sanitizer builds (make sanitize preloads gcc's ASan runtime,

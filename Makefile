@@ -101,7 +101,7 @@ clean:
 	rm -rf $(WS_ABS) $(ROOT)/demo_output
 
 # ---------------------------------------------------------------- fuzzing (libFuzzer)
-# libFuzzer targets (test/fuzz/, README "Fuzzing") with ASan and UBSan: test/fuzz/CMakeLists.txt
+# libFuzzer targets (test/fuzz/, docs/testing.md "Fuzzing") with ASan and UBSan: test/fuzz/CMakeLists.txt
 # builds them with clang (libclang-rt-14-dev, in scripts/install_deps) in $(WS)/fuzz/build. The
 # bag target needs the generated message headers, so `make fuzz` builds the workspace first.
 # Each target runs FUZZ_SECONDS from its committed seeds (test/fuzz/corpus/<target>/, only

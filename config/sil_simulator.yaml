@@ -19,7 +19,7 @@ diagnostic_period: 0.5      # [s]
 # The simulated FlightCtrl firmware.
 extern_timeout_s: 0.5       # [s] no ExternControl for this long -> back to the RC pilot. The
                             # stock model's 5 s (simulated_flight_ctrl_params.h) would hold the
-                            # last attitude for the whole of a 2 s cable loss; see README.
+                            # last attitude for the whole of a 2 s cable loss; see docs/safety.md.
 debug_subscription_s: 4.0   # [s] the D stream stops without a renewed 'd'
 
 # Vehicle and camera (plant_params.h, pole_renderer_params.h defaults where not given).

@@ -6,7 +6,7 @@
            serial_device:=/dev/serial/by-id/... baud:=57600
 
      Exposure (ROS 1 has no authentication: whoever reaches the master or a node's port can
-     publish commands or call the enable services; see README "Vehicle launch and exposure"):
+     publish commands or call the enable services; see docs/vehicle_setup.md "Network exposure"):
      every node started here gets ROS_IP=$(arg ros_ip), loopback by default, which makes the
      master and every TCPROS server listen on 127.0.0.1 only. Start roslaunch itself with the
      same ROS_IP (it may start the master). roscpp's XML-RPC slave port still listens on all

@@ -1,4 +1,4 @@
-# libFuzzer targets of pole_quad (README "Fuzzing"): a separate CMake project because libFuzzer
+# libFuzzer targets of pole_quad (docs/testing.md "Fuzzing"): a separate CMake project because libFuzzer
 # needs clang while the package builds with gcc. Built by `make fuzz` and, when clang and its
 # libFuzzer runtime are installed, by the package's `tests` target (the fuzz section of the
 # top-level CMakeLists.txt). Our code (the core areas the targets reach and the harnesses) is
