@@ -1,0 +1,71 @@
+// The simulator's fault grammar (fault_command.h): every command name, the ranges of
+// fractions and counts, and the refusal messages of malformed commands.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pole_quad/sim/fault_command.h"
+
+using namespace pole_quad::sim;
+
+TEST(FaultCommand, ParsesEveryKindWithItsValue) {
+  const struct {
+    const char* text;
+    FaultKind kind;
+    double value;
+    long count;
+  } cases[] = {
+      {"blank_camera 2.5", FaultKind::kBlankCamera, 2.5, 0},
+      {"occlude 1", FaultKind::kOcclude, 1.0, 0},
+      {"drop_frames 0.3", FaultKind::kDropFrames, 0.3, 0},
+      {"delay_frames 0.04", FaultKind::kDelayFrames, 0.04, 0},
+      {"corrupt_serial 1", FaultKind::kCorruptSerial, 1.0, 0},
+      {"disconnect 3", FaultKind::kDisconnect, 3.0, 0},
+      {"imu_absurd 8", FaultKind::kImuAbsurd, 8.0, 8},
+      {"imu_spike 2", FaultKind::kImuSpike, 2.0, 2},
+      {"garbage 500", FaultKind::kGarbage, 500.0, 500},
+      {"bad_crc 5", FaultKind::kBadCrc, 5.0, 5},
+      {"truncated 4.9", FaultKind::kTruncated, 4.9, 4},  // counts are truncated
+      {"hang 0.75", FaultKind::kHang, 0.75, 0},
+      {"  drop_frames   0 ", FaultKind::kDropFrames, 0.0, 0},  // 0 switches it off
+  };
+  for (const auto& c : cases) {
+    const FaultParse p = parseFaultCommand(c.text);
+    ASSERT_TRUE(p.ok) << c.text << ": " << p.error;
+    EXPECT_EQ(p.command.kind, c.kind) << c.text;
+    EXPECT_DOUBLE_EQ(p.command.value, c.value) << c.text;
+    EXPECT_EQ(p.command.count, c.count) << c.text;
+    EXPECT_TRUE(p.error.empty());
+  }
+  EXPECT_STREQ(faultKindName(FaultKind::kCorruptSerial), "corrupt_serial");
+  EXPECT_STREQ(faultKindName(FaultKind::kHang), "hang");
+}
+
+TEST(FaultCommand, MalformedCommandsAreRefusedWithTheGrammar) {
+  const std::string grammar = "' refused: want '<name> <non-negative number>'";
+  // Bad inputs: no number, a word for the number, nothing, a negative value, NaN and infinity.
+  for (const char* text :
+       {"blank_camera", "occlude soon", "", "hang -1", "disconnect nan", "disconnect inf"}) {
+    const FaultParse p = parseFaultCommand(text);
+    EXPECT_FALSE(p.ok) << text;
+    EXPECT_EQ(p.error, "fault '" + std::string(text) + grammar) << text;
+  }
+}
+
+TEST(FaultCommand, UnknownNamesAndOutOfRangeValuesAreRefused) {
+  // Bad inputs: an unknown name, fractions above 1, a delay above 1 s, a count beyond 1e9
+  // (it would overflow the int the simulator applies it as), a name in capitals.
+  for (const char* text : {"explode 1", "drop_frames 1.01", "corrupt_serial 2", "delay_frames 1.5",
+                           "garbage 1e12", "imu_absurd 3e9", "HANG 1"}) {
+    const FaultParse p = parseFaultCommand(text);
+    EXPECT_FALSE(p.ok) << text;
+    EXPECT_EQ(p.error, "unknown or out-of-range fault '" + std::string(text) + "' refused");
+  }
+  // The edges are accepted: a fraction of exactly 1, a count of exactly 1e9.
+  EXPECT_TRUE(parseFaultCommand("drop_frames 1").ok);
+  const FaultParse big = parseFaultCommand("garbage 1e9");
+  ASSERT_TRUE(big.ok);
+  EXPECT_EQ(big.command.count, 1000000000);
+  // Seconds have no upper limit: a blank camera for a day is a valid (if long) test.
+  EXPECT_TRUE(parseFaultCommand("blank_camera 86400").ok);
+}
