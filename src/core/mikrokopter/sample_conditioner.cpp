@@ -45,9 +45,10 @@ SampleRejection SampleConditioner::check(const FlightCtrlSample& s) const {
 
 bool SampleConditioner::rangeDue(const FlightCtrlSample& s, double stamp_s) {
   if (!s.has_altitude) return false;
-  // A new echo changes the value; an unchanged value is the held one repeated, passed on
-  // 1 / sonar_rate_hz after the last one (so the altitude KF does not fuse one echo three
-  // times). sonar_rate_hz 0: every frame.
+  // The FlightCtrl repeats its held altitude channel in every D frame (61 Hz at 57600 baud)
+  // while the sonar refreshes at about 20 Hz. A new echo changes the value; an unchanged value
+  // is the held one repeated, passed on 1 / sonar_rate_hz after the last one, so the altitude
+  // KF does not fuse one echo three times. sonar_rate_hz 0: every frame.
   const double rate = params_.sonar_rate_hz;
   const bool changed = !have_range_ || s.altitude_m != last_range_m_;
   const bool due =
