@@ -1,4 +1,5 @@
-// Pole servo controller nodelet: a thin adapter over control::PoleServoController (section V).
+// Pole servo controller nodelet: a thin adapter over control::ServoCycle, which runs the control
+// law of section V (control::PoleServoController) and makes the cycle's decisions (servo_cycle.h).
 // A cycle runs at each horizontal estimate (the camera rate); the horizontal estimate counts
 // as a vision fix when its line-update count grew. If the horizontal estimates stop (camera or
 // tracker dead), a 100 Hz watchdog runs the cycle on the altitude estimate alone, so the core's
@@ -45,8 +46,7 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
-#include "pole_quad/control/joystick_mapping.h"
-#include "pole_quad/control/pole_servo_controller.h"
+#include "pole_quad/control/servo_cycle.h"
 #include "ros_adapters/pole_controller_params_ros.h"
 #include "ros_adapters/ros_conventions.h"
 
@@ -62,20 +62,24 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     // A wrong value: FATAL naming it, then nothing advertised or subscribed (no commands).
     if (nodelets_ros::refuseToStart(getName(), nodelets_ros::controllerConfigErrors(pnh))) return;
     params_ = nodelets_ros::loadServoParams(pnh);
-    controller_.setParams(params_);
-    if (controller_.setSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
+    servo_.setServoParams(params_);
+    if (servo_.setInitialSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
       NODELET_WARN("pole controller: initial set-point clipped into the safety envelope");
     }
-    pnh.param("horizontal_timeout_s", horizontal_timeout_s_, horizontal_timeout_s_);
-    pnh.param("altitude_timeout_s", altitude_timeout_s_, altitude_timeout_s_);
-    pnh.param("watchdog_period_s", watchdog_period_s_, watchdog_period_s_);
+    ctl::ServoCycleParams cp;
+    pnh.param("horizontal_timeout_s", cp.horizontal_timeout_s, cp.horizontal_timeout_s);
+    pnh.param("altitude_timeout_s", cp.altitude_timeout_s, cp.altitude_timeout_s);
+    pnh.param("watchdog_period_s", cp.watchdog_period_s, cp.watchdog_period_s);
+    servo_.setParams(cp);
     pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
     pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
-    joystick_.setParams(nodelets_ros::loadJoystickParams(pnh));
+    servo_.setJoystickParams(nodelets_ros::loadJoystickParams(pnh));
     std::string source = "topic";
     pnh.param<std::string>("setpoint_source", source, source);
-    joystick_mode_ = source == "joystick";  // checked above: topic or joystick
-    pnh.param("joystick_buttons_enable", joystick_buttons_enable_, joystick_buttons_enable_);
+    servo_.setJoystickMode(source == "joystick");  // checked above: topic or joystick
+    bool buttons_enable = true;
+    pnh.param("joystick_buttons_enable", buttons_enable, buttons_enable);
+    servo_.setJoystickButtonsEnable(buttons_enable);
 
     command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
     mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);
@@ -100,7 +104,7 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     reconfigure_->setCallback([this](PoleControllerConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
       nodelets_ros::applyConfig(c, &params_);
-      params_changed_ = true;  // applied at the next cycle
+      servo_.setServoParamsAtNextCycle(params_);
     });
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -109,38 +113,32 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     diag_timer_ =
         nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
     watchdog_timer_ =
-        nh.createTimer(ros::Duration(watchdog_period_s_), &PoleControllerNodelet::watchdog, this);
+        nh.createTimer(ros::Duration(cp.watchdog_period_s), &PoleControllerNodelet::watchdog, this);
     publishMode(ctl::ServoMode::kIdle);
     NODELET_INFO("pole controller: idle; enable with %s; set-points from %s",
-                 enable_srv_.getService().c_str(), joystick_mode_ ? "the joystick" : "the topic");
+                 enable_srv_.getService().c_str(),
+                 servo_.joystickMode() ? "the joystick" : "the topic");
   }
 
   void joyCallback(const sensor_msgs::Joy::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     // The local clock: joy_node may run on the ground station with its own clock.
-    const ctl::JoystickMapping::Result r =
-        joystick_.onJoy(m->axes, m->buttons, ros::Time::now().toSec());
+    const ctl::ServoCycle::JoyResult r =
+        servo_.onJoy(m->axes, m->buttons, ros::Time::now().toSec());
     if (r.rejection != ctl::JoystickRejection::kNone) {
       NODELET_WARN_THROTTLE(5.0, "pole controller: Joy message refused (%s: %zu axes, %zu buttons)",
                             ctl::joystickRejectionName(r.rejection), m->axes.size(),
                             m->buttons.size());
       return;
     }
-    if (!joystick_mode_ || !joystick_buttons_enable_) return;
-    // Start also takes the vehicle back after a latched hand-back.
-    if (r.request == ctl::JoystickRequest::kEnable &&
-        (!controller_.enabled() || controller_.handBackLatched())) {
-      NODELET_INFO("pole controller: enabled from the joystick");
-      setEnabled(true);
-    } else if (r.request == ctl::JoystickRequest::kDisable && controller_.enabled()) {
-      NODELET_INFO("pole controller: disabled from the joystick");
-      setEnabled(false);
-    }
+    if (!r.enable.applied) return;
+    NODELET_INFO("pole controller: %s from the joystick", r.enable.on ? "enabled" : "disabled");
+    apply(r.enable);
   }
 
   bool joystickModeCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
-    joystick_mode_ = req.data;
+    servo_.setJoystickMode(req.data);
     NODELET_INFO("pole controller: set-points from %s", req.data ? "the joystick" : "the topic");
     res.success = true;
     res.message = req.data ? "joystick" : "topic";
@@ -149,23 +147,29 @@ class PoleControllerNodelet : public nodelet::Nodelet {
 
   void horizontalCallback(const FilterState::ConstPtr& m) {
     if (m->state.size() < 4) return;
+    ctl::HorizontalEstimate h;
+    h.stamp_s = m->header.stamp.toSec();
+    h.position_m << m->state[0], m->state[1];
+    h.velocity_mps << m->state[2], m->state[3];
+    h.updates = m->updates;
     std::lock_guard<std::mutex> lock(mutex_);
-    const bool fix = have_horizontal_ && m->updates > horizontal_->updates;
-    horizontal_ = m;
-    have_horizontal_ = true;
-    horizontal_rx_ = ros::Time::now();
-    cycle(m->header.stamp, fix);
+    cycle(servo_.onHorizontal(h, ros::Time::now().toSec()), m->header.stamp);
   }
 
   void altitudeCallback(const FilterState::ConstPtr& m) {
     if (m->state.size() < 2) return;
+    ctl::AltitudeEstimate a;
+    a.stamp_s = m->header.stamp.toSec();
+    a.z_m = m->state[0];
+    a.vz_mps = m->state[1];
     std::lock_guard<std::mutex> lock(mutex_);
-    altitude_ = m;
+    servo_.onAltitude(a);
+    altitude_stamp_ = m->header.stamp;
   }
 
   void batteryCallback(const sensor_msgs::BatteryState::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (std::isfinite(m->voltage) && m->voltage > 0.0f) battery_v_ = m->voltage;
+    servo_.onBattery(m->voltage);
   }
 
   void setpointCallback(const geometry_msgs::PointStamped::ConstPtr& m) {
@@ -187,23 +191,21 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     sp.y_m = w.y();
     sp.height_m = -w.z();
     std::lock_guard<std::mutex> lock(mutex_);
-    if (joystick_mode_) {
-      ++setpoints_ignored_joystick_;
+    const ctl::SetpointOutcome o = servo_.onSetpoint(sp);
+    if (o == ctl::SetpointOutcome::kIgnoredJoystick) {
       NODELET_WARN_THROTTLE(5.0, "pole controller: control/setpoint ignored in joystick mode");
-      return;
-    }
-    if (controller_.setSetpoint(sp)) {
+    } else if (o == ctl::SetpointOutcome::kClipped) {
+      const ctl::Setpoint& now = servo_.controller().setpoint();
       NODELET_WARN(
           "pole controller: set-point (%.2f, %.2f, h %.2f) clipped or refused; now "
           "(%.2f, %.2f, h %.2f)",
-          sp.x_m, sp.y_m, sp.height_m, controller_.setpoint().x_m, controller_.setpoint().y_m,
-          controller_.setpoint().height_m);
+          sp.x_m, sp.y_m, sp.height_m, now.x_m, now.y_m, now.height_m);
     }
   }
 
   bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
-    setEnabled(req.data);
+    apply(servo_.enable(req.data));
     NODELET_INFO("pole controller: %s", req.data ? "enabled" : "disabled");
     res.success = true;
     res.message = req.data ? "enabled" : "disabled";
@@ -211,67 +213,31 @@ class PoleControllerNodelet : public nodelet::Nodelet {
   }
 
   // Under mutex_.
-  void setEnabled(bool on) {
-    controller_.enable(on);
-    if (!on) {
-      // Hand back at once rather than waiting for the bridge's watchdog.
+  void apply(const ctl::EnableResult& r) {
+    if (r.send_release) {
       AttitudeThrustCommandPtr c(new AttitudeThrustCommand);
       c->header.stamp = last_cycle_stamp_;
       c->valid = false;
       command_pub_.publish(c);
-      noteMode(ctl::ServoMode::kIdle);
     }
+    noteMode(r.mode);
   }
 
   // Horizontal estimates stopped: run the cycle on the altitude estimate (vision lost).
   void watchdog(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!controller_.enabled() || !altitude_) return;
-    if (have_horizontal_ && (ros::Time::now() - horizontal_rx_).toSec() < horizontal_timeout_s_) {
-      return;
-    }
-    if (altitude_->header.stamp <= last_cycle_stamp_) return;  // nothing new to act on
-    ++watchdog_cycles_;
-    cycle(altitude_->header.stamp, false);
+    cycle(servo_.watchdog(ros::Time::now().toSec()), altitude_stamp_);
   }
 
-  void cycle(const ros::Time& stamp, bool vision_fix) {
-    if (params_changed_) {
-      controller_.setParams(params_);
-      params_changed_ = false;
-    }
-    {
-      // The pad moves the set-point; the controller clips it into the envelope (and the
-      // mapping integrates from the clipped value, so nothing winds up behind the clip). The
-      // mapping's clock runs every cycle; its motion applies only in joystick mode, enabled.
-      const ctl::Setpoint sp = joystick_.step(controller_.setpoint(), ros::Time::now().toSec());
-      if (joystick_mode_ && controller_.enabled()) controller_.setSetpoint(sp);
-    }
-    ++cycles_;
-    ctl::ServoInput in;
-    in.stamp_s = stamp.toSec();
-    in.horizontal_valid = vision_fix;
-    if (horizontal_) {
-      const std::vector<double>& x = horizontal_->state;
-      in.position_m << x[0], x[1];
-      in.velocity_mps << x[2], x[3];
-      // A horizontal estimate older than the timeout is not used even between fixes.
-      if (std::fabs((stamp - horizontal_->header.stamp).toSec()) > horizontal_timeout_s_) {
-        in.position_m.setConstant(std::nan(""));
-      }
-    } else {
-      in.position_m.setConstant(std::nan(""));
-    }
-    if (altitude_ && std::fabs((stamp - altitude_->header.stamp).toSec()) <= altitude_timeout_s_) {
-      in.altitude_valid = true;
-      in.height_m = -altitude_->state[0];
-      in.climb_rate_mps = -altitude_->state[1];
-    }
-    in.battery_voltage_v = battery_v_;
-    const ctl::ServoCommand cmd = controller_.update(in);
+  // Under mutex_. `stamp` is the header stamp of the estimate the trigger came from, carried
+  // through unchanged to the command.
+  void cycle(const ctl::CycleTrigger& trigger, const ros::Time& stamp) {
+    if (!trigger.run) return;
+    const ctl::CycleResult r = servo_.cycle(trigger, ros::Time::now().toSec());
     last_cycle_stamp_ = stamp;
-    noteMode(cmd.mode);
-    if (!controller_.enabled()) return;
+    noteMode(r.mode);
+    if (!r.publish) return;
+    const ctl::ServoCommand& cmd = r.command;
     AttitudeThrustCommandPtr c(new AttitudeThrustCommand);
     c->header.stamp = stamp;  // the estimate's stamp: the bridge measures latency from it
     c->roll = cmd.roll_rad;
@@ -281,7 +247,6 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     c->valid = cmd.valid;
     last_command_ = *c;
     command_pub_.publish(c);
-    ++commands_;
     geometry_msgs::Vector3StampedPtr v(new geometry_msgs::Vector3Stamped);
     v->header.stamp = stamp;
     v->header.frame_id = paper_frame_;
@@ -291,21 +256,19 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     desired_velocity_pub_.publish(v);
   }
 
-  void noteMode(ctl::ServoMode m) {
-    if (m == mode_) return;
-    const char* from = ctl::servoModeName(mode_);
-    const char* to = ctl::servoModeName(m);
-    if (m == ctl::ServoMode::kHoldLevel || m == ctl::ServoMode::kHandedBack) {
+  void noteMode(const ctl::ModeChange& m) {
+    if (!m.changed) return;
+    const char* from = ctl::servoModeName(m.from);
+    const char* to = ctl::servoModeName(m.to);
+    if (m.to == ctl::ServoMode::kHoldLevel || m.to == ctl::ServoMode::kHandedBack) {
       NODELET_WARN("pole controller: mode %s -> %s", from, to);
     } else {
       NODELET_INFO("pole controller: mode %s -> %s", from, to);
     }
-    ++transitions_;
-    publishMode(m);
+    publishMode(m.to);
   }
 
   void publishMode(ctl::ServoMode m) {
-    mode_ = m;
     std_msgs::String s;
     s.data = ctl::servoModeName(m);
     mode_pub_.publish(s);
@@ -315,37 +278,40 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::WallTime now = ros::WallTime::now();
     const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
-    const double rate = span > 0.0 ? (cycles_ - last_cycles_) / span : 0.0;
-    st.add("mode", ctl::servoModeName(mode_));
-    st.add("enabled", controller_.enabled());
+    const ctl::ServoCycleCounters& sc = servo_.counters();
+    const ctl::PoleServoController& ctrl = servo_.controller();
+    const double rate = span > 0.0 ? (sc.cycles - last_cycles_) / span : 0.0;
+    st.add("mode", ctl::servoModeName(servo_.mode()));
+    st.add("enabled", ctrl.enabled());
     st.add("cycle_rate_hz", rate);
-    st.add("watchdog_cycles", watchdog_cycles_);
-    st.add("commands", commands_);
-    st.add("mode_transitions", transitions_);
-    st.add("hand_backs", controller_.handBacks());
-    st.add("hand_back_latched", controller_.handBackLatched());
-    st.add("setpoint_x_m", controller_.setpoint().x_m);
-    st.add("setpoint_y_m", controller_.setpoint().y_m);
-    st.add("setpoint_height_m", controller_.setpoint().height_m);
-    st.add("setpoints_clipped", controller_.clippedSetpoints());
+    st.add("watchdog_cycles", sc.watchdog_cycles);
+    st.add("commands", sc.commands);
+    st.add("mode_transitions", sc.transitions);
+    st.add("hand_backs", ctrl.handBacks());
+    st.add("hand_back_latched", ctrl.handBackLatched());
+    st.add("setpoint_x_m", ctrl.setpoint().x_m);
+    st.add("setpoint_y_m", ctrl.setpoint().y_m);
+    st.add("setpoint_height_m", ctrl.setpoint().height_m);
+    st.add("setpoints_clipped", ctrl.clippedSetpoints());
     st.add("setpoints_refused_frame", setpoints_refused_);
-    st.add("battery_v", battery_v_);
-    st.add("setpoint_source", joystick_mode_ ? "joystick" : "topic");
-    const ctl::JoystickCounters& jc = joystick_.counters();
-    st.add("joystick_active", joystick_.active(ros::Time::now().toSec()));
+    st.add("battery_v", servo_.batteryVoltage());
+    st.add("batteries_refused", sc.batteries_refused);
+    st.add("setpoint_source", servo_.joystickMode() ? "joystick" : "topic");
+    const ctl::JoystickCounters& jc = servo_.joystick().counters();
+    st.add("joystick_active", servo_.joystick().active(ros::Time::now().toSec()));
     st.add("joy_accepted", jc.accepted);
     st.add("joy_refused", jc.too_few_axes + jc.too_few_buttons + jc.non_finite + jc.out_of_order);
     st.add("joy_timeouts", jc.timeouts);
-    st.add("setpoints_ignored_joystick", setpoints_ignored_joystick_);
-    st.add("position_kp", controller_.params().horizontal.position_kp);
+    st.add("setpoints_ignored_joystick", sc.setpoints_ignored_joystick);
+    st.add("position_kp", ctrl.params().horizontal.position_kp);
     // A reconfigured gain is blended in over gain_transition_s (1 = in full force).
-    st.add("position_kp_in_force", controller_.gainsInForce().position_kp);
-    st.add("gain_transition_progress", controller_.gainTransitionProgress());
+    st.add("position_kp_in_force", ctrl.gainsInForce().position_kp);
+    st.add("gain_transition_progress", ctrl.gainTransitionProgress());
     st.add("last_roll_rad", last_command_.roll);
     st.add("last_pitch_rad", last_command_.pitch);
     st.add("last_thrust", last_command_.thrust);
     using diagnostic_msgs::DiagnosticStatus;
-    switch (mode_) {
+    switch (servo_.mode()) {
       case ctl::ServoMode::kIdle:
         st.summary(DiagnosticStatus::OK, "idle (not enabled)");
         break;
@@ -356,33 +322,22 @@ class PoleControllerNodelet : public nodelet::Nodelet {
         st.summary(DiagnosticStatus::WARN, "vision lost: holding level");
         break;
       case ctl::ServoMode::kHandedBack:
-        st.summary(DiagnosticStatus::ERROR, controller_.handBackLatched()
+        st.summary(DiagnosticStatus::ERROR, ctrl.handBackLatched()
                                                 ? "handed back to the pilot until ~enable"
                                                 : "handed back to the pilot");
         break;
     }
     last_diag_ = now;
-    last_cycles_ = cycles_;
+    last_cycles_ = sc.cycles;
   }
 
   std::mutex mutex_;  // guards the controller and the state below against the callback threads
-  ctl::ServoParams params_;
-  ctl::PoleServoController controller_;
-  bool params_changed_ = false;
-  double horizontal_timeout_s_ = 0.05;  // 5 frames at 100 Hz
-  double altitude_timeout_s_ = 0.2;
-  double watchdog_period_s_ = 0.01;
+  ctl::ServoParams params_;  // the reconfigured set, handed to servo_ for its next cycle
+  ctl::ServoCycle servo_;
   std::string pole_frame_ = "pole", paper_frame_ = "pole_ned";
-  FilterState::ConstPtr horizontal_, altitude_;
-  bool have_horizontal_ = false;
-  ros::Time horizontal_rx_, last_cycle_stamp_;
-  double battery_v_ = 12.0;
-  ctl::ServoMode mode_ = ctl::ServoMode::kIdle;
+  ros::Time altitude_stamp_, last_cycle_stamp_;  // header stamps, carried to the commands
   AttitudeThrustCommand last_command_;
-  uint64_t cycles_ = 0, last_cycles_ = 0, watchdog_cycles_ = 0, commands_ = 0, transitions_ = 0;
-  uint64_t setpoints_refused_ = 0, setpoints_ignored_joystick_ = 0;
-  ctl::JoystickMapping joystick_;
-  bool joystick_mode_ = false, joystick_buttons_enable_ = true;
+  uint64_t last_cycles_ = 0, setpoints_refused_ = 0;
   ros::WallTime last_diag_;
 
   ros::Publisher command_pub_, mode_pub_, desired_velocity_pub_;
