@@ -49,6 +49,7 @@
 #include "pole_quad/mikrokopter/command_conversion.h"
 #include "pole_quad/mikrokopter/flight_ctrl_sample.h"
 #include "pole_quad/mikrokopter/link_state.h"
+#include "pole_quad/mikrokopter/sample_conditioner.h"
 #include "pole_quad/mikrokopter/stream_decoder.h"
 #include "ros_adapters/config_check_ros.h"
 #include "ros_adapters/mikrokopter_params_ros.h"
@@ -105,9 +106,11 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     pnh.param("angle_stddev_rad", angle_stddev_rad_, 0.005);
     pnh.param("rate_stddev_radps", rate_stddev_radps_, 0.05);
     pnh.param("acc_stddev_mps2", acc_stddev_mps2_, 0.3);
-    pnh.param("sonar_rate_hz", sonar_rate_hz_, 0.0);
-    pnh.param("max_plausible_angle_rad", max_angle_rad_, 1.4);
-    pnh.param("max_plausible_acc_mps2", max_acc_mps2_, 4.0 * 9.81);
+    mk::SampleConditionerParams cp;
+    pnh.param("sonar_rate_hz", cp.sonar_rate_hz, 0.0);
+    pnh.param("max_plausible_angle_rad", cp.max_plausible_angle_rad, 1.4);
+    pnh.param("max_plausible_acc_mps2", cp.max_plausible_acc_mps2, 4.0 * 9.81);
+    conditioner_.setParams(cp);
     int latency_window = 1000;
     pnh.param("latency_window", latency_window, latency_window);
     latency_ = control::LatencyWindow(static_cast<std::size_t>(std::max(1, latency_window)));
@@ -330,46 +333,25 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
       return;
     }
     mk::FlightCtrlSample s;
+    mk::ConditionedSample c;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       s = mk::sampleFromDebug(d, params_.analog);
+      // Implausible samples are dropped whole (counted by reason); rates derived where the
+      // firmware has no gyro; the sonar decimated (sample_conditioner.h).
+      c = conditioner_.condition(s, r.stamp.toSec());
     }
-    // Plausibility: saturated or corrupted analog values (|angle| near or past 90 deg, an
-    // acceleration beyond what the airframe survives, NaN) would drive both filters away;
-    // such a frame is dropped whole and counted, the filters coast on the next good one.
-    const bool implausible =
-        !(std::fabs(s.roll_rad) <= max_angle_rad_ && std::fabs(s.pitch_rad) <= max_angle_rad_) ||
-        (s.has_acc &&
-         !(std::fabs(s.acc_x_mps2) <= max_acc_mps2_ && std::fabs(s.acc_y_mps2) <= max_acc_mps2_ &&
-           std::fabs(s.acc_z_mps2) <= max_acc_mps2_));
-    if (implausible) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++implausible_frames_;
-      return;
-    }
-    publishImu(s, r.stamp);
-    // The FlightCtrl repeats its held altitude channel in every D frame (61 Hz at 57600 baud)
-    // while the sonar refreshes at about 20 Hz: with ~sonar_rate_hz > 0 a Range goes out when
-    // the value changes (a new echo) or 1 / sonar_rate_hz after the last one, so the altitude
-    // KF does not fuse one echo three times. 0 (the default): every frame.
-    if (publish_range_ && s.has_altitude) {
-      const bool changed = !have_range_ || s.altitude_m != last_range_m_;
-      const bool due = !have_range_ || sonar_rate_hz_ <= 0.0 ||
-                       (r.stamp - last_range_stamp_).toSec() >= 1.0 / sonar_rate_hz_ - 1e-4;
-      if (sonar_rate_hz_ <= 0.0 || changed || due) {
-        publishRange(s, r.stamp);
-        have_range_ = true;
-        last_range_m_ = s.altitude_m;
-        last_range_stamp_ = r.stamp;
-      }
-    }
+    if (!c.accepted()) return;
+    publishImu(c, r.stamp);
+    if (publish_range_ && c.range_due) publishRange(s, r.stamp);
     if (s.has_voltage && (r.stamp - last_battery_stamp_).toSec() >= battery_period_s_) {
       publishBattery(s, r.stamp);
       last_battery_stamp_ = r.stamp;
     }
   }
 
-  void publishImu(const mk::FlightCtrlSample& s, const ros::Time& stamp) {
+  void publishImu(const mk::ConditionedSample& c, const ros::Time& stamp) {
+    const mk::FlightCtrlSample& s = c.sample;
     sensor_msgs::ImuPtr m(new sensor_msgs::Imu);
     m->header.stamp = stamp;
     m->header.frame_id = frame_id_;
@@ -382,25 +364,14 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     m->orientation.z = q.z();
     const double av = angle_stddev_rad_ * angle_stddev_rad_;
     m->orientation_covariance = {av, 0, 0, 0, av, 0, 0, 0, s.has_yaw ? 10 * av : 1e6};
-    // Missing gyros: Euler-angle rate from successive frames (close to the body rate for the
-    // small angles of hover), flagged by a larger covariance.
-    const double dt = have_prev_ ? (stamp - prev_stamp_).toSec() : 0.0;
-    auto rate = [&](bool has, double measured, double angle, double prev_angle, double& var) {
-      const double rv = rate_stddev_radps_ * rate_stddev_radps_;
-      if (has) {
-        var = rv;
-        return measured;
-      }
-      var = 25 * rv;
-      return dt > 1e-4 ? (angle - prev_angle) / dt : 0.0;
-    };
-    double vr = 0, vp = 0, vy = 0;
-    m->angular_velocity.x =
-        rate(s.has_roll_rate, s.roll_rate_radps, s.roll_rad, prev_.roll_rad, vr);
-    m->angular_velocity.y =
-        rate(s.has_pitch_rate, s.pitch_rate_radps, s.pitch_rad, prev_.pitch_rad, vp);
+    // Derived rates (no gyro for the axis) are flagged by a larger covariance.
+    const double rv = rate_stddev_radps_ * rate_stddev_radps_;
+    m->angular_velocity.x = s.roll_rate_radps;
+    m->angular_velocity.y = s.pitch_rate_radps;
     m->angular_velocity.z = s.has_yaw_rate ? s.yaw_rate_radps : 0.0;
-    vy = s.has_yaw_rate ? rate_stddev_radps_ * rate_stddev_radps_ : 1e6;
+    const double vr = c.roll_rate_derived ? 25 * rv : rv;
+    const double vp = c.pitch_rate_derived ? 25 * rv : rv;
+    const double vy = s.has_yaw_rate ? rv : 1e6;
     m->angular_velocity_covariance = {vr, 0, 0, 0, vp, 0, 0, 0, vy};
     if (s.has_acc) {
       m->linear_acceleration.x = s.acc_x_mps2;
@@ -412,9 +383,6 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
       m->linear_acceleration_covariance[0] = -1;  // sensor_msgs/Imu: no data
     }
     imu_pub_.publish(m);
-    prev_ = s;
-    prev_stamp_ = stamp;
-    have_prev_ = true;
     std::lock_guard<std::mutex> lock(mutex_);
     ++imu_published_;
   }
@@ -522,7 +490,14 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
              ds.rejected[i]);
     }
     st.add("short_debug_frames", short_debug_frames_);
-    st.add("rejected_implausible_imu", implausible_frames_);
+    const mk::SampleConditionerCounters& cc = conditioner_.counters();
+    st.add("rejected_implausible_imu", cc.rejectedTotal());
+    for (int i = 1; i < mk::kSampleRejectionCount; ++i) {
+      st.add(std::string("rejected_imu_") +
+                 mk::sampleRejectionName(static_cast<mk::SampleRejection>(i)),
+             cc.rejected[i]);
+    }
+    st.add("sonar_readings_skipped", cc.ranges_skipped);
     st.add("imu_published", imu_published_);
     const double dt = t - last_rate_t_;
     if (dt > 0.5) {
@@ -597,12 +572,13 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   mk::StreamDecoder decoder_;
   mk::LinkState link_;
+  mk::SampleConditioner conditioner_;
   std::vector<Received> received_;
   ros::Time chunk_rx_;
   std::string last_error_;
   bool writing_ = false;
   bool baud_refused_ = false;
-  uint64_t disconnects_ = 0, short_debug_frames_ = 0, imu_published_ = 0, implausible_frames_ = 0;
+  uint64_t disconnects_ = 0, short_debug_frames_ = 0, imu_published_ = 0;
   uint64_t non_finite_commands_ = 0, latency_n_ = 0;
   double latency_s_ = 0.0;
   control::LatencyWindow latency_;
@@ -616,12 +592,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   boost::asio::steady_timer tick_timer_, reopen_timer_;
   std::array<uint8_t, 1024> rx_buf_{};
   std::string tx_buf_;
-  mk::FlightCtrlSample prev_;
-  ros::Time prev_stamp_, last_battery_stamp_, last_range_stamp_;
-  double sonar_rate_hz_ = 0.0, max_angle_rad_ = 1.4, max_acc_mps2_ = 4.0 * 9.81;
-  bool have_range_ = false;
-  double last_range_m_ = 0.0;
-  bool have_prev_ = false;
+  ros::Time last_battery_stamp_;
   std::thread io_thread_;
 
   ros::Publisher imu_pub_, range_pub_, battery_pub_, latency_pub_;
