@@ -32,10 +32,10 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/PoleTrackerConfig.h"
 #include "pole_quad/camera/stamp_gap_counter.h"
-#include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/vision/line_predictor.h"
+#include "pole_quad/vision/line_tracker.h"
 #include "ros_adapters/camera_intrinsics_ros.h"
 #include "ros_adapters/pole_tracker_params_ros.h"
-#include "pole_quad/vision/line_tracker.h"
 
 namespace pole_quad {
 
@@ -49,7 +49,9 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     if (nodelets_ros::refuseToStart(getName(), nodelets_ros::trackerConfigErrors(pnh))) return;
     camera_ = nodelets_ros::loadCameraIntrinsics(pnh);
     pnh.param("pole_diameter_m", pole_.diameter_m, pole_.diameter_m);
-    pnh.param("prediction_max_age_s", prediction_max_age_s_, prediction_max_age_s_);
+    vision::LinePredictorParams lp;
+    pnh.param("prediction_max_age_s", lp.prediction_max_age_s, lp.prediction_max_age_s);
+    predictor_ = vision::LinePredictor(lp, camera_, pole_);
     params_ = nodelets_ros::loadVisionParams(pnh);  // names checked above: does not throw
     camera::StampGapParams gap_params;
     pnh.param("expected_rate_hz", gap_params.expected_rate_hz, gap_params.expected_rate_hz);
@@ -115,8 +117,16 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
 
   void stateCallback(const FilterState::ConstPtr& m) {
     if (m->state.size() < 6) return;
+    vision::PredictorEstimate e;
+    e.stamp_s = m->header.stamp.toSec();
+    e.x_m = m->state[0];
+    e.y_m = m->state[1];
+    e.vx_mps = m->state[2];
+    e.vy_mps = m->state[3];
+    e.roll_rad = m->state[4];
+    e.pitch_rad = m->state[5];
     std::lock_guard<std::mutex> lock(mutex_);
-    last_state_ = m;
+    predictor_.setEstimate(e);
   }
 
   void updateImageSubscription() {
@@ -161,7 +171,9 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
       }
     }
     std::array<geometry::ImageLine, 2> predicted;
-    const bool have_prediction = use_prediction_ && predict(msg->header.stamp, &predicted);
+    const bool have_prediction =
+        use_prediction_ && predictor_.predict(msg->header.stamp.toSec(), &predicted) ==
+                               vision::PredictionOutcome::kPredicted;
     // A failed conversion is handed to the core as an empty image: it counts it as kBadImage.
     const vision::TrackResult r =
         tracker_->update(cv ? cv->image : cv::Mat(), have_prediction ? &predicted : nullptr);
@@ -177,22 +189,6 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     last_status_ = r.status;
     last_reason_ = r.reason;
     lines_pub_.publish(out);
-  }
-
-  // Lines predicted at the image's stamp from the latest EKF state (constant velocity over the
-  // gap; yaw 0, the paper's assumption). False without a recent state or a valid view.
-  bool predict(const ros::Time& stamp, std::array<geometry::ImageLine, 2>* lines) const {
-    if (!last_state_) return false;
-    const double dt = (stamp - last_state_->header.stamp).toSec();
-    if (dt < 0.0 || dt > prediction_max_age_s_) return false;
-    const std::vector<double>& x = last_state_->state;
-    geometry::PoleView view;
-    if (!geometry::projectPoleEdges(camera_, pole_, x[0] + x[2] * dt, x[1] + x[3] * dt, x[4], x[5],
-                                    0.0, &view)) {
-      return false;
-    }
-    *lines = view.lines;
-    return true;
   }
 
   static void fillLine(const vision::LineMeasurement& m, PoleLine* l) {
@@ -227,6 +223,12 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     st.add("rejected_pair_geometry", c.rejected_pair_geometry);
     st.add("rejected_backend_error", c.rejected_backend_error);
     st.add("predicted_frames", predicted_frames_);
+    // Why frames had no prediction (only counted while ~use_prediction is on).
+    for (int i = 1; i < vision::kPredictionOutcomeCount; ++i) {
+      st.add(std::string("prediction_") +
+                 vision::predictionOutcomeName(static_cast<vision::PredictionOutcome>(i)),
+             predictor_.counters()[i]);
+    }
     st.add("reconfigures_applied", rebuilds_);
     st.add("frames_missing", gaps_.framesMissing());
     st.add("frame_gaps", gaps_.gaps());
@@ -260,8 +262,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<vision::LineTracker> tracker_;
   bool rebuild_ = false;
   bool use_prediction_ = false;
-  double prediction_max_age_s_ = 0.05;
-  FilterState::ConstPtr last_state_;
+  vision::LinePredictor predictor_;
   vision::TrackStatus last_status_ = vision::TrackStatus::kLost;
   vision::RejectReason last_reason_ = vision::RejectReason::kNone;
   uint64_t frames_since_diag_ = 0, predicted_frames_ = 0, rebuilds_ = 0;
