@@ -28,15 +28,15 @@
 #include <deque>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
-#include "ros_adapters/calibration_url_ros.h"
-#include "ros_adapters/mikrokopter_params_ros.h"
-#include "ros_adapters/ros_conventions.h"
+#include "pole_quad/sim/fault_command.h"
 #include "pole_quad/sim/sil_pty_link.h"
 #include "pole_quad/sim/sil_world.h"
 #include "pole_quad/sim/simulated_flight_ctrl.h"
+#include "ros_adapters/calibration_url_ros.h"
+#include "ros_adapters/mikrokopter_params_ros.h"
+#include "ros_adapters/ros_conventions.h"
 
 namespace {
 
@@ -336,45 +336,54 @@ class SilSimulator {
   }
 
   void faultCallback(const std_msgs::String::ConstPtr& msg) {
-    std::istringstream in(msg->data);
-    std::string what;
-    double value = 0.0;
-    if (!(in >> what >> value) || !std::isfinite(value) || value < 0.0) {
-      ROS_ERROR("sil_simulator: fault '%s' refused: want '<name> <non-negative number>'",
-                msg->data.c_str());
+    const sim::FaultParse p = sim::parseFaultCommand(msg->data);
+    if (!p.ok) {
+      ROS_ERROR("sil_simulator: %s", p.error.c_str());
+      std::lock_guard<std::mutex> lock(mutex_);
       ++faults_refused_;
       return;
     }
+    const double value = p.command.value;
+    const int n = static_cast<int>(p.command.count);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (what == "blank_camera") {
-      world_->blankCamera(value);
-    } else if (what == "occlude") {
-      world_->occludePole(value);
-    } else if (what == "drop_frames" && value <= 1.0) {
-      world_->setFrameDropFraction(value);
-    } else if (what == "delay_frames" && value <= 1.0) {
-      world_->setFrameDelayMax(value);
-    } else if (what == "corrupt_serial" && value <= 1.0) {
-      fc_->setByteCorruption(value);
-    } else if (what == "disconnect") {
-      pty_->close();
-      reopen_at_s_ = t_ + value;
-    } else if (what == "imu_absurd") {
-      world_->injectAbsurdImu(static_cast<int>(value));
-    } else if (what == "imu_spike") {
-      world_->injectImuSpike(static_cast<int>(value));
-    } else if (what == "garbage") {
-      fc_->injectGarbage(static_cast<std::size_t>(value));
-    } else if (what == "bad_crc") {
-      fc_->injectBadCrc(static_cast<int>(value));
-    } else if (what == "truncated") {
-      fc_->injectTruncated(static_cast<int>(value));
-    } else if (what == "hang") {
-      fc_->hang(t_ + value);
-    } else {
-      ROS_ERROR("sil_simulator: unknown or out-of-range fault '%s' refused", msg->data.c_str());
-      ++faults_refused_;
-      return;
+    switch (p.command.kind) {
+      case sim::FaultKind::kBlankCamera:
+        world_->blankCamera(value);
+        break;
+      case sim::FaultKind::kOcclude:
+        world_->occludePole(value);
+        break;
+      case sim::FaultKind::kDropFrames:
+        world_->setFrameDropFraction(value);
+        break;
+      case sim::FaultKind::kDelayFrames:
+        world_->setFrameDelayMax(value);
+        break;
+      case sim::FaultKind::kCorruptSerial:
+        fc_->setByteCorruption(value);
+        break;
+      case sim::FaultKind::kDisconnect:
+        pty_->close();
+        reopen_at_s_ = t_ + value;
+        break;
+      case sim::FaultKind::kImuAbsurd:
+        world_->injectAbsurdImu(n);
+        break;
+      case sim::FaultKind::kImuSpike:
+        world_->injectImuSpike(n);
+        break;
+      case sim::FaultKind::kGarbage:
+        fc_->injectGarbage(static_cast<std::size_t>(p.command.count));
+        break;
+      case sim::FaultKind::kBadCrc:
+        fc_->injectBadCrc(n);
+        break;
+      case sim::FaultKind::kTruncated:
+        fc_->injectTruncated(n);
+        break;
+      case sim::FaultKind::kHang:
+        fc_->hang(t_ + value);
+        break;
     }
     ++faults_injected_;
     last_fault_ = msg->data;
