@@ -1,7 +1,8 @@
 // MikroKopter bridge nodelet: the serial link between the onboard computer and the
-// FlightCtrl (Sec. VI-A). A thin adapter around the core's StreamDecoder and LinkState: serial
-// I/O (Boost.Asio, raw 8N1) runs on its own io thread, so no ROS callback ever waits on the
-// port; ROS callbacks only take a short mutex to hand over a command or read the state.
+// FlightCtrl (Sec. VI-A). A thin adapter around the core's StreamDecoder, LinkState and
+// SampleConditioner (plausibility gate, derived rates, sonar decimation): serial I/O
+// (Boost.Asio, raw 8N1) runs on its own io thread, so no ROS callback ever waits on the port;
+// ROS callbacks only take a short mutex to hand over a command or read the state.
 //
 // Topics (node namespace): sub attitude_thrust_command (pole_quad/AttitudeThrustCommand);
 // pub imu (sensor_msgs/Imu), sonar (sensor_msgs/Range), battery (sensor_msgs/BatteryState),
