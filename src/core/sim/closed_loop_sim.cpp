@@ -7,6 +7,7 @@
 #include <random>
 
 #include "pole_quad/control/hover_thrust_model.h"
+#include "pole_quad/control/servo_cycle.h"
 #include "pole_quad/estimation/altitude_kf.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
 #include "pole_quad/geometry/pole_projection.h"
@@ -99,9 +100,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
   ekf_params.pole = c.pole;
   HorizontalEkf ekf(ekf_params);
   estimation::AltitudeKf altitude(c.altitude);
-  control::PoleServoController servo(c.servo);
-  servo.setSetpoint(setpointAt(c.setpoints, 0.0));
-  servo.enable(true);
+  // The controller's cycle as the nodelet runs it. Enabled once the first horizontal estimate
+  // is out, as the operator does in flight: the first estimate is never a vision fix.
+  control::ServoCycle servo(control::ServoCycleParams(), c.servo);
+  servo.setInitialSetpoint(setpointAt(c.setpoints, 0.0));
+  std::uint64_t line_updates = 0;  // the EKF nodelet's FilterState::updates
   const double stick_per_rad = plant.stickPerRadian();
 
   const double dt = c.sim_step_s;
@@ -252,17 +255,29 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         }
       }
 
-      control::ServoInput in;
-      in.stamp_s = t;
-      in.horizontal_valid = accepted && ekf.initialized();
-      in.position_m = ekf.state().head<2>();
-      in.velocity_mps = ekf.state().segment<2>(2);
-      in.altitude_valid = altitude.initialized();
-      in.height_m = -altitude.state()[0];
-      in.climb_rate_mps = -altitude.state()[1];
-      in.battery_voltage_v = battery_v;
-      servo.setSetpoint(setpointAt(c.setpoints, t));
-      const control::ServoCommand cmd = servo.update(in);
+      // The estimates as the EKF and KF nodelets publish them: stamped with their own time.
+      if (accepted) ++line_updates;
+      if (altitude.initialized()) {
+        control::AltitudeEstimate a;
+        a.stamp_s = altitude.time();
+        a.z_m = altitude.state()[0];
+        a.vz_mps = altitude.state()[1];
+        servo.onAltitude(a);
+      }
+      servo.onBattery(battery_v);
+      control::CycleTrigger trigger;
+      if (ekf.initialized()) {
+        control::HorizontalEstimate h;
+        h.stamp_s = ekf.time();
+        h.position_m = ekf.state().head<2>();
+        h.velocity_mps = ekf.state().segment<2>(2);
+        h.updates = line_updates;
+        trigger = servo.onHorizontal(h, t);
+      }
+      servo.onSetpoint(setpointAt(c.setpoints, t));
+      const control::CycleResult cycle = servo.cycle(trigger, t);
+      const control::ServoCommand& cmd = cycle.command;
+      if (trigger.run && !servo.enabled()) servo.enable(true);
       if (cmd.mode == control::ServoMode::kHandedBack) ++res.handed_back_cycles;
       if (cmd.mode == control::ServoMode::kHoldLevel) ++res.hold_level_cycles;
       PendingCommand pc;
@@ -287,7 +302,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       const TableVector alt_truth = truthAt(altitude.time());
       smp.truth[2] = alt_truth[2];
       smp.truth[5] = alt_truth[5];
-      const control::Setpoint sp = servo.setpoint();
+      const control::Setpoint sp = servo.controller().setpoint();
       smp.setpoint = Eigen::Vector3d(sp.x_m, sp.y_m, -sp.height_m);
       smp.velocity_setpoint = cmd.velocity_setpoint_mps;
       smp.mode = cmd.mode;
