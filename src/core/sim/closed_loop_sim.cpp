@@ -7,6 +7,7 @@
 #include <random>
 
 #include "pole_quad/control/hover_thrust_model.h"
+#include "pole_quad/control/servo_cycle.h"
 #include "pole_quad/estimation/altitude_estimator.h"
 #include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/geometry/pole_projection.h"
@@ -101,9 +102,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
   estimation::AltitudeEstimator altitude_cycle(c.altitude);
   const HorizontalEkf& ekf = horizontal.filter();
   const estimation::AltitudeKf& altitude = altitude_cycle.filter();
-  control::PoleServoController servo(c.servo);
-  servo.setSetpoint(setpointAt(c.setpoints, 0.0));
-  servo.enable(true);
+  // The controller's cycle as the nodelet runs it. Enabled once the first horizontal estimate
+  // is out, as the operator does in flight: the first estimate is never a vision fix.
+  control::ServoCycle servo(control::ServoCycleParams(), c.servo);
+  servo.setInitialSetpoint(setpointAt(c.setpoints, 0.0));
   const double stick_per_rad = plant.stickPerRadian();
 
   const double dt = c.sim_step_s;
@@ -228,25 +230,31 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       else
         ++res.frames_lost;
 
-      const bool accepted = horizontal.addFrame(z, have_lines).linesFused();
+      const estimation::HorizontalEstimator::FrameResult frame = horizontal.addFrame(z, have_lines);
 
-      control::ServoInput in;
-      in.stamp_s = t;
-      in.horizontal_valid = accepted && ekf.initialized();
-      if (ekf.initialized()) {
-        in.position_m = ekf.state().head<2>();
-        in.velocity_mps = ekf.state().segment<2>(2);
-      } else {
-        // Restarting (vision lost too long): no horizontal estimate, as onboard.
-        in.position_m.setConstant(std::nan(""));
-        in.velocity_mps.setConstant(std::nan(""));
+      // The estimates as the EKF and KF nodelets publish them: stamped with their own time,
+      // the horizontal one only when the cycle published it, with its line-update count.
+      if (altitude.initialized()) {
+        control::AltitudeEstimate a;
+        a.stamp_s = altitude.time();
+        a.z_m = altitude.state()[0];
+        a.vz_mps = altitude.state()[1];
+        servo.onAltitude(a);
       }
-      in.altitude_valid = altitude.initialized();
-      in.height_m = -altitude.state()[0];
-      in.climb_rate_mps = -altitude.state()[1];
-      in.battery_voltage_v = battery_v;
-      servo.setSetpoint(setpointAt(c.setpoints, t));
-      const control::ServoCommand cmd = servo.update(in);
+      servo.onBattery(battery_v);
+      control::CycleTrigger trigger;
+      if (frame.publish()) {
+        control::HorizontalEstimate h;
+        h.stamp_s = ekf.time();
+        h.position_m = ekf.state().head<2>();
+        h.velocity_mps = ekf.state().segment<2>(2);
+        h.updates = ekf.lineCounters().count(estimation::Outcome::kAccepted);
+        trigger = servo.onHorizontal(h, t);
+      }
+      servo.onSetpoint(setpointAt(c.setpoints, t));
+      const control::CycleResult cycle = servo.cycle(trigger, t);
+      const control::ServoCommand& cmd = cycle.command;
+      if (trigger.run && !servo.enabled()) servo.enable(true);
       if (cmd.mode == control::ServoMode::kHandedBack) ++res.handed_back_cycles;
       if (cmd.mode == control::ServoMode::kHoldLevel) ++res.hold_level_cycles;
       PendingCommand pc;
@@ -271,7 +279,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       const TableVector alt_truth = truthAt(altitude.time());
       smp.truth[2] = alt_truth[2];
       smp.truth[5] = alt_truth[5];
-      const control::Setpoint sp = servo.setpoint();
+      const control::Setpoint sp = servo.controller().setpoint();
       smp.setpoint = Eigen::Vector3d(sp.x_m, sp.y_m, -sp.height_m);
       smp.velocity_setpoint = cmd.velocity_setpoint_mps;
       smp.mode = cmd.mode;
