@@ -50,5 +50,21 @@ struct FileSourceParams {
   int start_index = 0;     // first index substituted into a sequence pattern [-]
 };
 
+// Everything the camera driver nodelet reads (config/camera.yaml; cfg/CameraDriver.cfg holds the
+// reconfigurable part, the rest is read at start).
+struct CameraDriverParams {
+  std::string source = "v4l2";  // v4l2 (live camera) or file (recorded footage)
+  CaptureParams capture;        // device, width, height, frame_rate, pixel_format, buffer_count
+  FileSourceParams file;        // file_path, loop, start_index (playback rate: frame_rate)
+  CameraControls controls;
+  std::string frame_id = "camera_optical";
+  std::string camera_name = "ps3eye";
+  std::string camera_info_url = "package://pole_quad/config/camera_ps3eye_320x240.yaml";
+  double reconnect_period_s = 1.0;  // between attempts to reopen a lost camera [s]
+  double grab_timeout_s = 0.2;      // wait for one frame before counting a timeout [s]
+  // The live camera's calibration must be for the streamed width x height.
+  bool require_matching_calibration = true;
+};
+
 }  // namespace camera
 }  // namespace pole_quad
