@@ -17,9 +17,9 @@ camera:                    # as config/camera_ps3eye_320x240.yaml
   height: 240
 # Noise (reconfigurable). Matched to the tracker's measured accuracy (0.09 px, 0.02 deg
 # RMS on rendered frames) and the 70 Hz IMU, as tuned in the offline closed loop
-# (pole_quad_sim --scenario hover: worst state inside 3 sigma 97.6%); the core's own
-# defaults are the paper's simulated 1 deg / 4 px. yaw_sigma_rad: the heading is not
-# estimated, so a yaw loop holding it within ~0.3 deg is budgeted in each edge's beta.
+# (pole_quad_sim --scenario hover: worst state inside 3 sigma 97.6%); the paper's simulation
+# used 1 deg / 4 px. yaw_sigma_rad: the heading is not estimated, so a yaw loop holding it
+# within ~0.3 deg is budgeted in each edge's beta.
 accel_noise_density: 0.06
 euler_rate_noise_density: 0.01
 position_random_walk: 0.001

@@ -31,28 +31,33 @@ struct HorizontalEkfParams {
   geometry::CameraIntrinsics camera;  // calibration of the front camera
   geometry::PoleParams pole;          // diameter and which edge model h_cam uses
 
+  // Defaults: what config/horizontal_ekf.yaml flies, tuned in the offline closed loop
+  // (pole_quad_sim --scenario hover: worst state inside 3 sigma 97.6%) against the tracker's
+  // measured accuracy (0.09 px, 0.02 deg RMS on rendered frames) and the 70 Hz IMU. The paper's
+  // simulation used 0.15, 0.02, 1 deg, 4 px and no yaw uncertainty.
   // Process noise (eq. 13, as densities). Acceleration input noise [m/s^2/sqrt(Hz)]:
   // white noise on the IMU-derived acceleration b_k, density q = sigma^2 [m^2/s^3].
-  double accel_noise_density = 0.15;
+  double accel_noise_density = 0.06;
   // Euler-rate input noise [rad/s/sqrt(Hz)].
-  double euler_rate_noise_density = 0.02;
+  double euler_rate_noise_density = 0.01;
   // Extra random walk per state beyond the input noise [unit/sqrt(s)]: x, y [m], vx, vy
   // [m/s], roll, pitch [rad]. The paper's diagonal Q, made rate-independent.
   double position_random_walk = 1e-3;
   double velocity_random_walk = 1e-2;
   double attitude_random_walk = 1e-3;
 
-  // Measurement noise (eq. 17). Lines: the paper's simulation uses 1 deg and 4 px.
-  double line_alpha_sigma_rad = 0.0174533;  // [rad]
-  double line_beta_sigma_px = 4.0;          // [px]
+  // Measurement noise (eq. 17) of the lines.
+  double line_alpha_sigma_rad = 0.002;  // [rad]
+  double line_beta_sigma_px = 0.2;      // [px]
   // When true the tracker's per-line covariance is used, floored by the sigmas above
   // scaled by line_sigma_floor_fraction.
   bool use_tracker_covariance = false;
   double line_sigma_floor_fraction = 0.05;
   double imu_attitude_sigma_rad = 0.0087;  // IMU roll/pitch (eq. 19) [rad]
   // Uncertainty of the yaw the line update is given (not estimated, eq. 16): it moves both
-  // edges by about fx * error, so it is added to each edge's beta variance [rad] ...
-  double yaw_sigma_rad = 0.0;
+  // edges by about fx * error, so it is added to each edge's beta variance [rad]: a yaw loop
+  // holding the heading within ~0.3 deg ...
+  double yaw_sigma_rad = 0.005;
   // ... or, when true, enters as one error shared by the frame's two edges, which is what it is:
   // it blurs the bearing y, not the edges' separation (the range x). Replays of the regression
   // bags: range RMS 2.4 instead of 6.6 mm (100 Hz hover), 5.6 instead of 18.2 (30 Hz), 7.6
