@@ -1,7 +1,8 @@
 // Parameters of the deterministic replay (flight_replayer.h): the same tracker, horizontal
 // EKF (eq. 10-20) and altitude KF (eq. 21-22) settings the onboard nodelets read from
 // config/{pole_tracker,horizontal_ekf,altitude_kf}.yaml, read here without a parameter
-// server (cv::FileStorage on the YAML text), so that a replay matches the live stack.
+// server through the same parameter tables (params/param_yaml.h), so that a replay matches the
+// live stack.
 #pragma once
 
 #include <string>
@@ -28,7 +29,8 @@ struct ReplayParams {
 
 // Reads DIR/pole_tracker.yaml, DIR/horizontal_ekf.yaml and DIR/altitude_kf.yaml over the
 // defaults; a key absent from a file keeps its default. False with *error naming the file
-// or the value that could not be used (unknown backend, polarity or boolean).
+// or the value that could not be used (unknown backend, polarity or boolean, a number that is
+// not one). Never throws.
 bool loadReplayConfig(const std::string& config_dir, ReplayParams* params, std::string* error);
 
 }  // namespace evaluation
