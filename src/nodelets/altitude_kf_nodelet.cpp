@@ -49,9 +49,10 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
           "altitude KF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
           imu_frame.c_str());
     }
-    pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
-    pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
-    pnh.param<std::string>("base_frame", base_frame_, base_frame_);
+    const params::AltitudeKfNodeSettings settings = nodelets_ros::loadAltitudeKfNodeSettings(pnh);
+    pole_frame_ = settings.pole_frame;
+    paper_frame_ = settings.paper_frame;
+    base_frame_ = settings.base_frame;
 
     state_pub_ = nh.advertise<FilterState>("estimation/altitude", 5);
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("estimation/altitude/odometry", 5);

@@ -143,12 +143,13 @@ void CameraDriverNodelet::onInit() {
   if (nodelets_ros::refuseToStart(getName(), nodelets_ros::cameraDriverConfigErrors(pnh))) {
     return;
   }
-  frame_id_ = pnh.param<std::string>("frame_id", "camera_optical");
-  reconnect_period_s_ = std::max(0.05, pnh.param("reconnect_period", 1.0));
-  grab_timeout_s_ = std::min(1.0, std::max(0.01, pnh.param("grab_timeout", 0.2)));
-  const std::string camera_name = pnh.param<std::string>("camera_name", "ps3eye");
-  const std::string url = pnh.param<std::string>(
-      "camera_info_url", "package://pole_quad/config/camera_ps3eye_320x240.yaml");
+  // The start-up parameters through the table (in range: checked above).
+  const camera::CameraDriverParams params = nodelets_ros::loadCameraDriverParams(pnh);
+  frame_id_ = params.frame_id;
+  reconnect_period_s_ = params.reconnect_period_s;
+  grab_timeout_s_ = params.grab_timeout_s;
+  const std::string camera_name = params.camera_name;
+  const std::string url = params.camera_info_url;
 
   // Relative names: a launch file pushes camera/image_raw into the vehicle's namespace.
   ros::NodeHandle camera_nh(nh, "camera");

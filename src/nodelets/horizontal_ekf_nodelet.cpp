@@ -57,20 +57,23 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
           "horizontal EKF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
           imu_frame.c_str());
     }
-    pnh.param("use_imu_yaw", use_imu_yaw_, use_imu_yaw_);
-    pnh.param("reinit_after_lost_s", reinit_after_lost_s_, reinit_after_lost_s_);
-    pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
-    pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
-    pnh.param<std::string>("base_frame", base_frame_, base_frame_);
-    pnh.param("publish_tf", publish_tf_, publish_tf_);
+    const est::HorizontalCycleParams cycle = nodelets_ros::loadHorizontalCycleParams(pnh);
+    use_imu_yaw_ = cycle.use_imu_yaw;
+    reinit_after_lost_s_ = cycle.reinit_after_lost_s;
+    fuse_imu_attitude_ = cycle.fuse_imu_attitude;
+    const params::HorizontalEkfNodeSettings settings =
+        nodelets_ros::loadHorizontalEkfNodeSettings(pnh);
+    pole_frame_ = settings.pole_frame;
+    paper_frame_ = settings.paper_frame;
+    base_frame_ = settings.base_frame;
+    publish_tf_ = settings.publish_tf;
     if (publish_tf_) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
     state_pub_ = nh.advertise<FilterState>("estimation/horizontal", 5);
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("estimation/horizontal/odometry", 5);
     // The pole for rviz (rviz/pole_quad.rviz): a latched cylinder of the configured diameter
     // standing on the origin of ~pole_frame, published once.
-    double marker_height_m = 3.0;
-    pnh.param("pole_marker_height_m", marker_height_m, marker_height_m);
+    const double marker_height_m = settings.pole_marker_height_m;
     marker_pub_ = nh.advertise<visualization_msgs::Marker>("estimation/pole_marker", 1, true);
     visualization_msgs::Marker pole;
     pole.header.frame_id = pole_frame_;

@@ -92,25 +92,28 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     t0_ = Clock::now();
     // A wrong value: FATAL naming it, then no port opened, nothing advertised or subscribed.
     if (nodelets_ros::refuseToStart(getName(), mikrokopter_ros::bridgeConfigErrors(pnh))) return;
-    pnh.param<std::string>("device", device_, "/dev/ttyUSB0");
-    pnh.param<std::string>("frame_id", frame_id_, "mk_body_frd");
-    pnh.param<std::string>("sonar_frame_id", sonar_frame_id_, "mk_sonar");
-    pnh.param("reconnect_period_s", reconnect_period_s_, 0.5);
-    pnh.param("tick_period_s", tick_period_s_, 0.001);
-    pnh.param("battery_period_s", battery_period_s_, 0.1);
-    pnh.param("publish_range", publish_range_, true);
-    pnh.param("range_min_m", range_min_m_, 0.1);
-    pnh.param("range_max_m", range_max_m_, 3.0);
-    pnh.param("range_fov_rad", range_fov_rad_, 0.5);
-    pnh.param("angle_stddev_rad", angle_stddev_rad_, 0.005);
-    pnh.param("rate_stddev_radps", rate_stddev_radps_, 0.05);
-    pnh.param("acc_stddev_mps2", acc_stddev_mps2_, 0.3);
-    pnh.param("sonar_rate_hz", sonar_rate_hz_, 0.0);
-    pnh.param("max_plausible_angle_rad", max_angle_rad_, 1.4);
-    pnh.param("max_plausible_acc_mps2", max_acc_mps2_, 4.0 * 9.81);
-    int latency_window = 1000;
-    pnh.param("latency_window", latency_window, latency_window);
-    latency_ = control::LatencyWindow(static_cast<std::size_t>(std::max(1, latency_window)));
+    // Every parameter through its table (mikrokopter_param_table.h, params/node_settings.h).
+    const params::BridgeNodeSettings settings = mikrokopter_ros::loadBridgeNodeSettings(pnh);
+    device_ = settings.device;
+    frame_id_ = settings.frame_id;
+    sonar_frame_id_ = settings.sonar_frame_id;
+    reconnect_period_s_ = settings.reconnect_period_s;
+    tick_period_s_ = settings.tick_period_s;
+    battery_period_s_ = settings.battery_period_s;
+    publish_range_ = settings.publish_range;
+    range_min_m_ = settings.range_min_m;
+    range_max_m_ = settings.range_max_m;
+    range_fov_rad_ = settings.range_fov_rad;
+    angle_stddev_rad_ = settings.angle_stddev_rad;
+    rate_stddev_radps_ = settings.rate_stddev_radps;
+    acc_stddev_mps2_ = settings.acc_stddev_mps2;
+    const mk::SampleConditionerParams conditioner =
+        mikrokopter_ros::loadSampleConditionerParams(pnh);
+    sonar_rate_hz_ = conditioner.sonar_rate_hz;
+    max_angle_rad_ = conditioner.max_plausible_angle_rad;
+    max_acc_mps2_ = conditioner.max_plausible_acc_mps2;
+    latency_ =
+        control::LatencyWindow(static_cast<std::size_t>(std::max(1, settings.latency_window)));
     params_.analog = mikrokopter_ros::loadAnalogMap(pnh);
     params_.command = mikrokopter_ros::loadCommandScaling(pnh);
     params_.link = mikrokopter_ros::loadLinkParams(pnh);

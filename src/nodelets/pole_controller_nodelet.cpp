@@ -66,16 +66,16 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     if (controller_.setSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
       NODELET_WARN("pole controller: initial set-point clipped into the safety envelope");
     }
-    pnh.param("horizontal_timeout_s", horizontal_timeout_s_, horizontal_timeout_s_);
-    pnh.param("altitude_timeout_s", altitude_timeout_s_, altitude_timeout_s_);
-    pnh.param("watchdog_period_s", watchdog_period_s_, watchdog_period_s_);
-    pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
-    pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
+    const ctl::ServoCycleParams cycle = nodelets_ros::loadServoCycleParams(pnh);
+    horizontal_timeout_s_ = cycle.horizontal_timeout_s;
+    altitude_timeout_s_ = cycle.altitude_timeout_s;
+    watchdog_period_s_ = cycle.watchdog_period_s;
+    const params::ControllerNodeSettings settings = nodelets_ros::loadControllerNodeSettings(pnh);
+    pole_frame_ = settings.pole_frame;
+    paper_frame_ = settings.paper_frame;
     joystick_.setParams(nodelets_ros::loadJoystickParams(pnh));
-    std::string source = "topic";
-    pnh.param<std::string>("setpoint_source", source, source);
-    joystick_mode_ = source == "joystick";  // checked above: topic or joystick
-    pnh.param("joystick_buttons_enable", joystick_buttons_enable_, joystick_buttons_enable_);
+    joystick_mode_ = settings.setpoint_source == "joystick";  // checked above: topic or joystick
+    joystick_buttons_enable_ = settings.joystick_buttons_enable;
 
     command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
     mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);

@@ -33,9 +33,9 @@
 #include "pole_quad/PoleTrackerConfig.h"
 #include "pole_quad/camera/stamp_gap_counter.h"
 #include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/vision/line_tracker.h"
 #include "ros_adapters/camera_intrinsics_ros.h"
 #include "ros_adapters/pole_tracker_params_ros.h"
-#include "pole_quad/vision/line_tracker.h"
 
 namespace pole_quad {
 
@@ -48,17 +48,18 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     // subscribed (the EKF then has no lines and says so).
     if (nodelets_ros::refuseToStart(getName(), nodelets_ros::trackerConfigErrors(pnh))) return;
     camera_ = nodelets_ros::loadCameraIntrinsics(pnh);
-    pnh.param("pole_diameter_m", pole_.diameter_m, pole_.diameter_m);
-    pnh.param("prediction_max_age_s", prediction_max_age_s_, prediction_max_age_s_);
+    pole_ = nodelets_ros::loadPoleParams(pnh);
+    prediction_max_age_s_ = nodelets_ros::loadLinePredictorParams(pnh).prediction_max_age_s;
     params_ = nodelets_ros::loadVisionParams(pnh);  // names checked above: does not throw
+    const params::TrackerNodeSettings settings = nodelets_ros::loadTrackerNodeSettings(pnh);
     camera::StampGapParams gap_params;
-    pnh.param("expected_rate_hz", gap_params.expected_rate_hz, gap_params.expected_rate_hz);
+    gap_params.expected_rate_hz = settings.expected_rate_hz;
     if (!std::isfinite(gap_params.expected_rate_hz) || gap_params.expected_rate_hz < 0.0) {
       NODELET_WARN("pole tracker: ~expected_rate_hz %g is not a rate; using the median only",
                    gap_params.expected_rate_hz);
       gap_params.expected_rate_hz = 0.0;
     }
-    pnh.param("fault_warn_s", fault_warn_s_, fault_warn_s_);
+    fault_warn_s_ = settings.fault_warn_s;
     gaps_ = camera::StampGapCounter(gap_params);
     try {
       tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);

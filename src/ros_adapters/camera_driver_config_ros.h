@@ -12,34 +12,39 @@
 #include <string>
 #include <vector>
 
+#include "pole_quad/camera/camera_param_table.h"
 #include "ros_adapters/calibration_url_ros.h"
+#include "ros_adapters/param_table_ros.h"
 #include "ros_adapters/param_validation.h"
 
 namespace pole_quad {
 namespace nodelets_ros {
 
+// Every parameter of the driver through its table (camera_param_table.h).
+inline camera::CameraDriverParams loadCameraDriverParams(
+    const ros::NodeHandle& pnh, std::vector<std::string>* errors = nullptr) {
+  camera::CameraDriverParams p;
+  const std::vector<std::string> e = loadParams(pnh, camera::cameraDriverParamTable(), &p);
+  if (errors) append(errors, e);
+  return p;
+}
+
 inline std::vector<std::string> cameraDriverConfigErrors(const ros::NodeHandle& pnh) {
   std::vector<std::string> e;
-  const std::string source = pnh.param<std::string>("source", "v4l2");
-  if (source != "v4l2" && source != "file") {
-    e.push_back("source = " + source + " (must be v4l2 or file)");
-    return e;
-  }
-  const int width = pnh.param("width", 320), height = pnh.param("height", 240);
-  if (width < 16 || height < 16) {
-    e.push_back("width x height = " + std::to_string(width) + "x" + std::to_string(height) +
-                " (not a camera mode)");
-  }
-  const std::string url = pnh.param<std::string>(
-      "camera_info_url", "package://pole_quad/config/camera_ps3eye_320x240.yaml");
-  const std::string name = pnh.param<std::string>("camera_name", "ps3eye");
+  const camera::CameraDriverParams p = loadCameraDriverParams(pnh, &e);
+  append(&e, params::validate(camera::cameraDriverParamTable(), p));
+  if (!e.empty()) return e;  // a source or mode that is not one: the calibration is moot
+  const std::string& source = p.source;
+  const int width = p.capture.width, height = p.capture.height;
+  const std::string& url = p.camera_info_url;
+  const std::string& name = p.camera_name;
   // A short-lived manager: the same URL resolution and file parser the driver uses. It loads
   // nothing until asked, so the shapes are checked before its parser sees the file.
   camera_info_manager::CameraInfoManager manager(ros::NodeHandle(pnh, "calibration_check"), name);
   const std::vector<std::string> shape = calibrationUrlErrors(manager, url, name);
   e.insert(e.end(), shape.begin(), shape.end());
   if (!shape.empty()) return e;
-  if (source != "v4l2" || !pnh.param("require_matching_calibration", true)) return e;
+  if (source != "v4l2" || !p.require_matching_calibration) return e;
   sensor_msgs::CameraInfo info;
   if (manager.validateURL(url) && manager.loadCameraInfo(url)) info = manager.getCameraInfo();
   const std::vector<std::string> s = param_validation::validateCalibrationSize(
