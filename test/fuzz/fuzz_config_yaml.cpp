@@ -7,17 +7,17 @@
 //   3  config/horizontal_ekf.yaml's shape -> estimation::HorizontalEkfParams,
 //   4  config/altitude_kf.yaml's shape -> estimation::AltitudeKfParams,
 //   5  the three files, split at NUL bytes, through evaluation::loadReplayConfig (the replay
-//      tool's reader of config/, cv::FileStorage),
-// 2-4 parsed with yaml-cpp (as rosparam would hand them over) under the nodelet loaders' key
-// names. Every accepted set of parameters then goes through the start-up checks the nodelets
-// run (vision::validate, param_validation::validate): what must hold is no crash, no UB, no
-// exception other than yaml-cpp's (the clear rejection of a malformed or mistyped document), a
-// message for every refusal, and - the check of the checks - a configuration that validate()
-// accepts builds the tracker and filters, and one step with nominal inputs leaves their outputs
-// finite. A calibration that parses must give intrinsics the driver can scale.
+//      tool's reader of config/),
+// 2-4 read by the production YAML loader of the parameter tables (params/param_yaml.h: the
+// nodelets' tables, their names and types). Every accepted set of parameters then goes through
+// the start-up checks the nodelets run (vision::validate, param_validation::validate): what must
+// hold is no crash, no UB, no exception (the loader returns false with a message for a
+// malformed or mistyped document), a message for every refusal, and - the check of the checks -
+// a configuration that validate() accepts builds the tracker and filters, and one step with
+// nominal inputs leaves their outputs finite. A calibration that parses must give intrinsics the
+// driver can scale.
 #include <camera_calibration_parsers/parse_ini.h>
 #include <camera_calibration_parsers/parse_yml.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdint>
@@ -37,12 +37,16 @@
 
 #include "pole_quad/camera/calibration_file_check.h"
 #include "pole_quad/estimation/altitude_kf.h"
+#include "pole_quad/estimation/estimation_param_table.h"
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
 #include "pole_quad/evaluation/replay_config.h"
+#include "pole_quad/geometry/geometry_param_table.h"
 #include "pole_quad/geometry/pole_projection.h"
-#include "ros_adapters/param_validation.h"
+#include "pole_quad/params/param_yaml.h"
 #include "pole_quad/vision/line_tracker.h"
+#include "pole_quad/vision/vision_param_table.h"
+#include "ros_adapters/param_validation.h"
 
 namespace est = pole_quad::estimation;
 namespace camera = pole_quad::camera;
@@ -57,50 +61,13 @@ void fail(const char* what) {
   std::abort();
 }
 
-// One key of a config file and where it goes. The range check is the product's validate().
-struct Key {
-  const char* path;  // "a/b" for nested maps, as the nodelets' pnh.param names
-  std::function<void(const YAML::Node&)> assign;  // throws YAML::Exception on a type mismatch
-};
-
-template <typename T>
-Key bind(const char* path, T* field) {
-  return Key{path, [field](const YAML::Node& n) { *field = n.as<T>(); }};
-}
-
-// A node that is not there (IsDefined() false), for keys absent from the document.
-YAML::Node missing() {
-  const YAML::Node empty(YAML::NodeType::Map);
-  return empty["-"];
-}
-
-// The node at "a/b" without modifying the document (const operator[], reset() to rebind:
-// assigning a yaml-cpp Node would overwrite the node it refers to).
-YAML::Node lookup(const YAML::Node& root, const std::string& path) {
-  YAML::Node n;
-  n.reset(root);
-  std::size_t start = 0;
-  for (;;) {
-    if (!n.IsMap()) return missing();
-    const std::size_t slash = path.find('/', start);
-    const YAML::Node& map = n;
-    YAML::Node child =
-        map[path.substr(start, slash == std::string::npos ? std::string::npos : slash - start)];
-    if (slash == std::string::npos) return child;
-    n.reset(child);
-    start = slash + 1;
-  }
-}
-
-// Applies every key present in the document; false for a document that is not a map. A key
-// of the wrong type throws YAML::BadConversion.
-bool applyKeys(const YAML::Node& root, const std::vector<Key>& keys) {
-  if (!root.IsMap()) return !root.IsDefined() || root.IsNull();  // empty file: all defaults
-  for (const Key& k : keys) {
-    const YAML::Node n = lookup(root, k.path);
-    if (n.IsDefined() && !n.IsNull()) k.assign(n);
-  }
-  return true;
+// The production loader's verdict on one document for one table: a refusal must say why.
+template <class S>
+bool load(const std::string& text, const pole_quad::params::Table<S>& table, S* object) {
+  std::string error;
+  if (pole_quad::params::loadYaml(text, "fuzz.yaml", table, object, &error)) return true;
+  if (error.empty()) fail("the YAML loader refused without saying why");
+  return false;
 }
 
 // The start-up checks' verdict: true when they accept; every refusal must say why.
@@ -108,15 +75,6 @@ bool accepted(const pv::Errors& errors) {
   for (const std::string& e : errors)
     if (e.empty()) fail("validate() refused with an empty message");
   return errors.empty();
-}
-
-void cameraKeys(geometry::CameraIntrinsics* c, std::vector<Key>* keys) {
-  keys->push_back(bind("camera/fx", &c->fx));
-  keys->push_back(bind("camera/fy", &c->fy));
-  keys->push_back(bind("camera/u0", &c->u0));
-  keys->push_back(bind("camera/v0", &c->v0));
-  keys->push_back(bind("camera/width", &c->width));
-  keys->push_back(bind("camera/height", &c->height));
 }
 
 // --- 0, 1: calibration files -----------------------------------------------------------------
@@ -181,34 +139,14 @@ void exerciseTracker(const vision::VisionParams& p, const geometry::CameraIntrin
   }
 }
 
-void tracker(const YAML::Node& root) {
+void tracker(const std::string& text) {
   vision::VisionParams p;
   geometry::CameraIntrinsics camera;
-  double diameter_m = 0.15;
-  std::vector<Key> keys;
-  cameraKeys(&camera, &keys);
-  vision::BootstrapParams& b = p.bootstrap;
-  vision::TrackerParams& t = p.tracker;
-  keys.push_back(bind("pole_diameter_m", &diameter_m));
-  keys.push_back(bind("canny_low", &b.canny_low));
-  keys.push_back(bind("canny_high", &b.canny_high));
-  keys.push_back(bind("min_votes_fraction", &b.min_votes_fraction));
-  keys.push_back(bind("max_tilt_deg", &b.max_tilt_deg));
-  keys.push_back(bind("min_range_m", &b.min_range_m));
-  keys.push_back(bind("max_range_m", &b.max_range_m));
-  keys.push_back(bind("min_band_contrast_grey", &b.min_band_contrast_grey));
-  keys.push_back(bind("min_confidence", &b.min_confidence));
-  keys.push_back(bind("samples_per_line", &t.samples_per_line));
-  keys.push_back(bind("search_half_length_px", &t.search_half_length_px));
-  keys.push_back(bind("ransac_threshold_px", &t.ransac_threshold_px));
-  keys.push_back(bind("ransac_max_iterations", &t.ransac_max_iterations));
-  keys.push_back(bind("min_gradient", &t.min_gradient));
-  keys.push_back(bind("min_inlier_ratio", &t.min_inlier_ratio));
-  keys.push_back(bind("min_inliers", &t.min_inliers));
-  keys.push_back(bind("max_pair_angle_deg", &t.max_pair_angle_deg));
-  keys.push_back(bind("max_width_change_px", &t.max_width_change_px));
-  if (!applyKeys(root, keys)) return;
-  exerciseTracker(p, camera, diameter_m);
+  geometry::PoleParams pole;
+  if (!load(text, geometry::prefixedCameraParamTable(), &camera) ||
+      !load(text, geometry::poleParamTable(), &pole) || !load(text, vision::visionParamTable(), &p))
+    return;
+  exerciseTracker(p, camera, pole.diameter_m);
 }
 
 // --- 3: the horizontal EKF --------------------------------------------------------------------
@@ -235,29 +173,13 @@ void exerciseEkf(const est::HorizontalEkfParams& p) {
   }
 }
 
-void horizontalEkf(const YAML::Node& root) {
+void horizontalEkf(const std::string& text) {
   est::HorizontalEkfParams p;
-  std::vector<Key> keys;
-  cameraKeys(&p.camera, &keys);
-  keys.push_back(bind("pole_diameter_m", &p.pole.diameter_m));
-  keys.push_back(bind("accel_noise_density", &p.accel_noise_density));
-  keys.push_back(bind("euler_rate_noise_density", &p.euler_rate_noise_density));
-  keys.push_back(bind("position_random_walk", &p.position_random_walk));
-  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk));
-  keys.push_back(bind("attitude_random_walk", &p.attitude_random_walk));
-  keys.push_back(bind("line_alpha_sigma_rad", &p.line_alpha_sigma_rad));
-  keys.push_back(bind("line_beta_sigma_px", &p.line_beta_sigma_px));
-  keys.push_back(bind("use_tracker_covariance", &p.use_tracker_covariance));
-  keys.push_back(bind("line_sigma_floor_fraction", &p.line_sigma_floor_fraction));
-  keys.push_back(bind("imu_attitude_sigma_rad", &p.imu_attitude_sigma_rad));
-  keys.push_back(bind("yaw_sigma_rad", &p.yaw_sigma_rad));
-  keys.push_back(bind("gate_probability", &p.gate_probability));
-  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s));
-  keys.push_back(bind("initial_position_sigma_m", &p.initial_position_sigma_m));
-  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps));
-  keys.push_back(bind("initial_attitude_sigma_rad", &p.initial_attitude_sigma_rad));
-  keys.push_back(bind("gravity_mps2", &p.gravity_mps2));
-  if (!applyKeys(root, keys)) return;
+  est::HorizontalCycleParams cycle;
+  if (!load(text, est::horizontalEkfParamTable(), &p) ||
+      !load(text, est::horizontalCycleParamTable(), &cycle))
+    return;
+  if (!accepted(est::validate(cycle))) return;
   exerciseEkf(p);
 }
 
@@ -277,22 +199,9 @@ void exerciseAltitude(const est::AltitudeKfParams& p) {
   }
 }
 
-void altitudeKf(const YAML::Node& root) {
+void altitudeKf(const std::string& text) {
   est::AltitudeKfParams p;
-  std::vector<Key> keys;
-  keys.push_back(bind("accel_noise_density", &p.accel_noise_density));
-  keys.push_back(bind("velocity_random_walk", &p.velocity_random_walk));
-  keys.push_back(bind("sonar_sigma_m", &p.sonar_sigma_m));
-  keys.push_back(bind("sonar_min_range_m", &p.sonar_min_range_m));
-  keys.push_back(bind("sonar_max_range_m", &p.sonar_max_range_m));
-  keys.push_back(bind("max_tilt_rad", &p.max_tilt_rad));
-  keys.push_back(bind("gate_probability", &p.gate_probability));
-  keys.push_back(bind("max_predict_dt_s", &p.max_predict_dt_s));
-  keys.push_back(bind("initial_velocity_sigma_mps", &p.initial_velocity_sigma_mps));
-  keys.push_back(bind("gravity_mps2", &p.gravity_mps2));
-  keys.push_back(bind("sonar_scale", &p.sonar_scale));
-  keys.push_back(bind("sonar_offset_m", &p.sonar_offset_m));
-  if (!applyKeys(root, keys)) return;
+  if (!load(text, est::altitudeKfParamTable(), &p)) return;
   exerciseAltitude(p);
 }
 
@@ -322,13 +231,10 @@ void replay(const std::string& text) {
       return;
     }
   } catch (const std::exception& e) {
-    // FINDING (ours): loadReplayConfig throws instead of returning false with a message -
-    // cv::Exception (FileNode::operator[] asserts isMap()) for "camera: 5"
-    // (findings/config_replay_camera_not_a_map.bin), and std::length_error out of
-    // cv::FileStorage's YAML parser (upstream, OpenCV 4.6) for some short inputs
-    // (findings/config_replay_length_error.bin), which openYaml's catch of cv::Exception
-    // misses; replay_flight calls it outside a try. Printed once per message; counted as the
-    // refusal it should be.
+    // FINDING (ours, fixed): the cv::FileStorage reader this replaced threw for "camera: 5"
+    // (findings/config_replay_camera_not_a_map.bin) and, out of OpenCV 4.6's YAML parser, for
+    // some short inputs (findings/config_replay_length_error.bin). The table loader must not
+    // throw: a message printed once per kind, kept for the reproducers.
     static std::set<std::string> seen;
     if (seen.insert(e.what()).second)
       std::fprintf(stderr, "fuzz_config_yaml: loadReplayConfig threw: %s\n", e.what());
@@ -352,21 +258,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   if (what == 5) {
-    replay(text);  // cv::FileStorage's own errors are caught inside loadReplayConfig
+    replay(text);
     return 0;
   }
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception&) {
-    return 0;  // malformed document: the clear rejection
-  }
-  try {
-    if (what == 2) tracker(root);
-    if (what == 3) horizontalEkf(root);
-    if (what == 4) altitudeKf(root);
-  } catch (const YAML::Exception&) {
-    // a key of the wrong type (a map where a number belongs, "abc" for a gain)
-  }
+  // The loader never throws: an exception here reaches the fuzzer as a finding.
+  if (what == 2) tracker(text);
+  if (what == 3) horizontalEkf(text);
+  if (what == 4) altitudeKf(text);
   return 0;
 }
