@@ -21,9 +21,8 @@ namespace {
 std::vector<std::string> bridgeErrors(const ros::NodeHandle& pnh) {
   std::vector<std::string> e = pole_quad::mikrokopter_ros::bridgeConfigErrors(pnh);
   if (!e.empty()) return e;
-  const std::string device = pnh.param<std::string>("device", "/dev/ttyUSB0");
-  int baud = 57600;
-  pnh.param("baud", baud, baud);
+  const std::string device = pole_quad::mikrokopter_ros::loadBridgeNodeSettings(pnh).device;
+  const int baud = pole_quad::mikrokopter_ros::loadLinkParams(pnh).baud;
   // A pseudo-terminal (the simulated FlightCtrl) accepts any rate, and opening and closing its
   // slave here would hang up the simulator's end: not probed.
   char real[PATH_MAX];
