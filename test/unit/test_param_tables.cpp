@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "pole_quad/control/control_param_table.h"
+#include "pole_quad/estimation/estimation_param_table.h"
 #include "pole_quad/params/node_params.h"
 #include "pole_quad/params/param_yaml.h"
 #include "pole_quad/vision/vision_param_table.h"
@@ -296,4 +298,43 @@ TEST(ParamTables, DocsParametersMdIsGeneratedFromTheTables) {
     for (const pq::Entry* e : n.entries())
       EXPECT_NE(text.find("| `" + e->name + "` |"), std::string::npos) << e->name;
   }
+}
+
+TEST(ParamTables, ValidateNamesEachValueOutsideItsRangeAsTheStartUpChecksDo) {
+  pole_quad::control::ServoCycleParams c;
+  c.watchdog_period_s = 0.0;  // an open lower end: 0 is refused
+  std::vector<std::string> e = pole_quad::control::validate(c);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0], "watchdog_period_s = 0 (must be in (0, 0.1])");
+  c = pole_quad::control::ServoCycleParams();
+  c.altitude_timeout_s = 5.0;  // the closed upper end passes
+  EXPECT_TRUE(pole_quad::control::validate(c).empty());
+  pole_quad::estimation::HorizontalEkfParams h;
+  h.imu_gate.max_anchor_age_s = std::nan("");
+  e = pole_quad::estimation::validate(h);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0], "imu_gate/max_anchor_age_s = nan (must be in (0, 60])");
+}
+
+TEST(ParamTables, TheYamlLoaderKeepsDefaultsForAbsentNullOrMisshapenKeys) {
+  using pole_quad::estimation::AltitudeKfParams;
+  const auto& table = pole_quad::estimation::altitudeKfParamTable();
+  AltitudeKfParams a;
+  std::string error;
+  ASSERT_TRUE(pq::loadYaml("", "empty.yaml", table, &a, &error)) << error;
+  ASSERT_TRUE(
+      pq::loadYaml("sonar_sigma_m: ~\nsonar_scale: [1, 2]\nimu_gate: {enabled: false}\n"
+                   "gate_probability: 0.99  # a comment\n",
+                   "a.yaml", table, &a, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(a.sonar_sigma_m, AltitudeKfParams().sonar_sigma_m);
+  EXPECT_DOUBLE_EQ(a.sonar_scale, 1.0);
+  EXPECT_FALSE(a.imu_gate.enabled);
+  EXPECT_DOUBLE_EQ(a.gate_probability, 0.99);
+  EXPECT_FALSE(pq::loadYaml("- 1\n", "list.yaml", table, &a, &error));
+  EXPECT_EQ(error, "list.yaml is not a map of names to values");
+  EXPECT_FALSE(pq::loadYaml("a: [\n", "bad.yaml", table, &a, &error));
+  EXPECT_EQ(error.rfind("cannot parse bad.yaml: ", 0), 0u) << error;
+  EXPECT_FALSE(pq::loadYaml("imu_gate: {enabled: 2}\n", "b.yaml", table, &a, &error));
+  EXPECT_EQ(error, "imu_gate/enabled = '2' (must be true or false)");
 }
