@@ -66,20 +66,13 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     if (servo_.setInitialSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
       NODELET_WARN("pole controller: initial set-point clipped into the safety envelope");
     }
-    ctl::ServoCycleParams cp;
-    pnh.param("horizontal_timeout_s", cp.horizontal_timeout_s, cp.horizontal_timeout_s);
-    pnh.param("altitude_timeout_s", cp.altitude_timeout_s, cp.altitude_timeout_s);
-    pnh.param("watchdog_period_s", cp.watchdog_period_s, cp.watchdog_period_s);
-    servo_.setParams(cp);
-    pnh.param<std::string>("pole_frame", pole_frame_, pole_frame_);
-    pnh.param<std::string>("paper_frame", paper_frame_, paper_frame_);
+    servo_.setParams(nodelets_ros::loadServoCycleParams(pnh));
+    const params::ControllerNodeSettings settings = nodelets_ros::loadControllerNodeSettings(pnh);
+    pole_frame_ = settings.pole_frame;
+    paper_frame_ = settings.paper_frame;
     servo_.setJoystickParams(nodelets_ros::loadJoystickParams(pnh));
-    std::string source = "topic";
-    pnh.param<std::string>("setpoint_source", source, source);
-    servo_.setJoystickMode(source == "joystick");  // checked above: topic or joystick
-    bool buttons_enable = true;
-    pnh.param("joystick_buttons_enable", buttons_enable, buttons_enable);
-    servo_.setJoystickButtonsEnable(buttons_enable);
+    servo_.setJoystickMode(settings.setpoint_source == "joystick");  // checked: topic or joystick
+    servo_.setJoystickButtonsEnable(settings.joystick_buttons_enable);
 
     command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
     mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);

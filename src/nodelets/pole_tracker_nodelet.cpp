@@ -48,19 +48,19 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     // subscribed (the EKF then has no lines and says so).
     if (nodelets_ros::refuseToStart(getName(), nodelets_ros::trackerConfigErrors(pnh))) return;
     camera_ = nodelets_ros::loadCameraIntrinsics(pnh);
-    pnh.param("pole_diameter_m", pole_.diameter_m, pole_.diameter_m);
-    vision::LinePredictorParams lp;
-    pnh.param("prediction_max_age_s", lp.prediction_max_age_s, lp.prediction_max_age_s);
-    predictor_ = vision::LinePredictor(lp, camera_, pole_);
+    pole_ = nodelets_ros::loadPoleParams(pnh);
+    predictor_ =
+        vision::LinePredictor(nodelets_ros::loadLinePredictorParams(pnh), camera_, pole_);
     params_ = nodelets_ros::loadVisionParams(pnh);  // names checked above: does not throw
+    const params::TrackerNodeSettings settings = nodelets_ros::loadTrackerNodeSettings(pnh);
     camera::StampGapParams gap_params;
-    pnh.param("expected_rate_hz", gap_params.expected_rate_hz, gap_params.expected_rate_hz);
+    gap_params.expected_rate_hz = settings.expected_rate_hz;
     if (!std::isfinite(gap_params.expected_rate_hz) || gap_params.expected_rate_hz < 0.0) {
       NODELET_WARN("pole tracker: ~expected_rate_hz %g is not a rate; using the median only",
                    gap_params.expected_rate_hz);
       gap_params.expected_rate_hz = 0.0;
     }
-    pnh.param("fault_warn_s", fault_warn_s_, fault_warn_s_);
+    fault_warn_s_ = settings.fault_warn_s;
     gaps_ = camera::StampGapCounter(gap_params);
     try {
       tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
