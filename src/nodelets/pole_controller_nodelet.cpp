@@ -66,7 +66,8 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     if (servo_.setInitialSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
       NODELET_WARN("pole controller: initial set-point clipped into the safety envelope");
     }
-    servo_.setParams(nodelets_ros::loadServoCycleParams(pnh));
+    const ctl::ServoCycleParams cp = nodelets_ros::loadServoCycleParams(pnh);
+    servo_.setParams(cp);
     const params::ControllerNodeSettings settings = nodelets_ros::loadControllerNodeSettings(pnh);
     pole_frame_ = settings.pole_frame;
     paper_frame_ = settings.paper_frame;
