@@ -105,7 +105,7 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 install(PROGRAMS bags/record_bags.sh scripts/long_flight scripts/run_demo
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/demo_report scripts/long_flight_summary
-  scripts/process_monitor DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  scripts/process_monitor scripts/replay_agreement DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------- tests (make test)
 if(CATKIN_ENABLE_TESTING)
