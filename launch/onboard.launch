@@ -30,6 +30,12 @@
   <!-- topic (control/setpoint) or joystick (sensor_msgs/Joy on joy, shared autonomy) -->
   <arg name="setpoint_source" default="topic"/>
   <arg name="respawn_delay" default="1.0"/>
+  <!-- This vehicle's own values (sonar calibration, pole diameter, gains), loaded after the
+       shipped config/*.yaml: a YAML whose top-level keys are the nodes, e.g.
+         horizontal_ekf: {pole_diameter_m: 0.12}
+         mikrokopter: {mikrokopter_bridge: {nick_sign: -1.0}}
+       config/*.yaml stay the code's defaults (test_param_tables holds them to it). -->
+  <arg name="vehicle_config" default=""/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
         respawn="true" respawn_delay="$(arg respawn_delay)">
@@ -66,4 +72,5 @@
     <arg name="baud" value="$(arg baud)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
+  <rosparam if="$(eval vehicle_config != '')" file="$(arg vehicle_config)" command="load"/>
 </launch>

@@ -35,6 +35,8 @@
   <arg name="worker_threads" default="4"/>
   <!-- topic: control/setpoint messages; joystick: the gamepad on /joy moves the set-point -->
   <arg name="setpoint_source" default="topic"/>
+  <!-- This vehicle's own parameter values, loaded after config/*.yaml (onboard.launch). -->
+  <arg name="vehicle_config" default=""/>
   <!-- The address ROS binds to and advertises on this machine: loopback unless a ground
        station (or any other machine) must reach the vehicle. -->
   <arg name="ros_ip" default="127.0.0.1"/>
@@ -66,6 +68,7 @@
     <arg name="tracker_backend" value="$(arg tracker_backend)"/>
     <arg name="worker_threads" value="$(arg worker_threads)"/>
     <arg name="setpoint_source" value="$(arg setpoint_source)"/>
+    <arg name="vehicle_config" value="$(arg vehicle_config)"/>
   </include>
   <include file="$(find pole_quad)/launch/camera.launch">
     <arg name="manager" value="onboard_manager"/>
