@@ -7,7 +7,9 @@
 // recorded/, and the replayed ones under their own names, so that evaluate_flight judges the
 // replay. Results are bit-identical run to run.
 //   replay_flight BAG --out NEW_BAG|DIR [--retrack] [--config DIR] [--imu-frame F]
-//                 [--keep-images] [--no-check]
+//                 [--keep-images] [--no-check] [--start-from-recorded]
+// --start-from-recorded: each filter continues from its first recorded estimate instead of
+// starting from the bag's first lines, so that the replay can reproduce the onboard estimates.
 // --config: the directory of pole_tracker.yaml, horizontal_ekf.yaml, altitude_kf.yaml
 // (default: the package's config/). Exit: 0 done; 1 bad usage, unreadable bag or config,
 // unwritable output; 2 replayed, but the bag lacked what the replay needs (named).
@@ -31,8 +33,8 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_replayer.h"
-#include "ros_adapters/ros_conventions.h"
 #include "ros_adapters/flight_bag.h"
+#include "ros_adapters/ros_conventions.h"
 
 namespace po = boost::program_options;
 namespace ev = pole_quad::evaluation;
@@ -71,11 +73,14 @@ void fillLine(const pole_quad::vision::LineMeasurement& m, pole_quad::PoleLine* 
 
 int main(int argc, char** argv) {
   std::string in_path, out, config, imu_frame_name = "paper_frd";
-  bool retrack = false, keep_images = false, no_check = false;
+  bool retrack = false, keep_images = false, no_check = false, start_from_recorded = false;
   po::options_description opts("replay_flight BAG --out NEW_BAG|DIR [options]");
   opts.add_options()("help,h", "this help")("out", po::value(&out),
                                             "output bag, or a directory for BAG_replay.bag")(
       "retrack", po::bool_switch(&retrack), "re-run the tracker on camera/image_raw")(
+      "start-from-recorded", po::bool_switch(&start_from_recorded),
+      "continue from the first recorded estimates instead of starting afresh (to reproduce "
+      "the onboard estimates: scripts/replay_agreement)")(
       "config", po::value(&config), "directory of the YAML files (default: the package's config)")(
       "imu-frame", po::value(&imu_frame_name), "paper_frd (the bridge) | rep103_flu")(
       "keep-images", po::bool_switch(&keep_images), "copy camera/image_raw to the output")(
@@ -187,6 +192,7 @@ int main(int argc, char** argv) {
                                           "estimation/horizontal/odometry",
                                           "estimation/altitude/odometry"};
   std::uint64_t imu_refused = 0, images_refused = 0, copied = 0;
+  bool joined_horizontal = false, joined_altitude = false;
   std::set<std::string> seen;
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();  // the machine may be shared: CPU time too
@@ -235,6 +241,32 @@ int main(int argc, char** argv) {
         ++copied;
         replayer->lines(z, m->status != pole_quad::PoleLines::STATUS_LOST);
         continue;
+      }
+      if (start_from_recorded &&
+          (topic == "estimation/horizontal" || topic == "estimation/altitude")) {
+        // The onboard estimates of each filter until the replay has an IMU sample to go on
+        // with: the replay joins the flight there.
+        const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
+        const bool horizontal = topic == "estimation/horizontal";
+        bool& joined = horizontal ? joined_horizontal : joined_altitude;
+        const std::size_t n = horizontal ? 6 : 2;
+        if (m && !joined && m->state.size() == n && m->covariance.size() == n * n) {
+          const double t = m->header.stamp.toSec();
+          if (horizontal) {
+            replayer->startHorizontalFrom(
+                t, Eigen::Map<const Eigen::Matrix<double, 6, 1>>(m->state.data()),
+                Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(
+                    m->covariance.data()));
+          } else {
+            replayer->startAltitudeFrom(
+                t, Eigen::Map<const Eigen::Vector2d>(m->state.data()),
+                Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(
+                    m->covariance.data()));
+          }
+          // Before the replay has an IMU sample it cannot step: join again at the next one.
+          joined = horizontal ? replayer->horizontalEstimator().haveImu()
+                              : replayer->altitudeEstimator().haveImu();
+        }
       }
       // Pass-through, with the recorded outputs kept apart from the replayed ones.
       if (replaced.count(topic) || (retrack && topic == "pole/lines")) {

@@ -38,8 +38,7 @@ TEST(LaunchVehicleConfig, AVehicleFileOverridesTheShippedDefaults) {
   EXPECT_NE(with.find("/pole_tracker/pole_diameter_m: 0.15"), std::string::npos) << with;
   const std::string without = dumpParams("");
   EXPECT_NE(without.find("/horizontal_ekf/pole_diameter_m: 0.15"), std::string::npos) << without;
-  EXPECT_NE(without.find("/mikrokopter/mikrokopter_bridge/sonar_rate_hz: 20.0"),
-            std::string::npos)
+  EXPECT_NE(without.find("/mikrokopter/mikrokopter_bridge/sonar_rate_hz: 20.0"), std::string::npos)
       << without;
 }
 

@@ -45,6 +45,8 @@ class AltitudeEstimator {
   std::deque<Update> addImu(const ImuSample& s);
   // A raw sonar range along body z [m] (the KF applies the calibration).
   std::deque<Update> addSonar(double stamp_s, double raw_range_m);
+  // Continue from a given estimate at time t (a replay joining a recorded flight).
+  void startFrom(double t, const AltitudeKf::State& x, const AltitudeKf::Covariance& P);
 
   const AltitudeKf& filter() const { return kf_; }
   const AltitudeKfParams& params() const { return params_; }

@@ -70,6 +70,9 @@ class HorizontalEstimator {
   // One camera frame: the tracker's two edges, or have_lines false when it lost the pole (an
   // IMU-only step once started).
   FrameResult addFrame(const LineMeasurement& z, bool have_lines);
+  // Continue from a given estimate at time t (a replay joining a recorded flight where the
+  // onboard filter was; not a start from the lines, not counted as one).
+  void startFrom(double t, const HorizontalEkf::State& x, const HorizontalEkf::Covariance& P);
 
   const HorizontalEkf& filter() const { return ekf_; }
   const HorizontalEkfParams& ekfParams() const { return ekf_params_; }

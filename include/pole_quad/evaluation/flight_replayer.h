@@ -68,6 +68,17 @@ class FlightReplayer {
   void image(double t, const cv::Mat& mono8);
   // pole/lines as recorded (no re-tracking): the EKF cycle on them.
   void lines(const estimation::LineMeasurement& z, bool have_lines);
+  // Join the recorded flight: continue from an onboard estimate (estimation/horizontal or
+  // estimation/altitude as recorded) instead of from the replay's own start, so that the
+  // replay can reproduce the onboard estimates from there on.
+  void startHorizontalFrom(double t, const estimation::HorizontalEkf::State& x,
+                           const estimation::HorizontalEkf::Covariance& P) {
+    horizontal_.startFrom(t, x, P);
+  }
+  void startAltitudeFrom(double t, const estimation::AltitudeKf::State& x,
+                         const estimation::AltitudeKf::Covariance& P) {
+    altitude_.startFrom(t, x, P);
+  }
 
   const ReplayCounters& counters() const { return counters_; }
   const estimation::HorizontalEkf& horizontal() const { return horizontal_.filter(); }

@@ -96,5 +96,12 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::addSonar(double stamp_s
   return out;
 }
 
+void AltitudeEstimator::startFrom(double t, const AltitudeKf::State& x,
+                                  const AltitudeKf::Covariance& P) {
+  applyPendingParams();
+  kf_.initialize(t, x, P);
+  held_.clear();
+}
+
 }  // namespace estimation
 }  // namespace pole_quad

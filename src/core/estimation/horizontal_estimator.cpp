@@ -97,6 +97,14 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
   return r;
 }
 
+void HorizontalEstimator::startFrom(double t, const HorizontalEkf::State& x,
+                                    const HorizontalEkf::Covariance& P) {
+  applyPendingParams();
+  ekf_.initialize(t, x, P);
+  last_lines_s_ = t;
+  have_lines_stamp_ = true;
+}
+
 const char* frameOutcomeName(HorizontalEstimator::FrameOutcome o) {
   using F = HorizontalEstimator::FrameOutcome;
   switch (o) {
