@@ -1,29 +1,11 @@
-// Standalone camera driver: loads pole_quad/CameraDriverNodelet into this process, with the
-// node's name, remappings and private parameters, for use without a nodelet manager.
-// A wrong configuration value is logged as FATAL and the process exits with status 2.
-#include <nodelet/loader.h>
-#include <ros/ros.h>
-
+// Standalone camera driver: pole_quad/CameraDriverNodelet in a process of its own
+// (ros_adapters/nodelet_as_node.h). A wrong configuration value is logged as FATAL and the process
+// exits with status 2.
 #include "ros_adapters/camera_driver_config_ros.h"
-#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/nodelet_as_node.h"
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "camera_driver");
-  {
-    ros::NodeHandle pnh("~");
-    if (pole_quad::nodelets_ros::refuseToStart(
-            ros::this_node::getName(), pole_quad::nodelets_ros::cameraDriverConfigErrors(pnh))) {
-      return 2;
-    }
-  }
-  nodelet::Loader loader;
-  const nodelet::M_string remappings(ros::names::getRemappings());
-  const nodelet::V_string my_argv;
-  if (!loader.load(ros::this_node::getName(), "pole_quad/CameraDriverNodelet", remappings,
-                   my_argv)) {
-    ROS_FATAL("camera_driver: could not load pole_quad/CameraDriverNodelet");
-    return 1;
-  }
-  ros::spin();
-  return 0;
+  return pole_quad::nodelets_ros::runNodeletAsNode(
+      argc, argv, "camera_driver", "pole_quad/CameraDriverNodelet",
+      pole_quad::nodelets_ros::cameraDriverConfigErrors);
 }

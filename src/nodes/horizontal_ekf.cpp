@@ -1,29 +1,11 @@
-// Standalone horizontal_ekf: loads pole_quad/HorizontalEkfNodelet into this process, with the
-// node's name, remappings and private parameters, for use without a nodelet manager.
-// A wrong configuration value is logged as FATAL and the process exits with status 2.
-#include <nodelet/loader.h>
-#include <ros/ros.h>
-
-#include "ros_adapters/config_check_ros.h"
+// Standalone horizontal_ekf: pole_quad/HorizontalEkfNodelet in a process of its own
+// (ros_adapters/nodelet_as_node.h). A wrong configuration value is logged as FATAL and the process
+// exits with status 2.
 #include "ros_adapters/horizontal_ekf_params_ros.h"
+#include "ros_adapters/nodelet_as_node.h"
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "horizontal_ekf");
-  {
-    ros::NodeHandle pnh("~");
-    if (pole_quad::nodelets_ros::refuseToStart(
-            ros::this_node::getName(), pole_quad::nodelets_ros::horizontalEkfConfigErrors(pnh))) {
-      return 2;
-    }
-  }
-  nodelet::Loader loader;
-  const nodelet::M_string remappings(ros::names::getRemappings());
-  const nodelet::V_string my_argv;
-  if (!loader.load(ros::this_node::getName(), "pole_quad/HorizontalEkfNodelet", remappings,
-                   my_argv)) {
-    ROS_FATAL("horizontal_ekf: could not load pole_quad/HorizontalEkfNodelet");
-    return 1;
-  }
-  ros::spin();
-  return 0;
+  return pole_quad::nodelets_ros::runNodeletAsNode(
+      argc, argv, "horizontal_ekf", "pole_quad/HorizontalEkfNodelet",
+      pole_quad::nodelets_ros::horizontalEkfConfigErrors);
 }

@@ -1,8 +1,7 @@
-// Standalone MikroKopter bridge: loads pole_quad/MikroKopterBridgeNodelet into this process,
-// with the node's name, remappings and private parameters, for use without a nodelet manager.
+// Standalone MikroKopter bridge: pole_quad/MikroKopterBridgeNodelet in a process of its own
+// (ros_adapters/nodelet_as_node.h).
 // A wrong configuration value is logged as FATAL and the process exits with status 2.
-#include <nodelet/loader.h>
-#include <ros/ros.h>
+#include <ros/node_handle.h>
 
 #include <climits>
 #include <cstdlib>
@@ -11,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "ros_adapters/config_check_ros.h"
 #include "ros_adapters/mikrokopter_params_ros.h"
+#include "ros_adapters/nodelet_as_node.h"
 
 namespace {
 
@@ -43,21 +42,6 @@ std::vector<std::string> bridgeErrors(const ros::NodeHandle& pnh) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "mikrokopter_bridge");
-  {
-    ros::NodeHandle pnh("~");
-    if (pole_quad::nodelets_ros::refuseToStart(ros::this_node::getName(), bridgeErrors(pnh))) {
-      return 2;
-    }
-  }
-  nodelet::Loader loader;
-  const nodelet::M_string remappings(ros::names::getRemappings());
-  const nodelet::V_string my_argv;
-  if (!loader.load(ros::this_node::getName(), "pole_quad/MikroKopterBridgeNodelet", remappings,
-                   my_argv)) {
-    ROS_FATAL("mikrokopter_bridge: could not load pole_quad/MikroKopterBridgeNodelet");
-    return 1;
-  }
-  ros::spin();
-  return 0;
+  return pole_quad::nodelets_ros::runNodeletAsNode(
+      argc, argv, "mikrokopter_bridge", "pole_quad/MikroKopterBridgeNodelet", bridgeErrors);
 }

@@ -1,29 +1,11 @@
-// Standalone pole_tracker: loads pole_quad/PoleTrackerNodelet into this process, with the node's
-// name, remappings and private parameters, for use without a nodelet manager.
-// A wrong configuration value is logged as FATAL and the process exits with status 2.
-#include <nodelet/loader.h>
-#include <ros/ros.h>
-
-#include "ros_adapters/config_check_ros.h"
+// Standalone pole_tracker: pole_quad/PoleTrackerNodelet in a process of its own
+// (ros_adapters/nodelet_as_node.h). A wrong configuration value is logged as FATAL and the process
+// exits with status 2.
+#include "ros_adapters/nodelet_as_node.h"
 #include "ros_adapters/pole_tracker_params_ros.h"
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "pole_tracker");
-  {
-    ros::NodeHandle pnh("~");
-    if (pole_quad::nodelets_ros::refuseToStart(ros::this_node::getName(),
-                                               pole_quad::nodelets_ros::trackerConfigErrors(pnh))) {
-      return 2;
-    }
-  }
-  nodelet::Loader loader;
-  const nodelet::M_string remappings(ros::names::getRemappings());
-  const nodelet::V_string my_argv;
-  if (!loader.load(ros::this_node::getName(), "pole_quad/PoleTrackerNodelet", remappings,
-                   my_argv)) {
-    ROS_FATAL("pole_tracker: could not load pole_quad/PoleTrackerNodelet");
-    return 1;
-  }
-  ros::spin();
-  return 0;
+  return pole_quad::nodelets_ros::runNodeletAsNode(argc, argv, "pole_tracker",
+                                                   "pole_quad/PoleTrackerNodelet",
+                                                   pole_quad::nodelets_ros::trackerConfigErrors);
 }
