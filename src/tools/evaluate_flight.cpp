@@ -23,9 +23,11 @@
 #include "pole_quad/evaluation/report_writer.h"
 #include "pole_quad/geometry/frame_conventions.h"
 #include "ros_adapters/flight_bag.h"
+#include "tools/tool_options.h"
 
 namespace po = boost::program_options;
 namespace ev = pole_quad::evaluation;
+namespace tools = pole_quad::tools;
 
 namespace {
 
@@ -70,21 +72,10 @@ int main(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("bag", -1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::cerr << "evaluate_flight: " << e.what() << "\n" << opts;
-    return 1;
-  }
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
-  if (bags.empty() || out.empty()) {
-    std::cerr << "evaluate_flight: give at least one BAG and --out DIR\n" << opts;
-    return 1;
-  }
+  if (const auto stop = tools::parseCommandLine(argc, argv, "evaluate_flight", opts, 1, &vm, &pos))
+    return *stop;
+  if (bags.empty() || out.empty())
+    return tools::usageError("evaluate_flight", "give at least one BAG and --out DIR", opts, 1);
   ev::EvaluationParams params;
   if (!interval.empty()) {
     if (interval.size() != 2 || !(interval[1] > interval[0]) || interval[0] < 0.0) {

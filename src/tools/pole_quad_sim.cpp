@@ -13,6 +13,7 @@
 #include "pole_quad/sim/closed_loop_sim.h"
 #include "pole_quad/sim/fig6_scenario.h"
 #include "pole_quad/sim/time_series_plot.h"
+#include "tools/tool_options.h"
 
 namespace po = boost::program_options;
 using namespace pole_quad;
@@ -369,17 +370,8 @@ int main(int argc, char** argv) {
       ("out", po::value<std::string>()->default_value("pole_quad_sim_out"), "output folder");
   // clang-format on
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "pole_quad_sim: " << e.what() << "\n" << opts;
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
+  if (const auto stop = tools::parseCommandLine(argc, argv, "pole_quad_sim", opts, 2, &vm))
+    return *stop;
   const std::string out = vm["out"].as<std::string>();
   if (!makeDirs(out)) {
     std::cerr << "pole_quad_sim: cannot create output folder " << out << "\n";

@@ -31,12 +31,14 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_replayer.h"
-#include "ros_adapters/ros_conventions.h"
 #include "ros_adapters/flight_bag.h"
+#include "ros_adapters/ros_conventions.h"
+#include "tools/tool_options.h"
 
 namespace po = boost::program_options;
 namespace ev = pole_quad::evaluation;
 namespace fs = boost::filesystem;
+namespace tools = pole_quad::tools;
 using pole_quad::tools::bareTopic;
 
 namespace {
@@ -85,21 +87,10 @@ int main(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("bag", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const std::exception& e) {
-    std::cerr << "replay_flight: " << e.what() << "\n" << opts;
-    return 1;
-  }
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
-  if (in_path.empty() || out.empty()) {
-    std::cerr << "replay_flight: give BAG and --out NEW_BAG|DIR\n" << opts;
-    return 1;
-  }
+  if (const auto stop = tools::parseCommandLine(argc, argv, "replay_flight", opts, 1, &vm, &pos))
+    return *stop;
+  if (in_path.empty() || out.empty())
+    return tools::usageError("replay_flight", "give BAG and --out NEW_BAG|DIR", opts, 1);
   pole_quad::ros_conventions::ImuFrame imu_frame;
   if (!pole_quad::ros_conventions::parseImuFrame(imu_frame_name, &imu_frame)) {
     std::cerr << "replay_flight: --imu-frame must be paper_frd or rep103_flu\n";

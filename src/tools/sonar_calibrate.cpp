@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "pole_quad/estimation/sonar_calibration.h"
+#include "tools/tool_options.h"
 
 namespace po = boost::program_options;
 using pole_quad::estimation::SonarCalibration;
@@ -142,21 +143,12 @@ int main(int argc, char** argv) {
       "TransformStamped topic")("ground-z", po::value<double>()->default_value(0.0),
                                 "Vicon z of the ground under the vehicle [m]");
   po::variables_map vm;
-  try {
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "sonar_calibrate: " << e.what() << "\n" << opts;
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
-  if ((vm.count("csv") == 0) == (vm.count("bag") == 0)) {
-    std::cerr << "sonar_calibrate: give exactly one of --csv or --bag\n" << opts;
-    return 2;
-  }
+  if (const auto stop =
+          pole_quad::tools::parseCommandLine(argc, argv, "sonar_calibrate", opts, 2, &vm))
+    return *stop;
+  if ((vm.count("csv") == 0) == (vm.count("bag") == 0))
+    return pole_quad::tools::usageError("sonar_calibrate", "give exactly one of --csv or --bag",
+                                        opts, 2);
   std::vector<double> raw, truth;
   std::string error;
   const bool read = vm.count("csv")
