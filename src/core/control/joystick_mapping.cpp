@@ -1,25 +1,19 @@
 #include "pole_quad/control/joystick_mapping.h"
+#include "pole_quad/util/enum_name.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace pole_quad {
 namespace control {
 
 const char* joystickRejectionName(JoystickRejection r) {
-  switch (r) {
-    case JoystickRejection::kNone:
-      return "none";
-    case JoystickRejection::kTooFewAxes:
-      return "too_few_axes";
-    case JoystickRejection::kTooFewButtons:
-      return "too_few_buttons";
-    case JoystickRejection::kNonFinite:
-      return "non_finite";
-    case JoystickRejection::kOutOfOrder:
-      return "out_of_order";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"none", "too_few_axes", "too_few_buttons", "non_finite",
+                                        "out_of_order"};
+  static_assert(kNames.size() == util::enumCount(JoystickRejection::kOutOfOrder),
+                "a name per enumerator");
+  return util::enumName(r, kNames);
 }
 
 JoystickMapping::JoystickMapping(const JoystickParams& params) : params_(params) {}

@@ -1,25 +1,19 @@
 #include "pole_quad/control/pole_servo_controller.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "pole_quad/control/hover_thrust_model.h"
+#include "pole_quad/util/enum_name.h"
 
 namespace pole_quad {
 namespace control {
 
 const char* servoModeName(ServoMode m) {
-  switch (m) {
-    case ServoMode::kIdle:
-      return "idle";
-    case ServoMode::kServoing:
-      return "servoing";
-    case ServoMode::kHoldLevel:
-      return "hold_level";
-    case ServoMode::kHandedBack:
-      return "handed_back";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"idle", "servoing", "hold_level", "handed_back"};
+  static_assert(kNames.size() == util::enumCount(ServoMode::kHandedBack), "a name per enumerator");
+  return util::enumName(m, kNames);
 }
 
 PoleServoController::PoleServoController(const ServoParams& params)

@@ -1,4 +1,7 @@
+#include <array>
+
 #include "pole_quad/estimation/horizontal_estimator.h"
+#include "pole_quad/util/enum_name.h"
 
 namespace pole_quad {
 namespace estimation {
@@ -106,24 +109,12 @@ void HorizontalEstimator::startFrom(double t, const HorizontalEkf::State& x,
 }
 
 const char* frameOutcomeName(HorizontalEstimator::FrameOutcome o) {
-  using F = HorizontalEstimator::FrameOutcome;
-  switch (o) {
-    case F::kNoImu:
-      return "no_imu";
-    case F::kWaitingForLines:
-      return "waiting_for_lines";
-    case F::kInitFailed:
-      return "init_failed";
-    case F::kInitialized:
-      return "initialized";
-    case F::kStepped:
-      return "stepped";
-    case F::kGapRestart:
-      return "gap_restart";
-    case F::kRefused:
-      return "refused";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"no_imu",      "waiting_for_lines", "init_failed",
+                                        "initialized", "stepped",           "gap_restart",
+                                        "refused"};
+  static_assert(kNames.size() == util::enumCount(HorizontalEstimator::FrameOutcome::kRefused),
+                "a name per enumerator");
+  return util::enumName(o, kNames);
 }
 
 }  // namespace estimation

@@ -1,30 +1,17 @@
 #include "pole_quad/estimation/measurement_outcome.h"
+#include "pole_quad/util/enum_name.h"
 
+#include <array>
 #include <sstream>
 
 namespace pole_quad {
 namespace estimation {
 
 const char* outcomeName(Outcome o) {
-  switch (o) {
-    case Outcome::kAccepted:
-      return "accepted";
-    case Outcome::kNotInitialized:
-      return "not_initialized";
-    case Outcome::kNonFinite:
-      return "non_finite";
-    case Outcome::kStale:
-      return "stale";
-    case Outcome::kGated:
-      return "gated";
-    case Outcome::kOutOfRange:
-      return "out_of_range";
-    case Outcome::kNoView:
-      return "no_view";
-    case Outcome::kCount:
-      break;
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"accepted", "not_initialized", "non_finite", "stale",
+                                        "gated",    "out_of_range",    "no_view"};
+  static_assert(kNames.size() == util::enumCount(Outcome::kNoView), "a name per enumerator");
+  return util::enumName(o, kNames);
 }
 
 std::uint64_t OutcomeCounters::rejected() const {

@@ -1,4 +1,7 @@
+#include <array>
+
 #include "pole_quad/mikrokopter/frame_codec.h"
+#include "pole_quad/util/enum_name.h"
 
 namespace pole_quad {
 namespace mikrokopter {
@@ -7,23 +10,10 @@ namespace mikrokopter {
 // variant ('=' offset, no alphabet, always full groups) is not what base64 libraries speak.
 
 const char* frameErrorName(FrameError e) {
-  switch (e) {
-    case FrameError::kNone:
-      return "none";
-    case FrameError::kTooShort:
-      return "too_short";
-    case FrameError::kNoStart:
-      return "no_start";
-    case FrameError::kBadCrc:
-      return "bad_crc";
-    case FrameError::kBadLength:
-      return "bad_length";
-    case FrameError::kBadCharacter:
-      return "bad_character";
-    case FrameError::kBadAddress:
-      return "bad_address";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"none",       "too_short",     "no_start",   "bad_crc",
+                                        "bad_length", "bad_character", "bad_address"};
+  static_assert(kNames.size() == util::enumCount(FrameError::kBadAddress), "a name per enumerator");
+  return util::enumName(e, kNames);
 }
 
 void encodePayload(const uint8_t* data, std::size_t n, std::string& out) {

@@ -1,39 +1,26 @@
 #include "pole_quad/mikrokopter/link_state.h"
 
 #include "pole_quad/mikrokopter/command_conversion.h"
+#include "pole_quad/util/enum_name.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace pole_quad {
 namespace mikrokopter {
 
 const char* portStateName(PortState s) {
-  switch (s) {
-    case PortState::kClosed:
-      return "port closed";
-    case PortState::kWaitingForData:
-      return "waiting for data";
-    case PortState::kStreaming:
-      return "streaming";
-    case PortState::kStale:
-      return "stale";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"port closed", "waiting for data", "streaming", "stale"};
+  static_assert(kNames.size() == util::enumCount(PortState::kStale), "a name per enumerator");
+  return util::enumName(s, kNames);
 }
 
 const char* controlStateName(ControlState s) {
-  switch (s) {
-    case ControlState::kDisabled:
-      return "disabled (RC pilot)";
-    case ControlState::kEnabledIdle:
-      return "enabled, no command";
-    case ControlState::kActive:
-      return "active";
-    case ControlState::kWatchdog:
-      return "watchdog: handed back to RC pilot";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"disabled (RC pilot)", "enabled, no command", "active",
+                                        "watchdog: handed back to RC pilot"};
+  static_assert(kNames.size() == util::enumCount(ControlState::kWatchdog), "a name per enumerator");
+  return util::enumName(s, kNames);
 }
 
 LinkState::LinkState(const LinkParams& params) : params_(params) {}

@@ -1,22 +1,17 @@
 #include "pole_quad/mikrokopter/sample_conditioner.h"
+#include "pole_quad/util/enum_name.h"
 
+#include <array>
 #include <cmath>
 
 namespace pole_quad {
 namespace mikrokopter {
 
 const char* sampleRejectionName(SampleRejection r) {
-  switch (r) {
-    case SampleRejection::kNone:
-      return "none";
-    case SampleRejection::kNonFinite:
-      return "non_finite";
-    case SampleRejection::kAngle:
-      return "angle";
-    case SampleRejection::kAcceleration:
-      return "acceleration";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"none", "non_finite", "angle", "acceleration"};
+  static_assert(kNames.size() == util::enumCount(SampleRejection::kAcceleration),
+                "a name per enumerator");
+  return util::enumName(r, kNames);
 }
 
 std::uint64_t SampleConditionerCounters::rejectedTotal() const {

@@ -1,24 +1,17 @@
+#include <array>
+
 #include "pole_quad/mikrokopter/stream_decoder.h"
+#include "pole_quad/util/enum_name.h"
 
 namespace pole_quad {
 namespace mikrokopter {
 
 const char* rejectionName(Rejection r) {
-  switch (r) {
-    case Rejection::kGarbage:
-      return "garbage";
-    case Rejection::kTruncated:
-      return "truncated";
-    case Rejection::kOversize:
-      return "oversize";
-    case Rejection::kBadCrc:
-      return "bad_crc";
-    case Rejection::kMalformed:
-      return "malformed";
-    case Rejection::kUnknownCommand:
-      return "unknown_command";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"garbage", "truncated", "oversize",
+                                        "bad_crc", "malformed", "unknown_command"};
+  static_assert(kNames.size() == util::enumCount(Rejection::kUnknownCommand),
+                "a name per enumerator");
+  return util::enumName(r, kNames);
 }
 
 uint64_t StreamDecoderStats::totalRejectedFrames() const {

@@ -1,28 +1,20 @@
 #include "pole_quad/vision/line_predictor.h"
 
+#include <array>
 #include <cmath>
 
 #include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/util/enum_name.h"
 
 namespace pole_quad {
 namespace vision {
 
 const char* predictionOutcomeName(PredictionOutcome o) {
-  switch (o) {
-    case PredictionOutcome::kPredicted:
-      return "predicted";
-    case PredictionOutcome::kNoEstimate:
-      return "no_estimate";
-    case PredictionOutcome::kFromFuture:
-      return "from_future";
-    case PredictionOutcome::kTooOld:
-      return "too_old";
-    case PredictionOutcome::kNonFinite:
-      return "non_finite";
-    case PredictionOutcome::kNoView:
-      return "no_view";
-  }
-  return "unknown";
+  static constexpr std::array kNames = {"predicted", "no_estimate", "from_future",
+                                        "too_old",   "non_finite",  "no_view"};
+  static_assert(kNames.size() == util::enumCount(PredictionOutcome::kNoView),
+                "a name per enumerator");
+  return util::enumName(o, kNames);
 }
 
 LinePredictor::LinePredictor(const LinePredictorParams& params,
