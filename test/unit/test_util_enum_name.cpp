@@ -28,6 +28,5 @@ TEST(EnumName, AValueOutsideTheEnumIsUnknown) {
   // kCount is a sentinel, not an outcome.
   EXPECT_STREQ(estimation::outcomeName(estimation::Outcome::kCount), "unknown");
   EXPECT_STREQ(estimation::outcomeName(static_cast<estimation::Outcome>(-1)), "unknown");
-  EXPECT_STREQ(mikrokopter::controlStateName(static_cast<mikrokopter::ControlState>(4)),
-               "unknown");
+  EXPECT_STREQ(mikrokopter::controlStateName(static_cast<mikrokopter::ControlState>(4)), "unknown");
 }
