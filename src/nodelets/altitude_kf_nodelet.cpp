@@ -10,83 +10,58 @@
 // sonar stamp fused; updates/rejections count sonar echoes) and estimation/altitude/odometry
 // (nav_msgs/Odometry in REP-103: height as +z of ~pole_frame, x and y unknown). Time policy as
 // the core's (time_policy.h): an echo stamped before the filter's time is refused as stale.
-#include <diagnostic_updater/diagnostic_updater.h>
-#include <dynamic_reconfigure/server.h>
-#include <nav_msgs/Odometry.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/Range.h>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <deque>
-#include <memory>
 #include <mutex>
 #include <string>
 
 #include "pole_quad/AltitudeKfConfig.h"
-#include "pole_quad/FilterState.h"
 #include "pole_quad/estimation/altitude_estimator.h"
 #include "ros_adapters/altitude_kf_params_ros.h"
-#include "ros_adapters/filter_state_msg.h"
-#include "ros_adapters/ros_conventions.h"
+#include "ros_adapters/filter_nodelet_io.h"
+#include "ros_adapters/nodelet_setup.h"
 
 namespace pole_quad {
 
 namespace est = pole_quad::estimation;
 
-class AltitudeKfNodelet : public nodelet::Nodelet {
+class AltitudeKfNodelet
+    : public nodelets_ros::CheckedNodelet<nodelets_ros::altitudeKfConfigErrors> {
  private:
-  void onInit() override {
-    ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    // A wrong value: FATAL naming it, then nothing advertised or subscribed.
-    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::altitudeKfConfigErrors(pnh))) return;
-    params_ = nodelets_ros::loadAltitudeKfParams(pnh);
+  void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
+    params_ = nodelets_ros::load(pnh, est::altitudeKfParamTable());
     estimator_ = est::AltitudeEstimator(params_);
     std::string imu_frame;
-    if (!ros_conventions::readImuFrameParam(pnh, &imu_frame_, &imu_frame)) {
+    if (!imu_.readFrame(pnh, &imu_frame)) {
       NODELET_ERROR(
           "altitude KF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
           imu_frame.c_str());
     }
-    const params::AltitudeKfNodeSettings settings = nodelets_ros::loadAltitudeKfNodeSettings(pnh);
-    pole_frame_ = settings.pole_frame;
-    paper_frame_ = settings.paper_frame;
-    base_frame_ = settings.base_frame;
-
-    state_pub_ = nh.advertise<FilterState>("estimation/altitude", 5);
-    odom_pub_ = nh.advertise<nav_msgs::Odometry>("estimation/altitude/odometry", 5);
+    output_.advertise(nh, "estimation/altitude",
+                      nodelets_ros::load(pnh, params::altitudeKfNodeSettingsTable()));
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     imu_sub_ = nh.subscribe("mikrokopter/imu", 10, &AltitudeKfNodelet::imuCallback, this, hints);
     sonar_sub_ =
         nh.subscribe("mikrokopter/sonar", 10, &AltitudeKfNodelet::sonarCallback, this, hints);
 
-    reconfigure_ =
-        std::make_unique<dynamic_reconfigure::Server<AltitudeKfConfig>>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback([this](AltitudeKfConfig& c, uint32_t) {
+    reconfigure_.start(pnh, [this](AltitudeKfConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
-      nodelets_ros::applyConfig(c, &params_);
+      nodelets_ros::applyReconfigurable(c, est::altitudeKfParamTable(), &params_);
       estimator_.setParams(params_);  // applied at the next input
     });
-
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("altitude_kf");
-    updater_->add("Altitude KF", this, &AltitudeKfNodelet::diagnose);
-    diag_timer_ =
-        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
+    diagnostics_.start(nh, pnh, getName(), "altitude_kf", "Altitude KF", this,
+                       &AltitudeKfNodelet::diagnose);
   }
 
   void imuCallback(const sensor_msgs::Imu::ConstPtr& m) {
     est::ImuSample s;
-    const bool ok = ros_conventions::imuSampleFromMsg(*m, imu_frame_, &s);
+    const bool ok = imu_.convert(*m, &s);
     std::lock_guard<std::mutex> lock(mutex_);
-    ++imu_received_;
-    if (!ok) {
-      ++imu_refused_;
-      return;
-    }
+    if (!imu_.count(ok)) return;
     const bool was_initialized = estimator_.filter().initialized();
     publishAll(estimator_.addImu(s), m->header.stamp);
     if (was_initialized && !estimator_.filter().initialized()) {
@@ -113,13 +88,8 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
   }
 
   void publish(const ros::Time& stamp, const est::AltitudeEstimator::Update& u) {
-    const est::AltitudeKf& kf = estimator_.filter();
     const est::AltitudeKf::State& x = u.x;
     const est::AltitudeKf::Covariance& P = u.P;
-    const FilterStatePtr s = nodelets_ros::makeFilterState(stamp, paper_frame_, {"z_m", "vz_mps"},
-                                                           x, P, kf.sonarCounters());
-    state_pub_.publish(s);
-
     ros_conventions::PaperPose pose;
     pose.position_m << 0.0, 0.0, x[0];
     pose.velocity_mps << 0.0, 0.0, x[1];
@@ -128,20 +98,14 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     pose.position_cov = Eigen::Vector3d(1e6, 1e6, P(0, 0)).asDiagonal();
     pose.velocity_cov = Eigen::Vector3d(1e6, 1e6, P(1, 1)).asDiagonal();
     pose.attitude_var << 1e6, 1e6, 1e6;  // this filter does not estimate attitude
-    nav_msgs::OdometryPtr o(new nav_msgs::Odometry);
-    o->header.stamp = stamp;
-    o->header.frame_id = pole_frame_;
-    o->child_frame_id = base_frame_;
-    ros_conventions::fillOdometry(pose, o.get());
-    odom_pub_.publish(o);
+    output_.publish(stamp, {"z_m", "vz_mps"}, x, P, estimator_.filter().sonarCounters(), pose);
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const ros::WallTime now = ros::WallTime::now();
-    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
-    const double imu_rate = span > 0.0 ? (imu_received_ - last_imu_) / span : 0.0;
-    const double sonar_rate = span > 0.0 ? (sonar_received_ - last_sonar_) / span : 0.0;
+    span_.begin();
+    const double imu_rate = span_.rate(imu_.received(), &last_imu_);
+    const double sonar_rate = span_.rate(sonar_received_, &last_sonar_);
     const est::AltitudeKf& kf = estimator_.filter();
     const est::AltitudeEstimator::Counters& n = estimator_.counters();
     st.add("imu_rate_hz", imu_rate);
@@ -149,7 +113,7 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
     st.add("initialized", kf.initialized());
     st.add("initialisations", n.initialisations);
     st.add("restarts", n.restarts_after_gap);
-    st.add("imu_refused", imu_refused_);
+    st.add("imu_refused", imu_.refused());
     st.add("sonar_without_imu", n.echoes_without_imu);
     // Echoes that came before the IMU sample of their stamp and waited for it (stamp order).
     st.add("sonar_held_for_imu", n.echoes_held);
@@ -165,31 +129,25 @@ class AltitudeKfNodelet : public nodelet::Nodelet {
       st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no IMU");
     } else if (!kf.initialized()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for a sonar echo");
-    } else if (span > 0.0 && sonar_rate == 0.0) {
+    } else if (span_.seconds() > 0.0 && sonar_rate == 0.0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no sonar: IMU-only prediction");
     } else {
       st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "height %.2f m", -kf.state()[0]);
     }
-    last_diag_ = now;
-    last_imu_ = imu_received_;
-    last_sonar_ = sonar_received_;
   }
 
   std::mutex mutex_;  // guards the filter and the state below against the callback threads
   est::AltitudeKfParams params_;
   est::AltitudeEstimator estimator_;
-  ros_conventions::ImuFrame imu_frame_ = ros_conventions::ImuFrame::kPaperFrd;
-  std::string pole_frame_ = "pole", paper_frame_ = "pole_ned", base_frame_ = "base_link";
-  uint64_t imu_received_ = 0, imu_refused_ = 0, sonar_received_ = 0;
+  nodelets_ros::ImuInput imu_;
+  uint64_t sonar_received_ = 0;
   uint64_t last_imu_ = 0, last_sonar_ = 0;
-  ros::WallTime last_diag_;
+  nodelets_ros::DiagnosticsSpan span_;
 
-  ros::Publisher state_pub_, odom_pub_;
+  nodelets_ros::FilterOutput output_;
   ros::Subscriber imu_sub_, sonar_sub_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<AltitudeKfConfig>> reconfigure_;
-  std::unique_ptr<diagnostic_updater::Updater> updater_;
-  ros::Timer diag_timer_;
+  nodelets_ros::ReconfigureServer<AltitudeKfConfig> reconfigure_;
+  nodelets_ros::PeriodicDiagnostics diagnostics_;
 };
 
 }  // namespace pole_quad

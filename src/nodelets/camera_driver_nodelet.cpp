@@ -16,14 +16,11 @@
 #include <camera_info_manager/camera_info_manager.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
-#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "pole_quad/CameraDriverConfig.h"
@@ -34,11 +31,13 @@
 #include "pole_quad/camera/frame_stamper.h"
 #include "pole_quad/camera/v4l2_capture.h"
 #include "ros_adapters/camera_driver_config_ros.h"
-#include "ros_adapters/config_check_ros.h"
+#include "ros_adapters/nodelet_setup.h"
 
 namespace pole_quad {
 
-class CameraDriverNodelet : public nodelet::Nodelet {
+// A missing or mismatched calibration of the live camera refuses the start: no capture thread.
+class CameraDriverNodelet
+    : public nodelets_ros::CheckedNodelet<nodelets_ros::cameraDriverConfigErrors> {
  public:
   ~CameraDriverNodelet() override;
 
@@ -47,7 +46,7 @@ class CameraDriverNodelet : public nodelet::Nodelet {
   static constexpr uint32_t kLevelRestart = 1;
   static constexpr uint32_t kLevelControls = 2;
 
-  void onInit() override;
+  void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override;
   void reconfigure(CameraDriverConfig& config, uint32_t level);
   void captureLoop();
   void openSource(const CameraDriverConfig& config);
@@ -66,8 +65,7 @@ class CameraDriverNodelet : public nodelet::Nodelet {
   std::unique_ptr<image_transport::ImageTransport> it_;
   image_transport::CameraPublisher pub_;
   std::unique_ptr<camera_info_manager::CameraInfoManager> info_manager_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<CameraDriverConfig>> reconfigure_server_;
+  nodelets_ros::ReconfigureServer<CameraDriverConfig> reconfigure_server_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   std::unique_ptr<diagnostic_updater::FrequencyStatus> frequency_;
   double min_rate_hz_ = 90.0, max_rate_hz_ = 110.0;  // read by frequency_
@@ -135,16 +133,10 @@ CameraDriverNodelet::~CameraDriverNodelet() {
   closeSource();
 }
 
-void CameraDriverNodelet::onInit() {
-  ros::NodeHandle& nh = getNodeHandle();
-  ros::NodeHandle& pnh = getPrivateNodeHandle();
-  // A missing or mismatched calibration of the live camera: FATAL naming it, then nothing
-  // advertised and no capture thread.
-  if (nodelets_ros::refuseToStart(getName(), nodelets_ros::cameraDriverConfigErrors(pnh))) {
-    return;
-  }
-  // The start-up parameters through the table (in range: checked above).
-  const camera::CameraDriverParams params = nodelets_ros::loadCameraDriverParams(pnh);
+void CameraDriverNodelet::start(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
+  // The start-up parameters through the table (in range: checked before start).
+  const camera::CameraDriverParams params =
+      nodelets_ros::load(pnh, camera::cameraDriverParamTable());
   frame_id_ = params.frame_id;
   reconnect_period_s_ = params.reconnect_period_s;
   grab_timeout_s_ = params.grab_timeout_s;
@@ -165,10 +157,8 @@ void CameraDriverNodelet::onInit() {
   updater_->add("camera stream", this, &CameraDriverNodelet::diagnose);
   updater_->add(*frequency_);
 
-  reconfigure_server_ =
-      std::make_unique<dynamic_reconfigure::Server<CameraDriverConfig>>(reconfigure_mutex_, pnh);
-  reconfigure_server_->setCallback(boost::bind(&CameraDriverNodelet::reconfigure, this,
-                                               boost::placeholders::_1, boost::placeholders::_2));
+  reconfigure_server_.start(
+      pnh, [this](CameraDriverConfig& config, uint32_t level) { reconfigure(config, level); });
 
   running_ = true;
   thread_ = std::thread(&CameraDriverNodelet::captureLoop, this);

@@ -13,15 +13,10 @@
 // estimation/horizontal/odometry (nav_msgs/Odometry, REP-103 ~pole_frame -> ~base_frame) and
 // the same as a tf2 transform. Yaw: the filter does not estimate it; the line update uses 0
 // (the paper's assumption of a yaw held facing the pole) unless ~use_imu_yaw.
-#include <diagnostic_updater/diagnostic_updater.h>
-#include <dynamic_reconfigure/server.h>
-#include <nav_msgs/Odometry.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/Marker.h>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
@@ -32,48 +27,38 @@
 #include "pole_quad/HorizontalEkfConfig.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/estimation/horizontal_estimator.h"
-#include "ros_adapters/filter_state_msg.h"
+#include "ros_adapters/filter_nodelet_io.h"
 #include "ros_adapters/horizontal_ekf_params_ros.h"
-#include "ros_adapters/ros_conventions.h"
+#include "ros_adapters/nodelet_setup.h"
 
 namespace pole_quad {
 
 namespace est = pole_quad::estimation;
 
-class HorizontalEkfNodelet : public nodelet::Nodelet {
+class HorizontalEkfNodelet
+    : public nodelets_ros::CheckedNodelet<nodelets_ros::horizontalEkfConfigErrors> {
  private:
-  void onInit() override {
-    ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    // A wrong value: FATAL naming it, then nothing advertised or subscribed.
-    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::horizontalEkfConfigErrors(pnh))) {
-      return;
-    }
-    params_ = nodelets_ros::loadHorizontalEkfParams(pnh);
+  void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
+    params_ = nodelets_ros::load(pnh, est::horizontalEkfParamTable());
     std::string imu_frame;
-    if (!ros_conventions::readImuFrameParam(pnh, &imu_frame_, &imu_frame)) {
+    if (!imu_.readFrame(pnh, &imu_frame)) {
       NODELET_ERROR(
           "horizontal EKF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
           imu_frame.c_str());
     }
-    cycle_params_ = nodelets_ros::loadHorizontalCycleParams(pnh);
+    cycle_params_ = nodelets_ros::load(pnh, est::horizontalCycleParamTable());
     estimator_ = est::HorizontalEstimator(params_, cycle_params_);
     const params::HorizontalEkfNodeSettings settings =
-        nodelets_ros::loadHorizontalEkfNodeSettings(pnh);
-    pole_frame_ = settings.pole_frame;
-    paper_frame_ = settings.paper_frame;
-    base_frame_ = settings.base_frame;
-    publish_tf_ = settings.publish_tf;
-    if (publish_tf_) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+        nodelets_ros::load(pnh, params::horizontalEkfNodeSettingsTable());
+    if (settings.publish_tf) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
-    state_pub_ = nh.advertise<FilterState>("estimation/horizontal", 5);
-    odom_pub_ = nh.advertise<nav_msgs::Odometry>("estimation/horizontal/odometry", 5);
+    output_.advertise(nh, "estimation/horizontal", settings);
     // The pole for rviz (rviz/pole_quad.rviz): a latched cylinder of the configured diameter
     // standing on the origin of ~pole_frame, published once.
     const double marker_height_m = settings.pole_marker_height_m;
     marker_pub_ = nh.advertise<visualization_msgs::Marker>("estimation/pole_marker", 1, true);
     visualization_msgs::Marker pole;
-    pole.header.frame_id = pole_frame_;
+    pole.header.frame_id = settings.pole_frame;
     pole.ns = "pole";
     pole.type = visualization_msgs::Marker::CYLINDER;
     pole.action = visualization_msgs::Marker::ADD;
@@ -90,32 +75,21 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     altitude_sub_ = nh.subscribe("estimation/altitude", 2, &HorizontalEkfNodelet::altitudeCallback,
                                  this, hints);
 
-    reconfigure_ =
-        std::make_unique<dynamic_reconfigure::Server<HorizontalEkfConfig>>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback([this](HorizontalEkfConfig& c, uint32_t) {
+    reconfigure_.start(pnh, [this](HorizontalEkfConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
-      nodelets_ros::applyConfig(c, &params_);
+      nodelets_ros::applyReconfigurable(c, est::horizontalEkfParamTable(), &params_);
       cycle_params_.fuse_imu_attitude = c.fuse_imu_attitude;
       estimator_.setParams(params_, cycle_params_);  // applied at the next cycle
     });
-
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("horizontal_ekf");
-    updater_->add("Horizontal EKF", this, &HorizontalEkfNodelet::diagnose);
-    diag_timer_ =
-        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
+    diagnostics_.start(nh, pnh, getName(), "horizontal_ekf", "Horizontal EKF", this,
+                       &HorizontalEkfNodelet::diagnose);
   }
 
   void imuCallback(const sensor_msgs::Imu::ConstPtr& m) {
     est::ImuSample s;
-    const bool ok = ros_conventions::imuSampleFromMsg(*m, imu_frame_, &s);
+    const bool ok = imu_.convert(*m, &s);
     std::lock_guard<std::mutex> lock(mutex_);
-    ++imu_received_;
-    if (!ok) {
-      ++imu_refused_;
-      return;
-    }
-    estimator_.addImu(s);
+    if (imu_.count(ok)) estimator_.addImu(s);
   }
 
   void altitudeCallback(const FilterState::ConstPtr& m) {
@@ -154,11 +128,6 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     const est::HorizontalEkf& ekf = estimator_.filter();
     const est::HorizontalEkf::State& x = ekf.state();
     const est::HorizontalEkf::Covariance& P = ekf.covariance();
-    const FilterStatePtr s = nodelets_ros::makeFilterState(
-        stamp, paper_frame_, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"}, x, P,
-        ekf.lineCounters());
-    state_pub_.publish(s);
-
     ros_conventions::PaperPose pose;
     pose.position_m << x[0], x[1], have_altitude_ ? altitude_z_m_ : 0.0;
     pose.velocity_mps << x[2], x[3], have_altitude_ ? altitude_vz_mps_ : 0.0;
@@ -170,16 +139,13 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     pose.velocity_cov.topLeftCorner<2, 2>() = P.block<2, 2>(2, 2);
     pose.velocity_cov(2, 2) = 1e6;
     pose.attitude_var << P(4, 4), P(5, 5), cycle_params_.use_imu_yaw ? 0.01 : 1e6;
-    nav_msgs::OdometryPtr o(new nav_msgs::Odometry);
-    o->header.stamp = stamp;
-    o->header.frame_id = pole_frame_;
-    o->child_frame_id = base_frame_;
-    ros_conventions::fillOdometry(pose, o.get());
-    odom_pub_.publish(o);
-    if (publish_tf_) {
+    const nav_msgs::OdometryConstPtr o =
+        output_.publish(stamp, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"}, x, P,
+                        ekf.lineCounters(), pose);
+    if (tf_broadcaster_) {
       geometry_msgs::TransformStamped tf;
       tf.header = o->header;
-      tf.child_frame_id = base_frame_;
+      tf.child_frame_id = o->child_frame_id;
       ros_conventions::fillTransform(pose, &tf);
       tf_broadcaster_->sendTransform(tf);
     }
@@ -187,12 +153,11 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const ros::WallTime now = ros::WallTime::now();
-    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
+    span_.begin();
     const est::HorizontalEkf& ekf = estimator_.filter();
     const est::HorizontalEstimator::Counters& n = estimator_.counters();
-    const double cycle_rate = span > 0.0 ? (n.frames - last_cycles_) / span : 0.0;
-    const double imu_rate = span > 0.0 ? (imu_received_ - last_imu_) / span : 0.0;
+    const double cycle_rate = span_.rate(n.frames, &last_cycles_);
+    const double imu_rate = span_.rate(imu_.received(), &last_imu_);
     st.add("cycle_rate_hz", cycle_rate);
     st.add("imu_rate_hz", imu_rate);
     st.add("initialized", ekf.initialized());
@@ -204,7 +169,7 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     st.add("cycles_without_imu", n.frames_without_imu);
     // Frames whose IMU sample was younger than ~imu_delay_s (none older kept, or a slow link).
     st.add("cycles_with_recent_imu", n.frames_with_recent_imu);
-    st.add("imu_refused", imu_refused_);
+    st.add("imu_refused", imu_.refused());
     st.add("published", n.published);
     st.add("predict", ekf.predictCounters().summary());
     st.add("lines", ekf.lineCounters().summary());
@@ -225,31 +190,24 @@ class HorizontalEkfNodelet : public nodelet::Nodelet {
     } else {
       st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "running at %.0f Hz", cycle_rate);
     }
-    last_diag_ = now;
-    last_cycles_ = n.frames;
-    last_imu_ = imu_received_;
   }
 
   std::mutex mutex_;  // guards the filter and the state below against the callback threads
   est::HorizontalEkfParams params_;
   est::HorizontalCycleParams cycle_params_;
   est::HorizontalEstimator estimator_;
-  ros_conventions::ImuFrame imu_frame_ = ros_conventions::ImuFrame::kPaperFrd;
-  std::string pole_frame_ = "pole", paper_frame_ = "pole_ned", base_frame_ = "base_link";
-  bool publish_tf_ = true;
+  nodelets_ros::ImuInput imu_;
   bool have_altitude_ = false;
   double altitude_z_m_ = 0.0, altitude_vz_mps_ = 0.0, altitude_var_ = 1e6;
-  uint64_t imu_received_ = 0, imu_refused_ = 0;
   uint64_t last_cycles_ = 0, last_imu_ = 0;
-  ros::WallTime last_diag_;
+  nodelets_ros::DiagnosticsSpan span_;
 
-  ros::Publisher state_pub_, odom_pub_, marker_pub_;
+  nodelets_ros::FilterOutput output_;
+  ros::Publisher marker_pub_;
   ros::Subscriber imu_sub_, lines_sub_, altitude_sub_;
-  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<HorizontalEkfConfig>> reconfigure_;
-  std::unique_ptr<diagnostic_updater::Updater> updater_;
-  ros::Timer diag_timer_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // when ~publish_tf
+  nodelets_ros::ReconfigureServer<HorizontalEkfConfig> reconfigure_;
+  nodelets_ros::PeriodicDiagnostics diagnostics_;
 };
 
 }  // namespace pole_quad

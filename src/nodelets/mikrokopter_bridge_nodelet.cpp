@@ -18,9 +18,6 @@
 // Stamps: the reception time minus the frame's wire time (bytes x 10 / baud), i.e. the time
 // the FlightCtrl started sending it. ros::Time::now() at reception is the right clock for this
 // (it IS the receiving computer's clock); with use_sim_time it is the simulated clock.
-#include <diagnostic_updater/diagnostic_updater.h>
-#include <dynamic_reconfigure/server.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/Imu.h>
@@ -34,7 +31,6 @@
 #include <algorithm>
 #include <atomic>
 #include <boost/asio.hpp>
-#include <boost/thread/recursive_mutex.hpp>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -52,18 +48,20 @@
 #include "pole_quad/mikrokopter/link_state.h"
 #include "pole_quad/mikrokopter/sample_conditioner.h"
 #include "pole_quad/mikrokopter/stream_decoder.h"
-#include "ros_adapters/config_check_ros.h"
 #include "ros_adapters/mikrokopter_params_ros.h"
+#include "ros_adapters/nodelet_setup.h"
 
 namespace pole_quad {
 
 namespace mk = pole_quad::mikrokopter;
 
-class MikroKopterBridgeNodelet : public nodelet::Nodelet {
+// A wrong value refuses the start: no port opened.
+class MikroKopterBridgeNodelet
+    : public nodelets_ros::CheckedNodelet<mikrokopter_ros::bridgeConfigErrors> {
  public:
   MikroKopterBridgeNodelet() : tick_timer_(io_), reopen_timer_(io_) {}
   ~MikroKopterBridgeNodelet() override {
-    diag_timer_.stop();
+    diagnostics_.stop();
     io_.stop();
     if (io_thread_.joinable()) io_thread_.join();
     // Unloaded while external control was on: hand back now rather than leaving the FlightCtrl
@@ -88,30 +86,13 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   // Monotonic seconds for the core (never jumps with NTP/PTP adjustments).
   double now() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
 
-  void onInit() override {
-    ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
+  void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
     t0_ = Clock::now();
-    // A wrong value: FATAL naming it, then no port opened, nothing advertised or subscribed.
-    if (nodelets_ros::refuseToStart(getName(), mikrokopter_ros::bridgeConfigErrors(pnh))) return;
     // Every parameter through its table (mikrokopter_param_table.h, params/node_settings.h).
-    const params::BridgeNodeSettings settings = mikrokopter_ros::loadBridgeNodeSettings(pnh);
-    device_ = settings.device;
-    frame_id_ = settings.frame_id;
-    sonar_frame_id_ = settings.sonar_frame_id;
-    reconnect_period_s_ = settings.reconnect_period_s;
-    tick_period_s_ = settings.tick_period_s;
-    battery_period_s_ = settings.battery_period_s;
-    publish_range_ = settings.publish_range;
-    range_min_m_ = settings.range_min_m;
-    range_max_m_ = settings.range_max_m;
-    range_fov_rad_ = settings.range_fov_rad;
-    angle_stddev_rad_ = settings.angle_stddev_rad;
-    rate_stddev_radps_ = settings.rate_stddev_radps;
-    acc_stddev_mps2_ = settings.acc_stddev_mps2;
-    conditioner_.setParams(mikrokopter_ros::loadSampleConditionerParams(pnh));
+    settings_ = mikrokopter_ros::loadBridgeNodeSettings(pnh);
+    conditioner_.setParams(nodelets_ros::load(pnh, mk::sampleConditionerParamTable()));
     latency_ =
-        control::LatencyWindow(static_cast<std::size_t>(std::max(1, settings.latency_window)));
+        control::LatencyWindow(static_cast<std::size_t>(std::max(1, settings_.latency_window)));
     params_.analog = mikrokopter_ros::loadAnalogMap(pnh);
     params_.command = mikrokopter_ros::loadCommandScaling(pnh);
     params_.link = mikrokopter_ros::loadLinkParams(pnh);
@@ -138,30 +119,25 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     enable_srv_ = pnh.advertiseService("enable_external_control",
                                        &MikroKopterBridgeNodelet::enableCallback, this);
 
-    reconfigure_.reset(
-        new dynamic_reconfigure::Server<MikroKopterBridgeConfig>(reconfigure_mutex_, pnh));
-    reconfigure_->setCallback(
-        [this](MikroKopterBridgeConfig& cfg, uint32_t level) { reconfigure(cfg, level); });
-
-    updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
-    updater_->setHardwareID(device_);
-    updater_->add("MikroKopter link", this, &MikroKopterBridgeNodelet::diagnoseLink);
-    updater_->add("MikroKopter external control", this, &MikroKopterBridgeNodelet::diagnoseControl);
-    diag_timer_ =
-        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
+    reconfigure_.start(
+        pnh, [this](MikroKopterBridgeConfig& cfg, uint32_t level) { reconfigure(cfg, level); });
+    diagnostics_
+        .start(nh, pnh, getName(), settings_.device, "MikroKopter link", this,
+               &MikroKopterBridgeNodelet::diagnoseLink)
+        .add("MikroKopter external control", this, &MikroKopterBridgeNodelet::diagnoseControl);
 
     boost::asio::post(io_, [this] { openPort(); });
     startTick();
     io_thread_ = std::thread([this] { io_.run(); });
     NODELET_INFO("MikroKopter bridge on %s at %d baud; external control disabled until %s",
-                 device_.c_str(), params_.link.baud, enable_srv_.getService().c_str());
+                 settings_.device.c_str(), params_.link.baud, enable_srv_.getService().c_str());
   }
 
   // ------------------------------------------------------------------ io thread
   void openPort() {
     boost::system::error_code ec;
     port_ = std::make_unique<boost::asio::serial_port>(io_);
-    port_->open(device_, ec);
+    port_->open(settings_.device, ec);
     if (!ec) {
       using boost::asio::serial_port_base;
       port_->set_option(serial_port_base::baud_rate(params_.link.baud), ec);
@@ -169,7 +145,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
         // The device is there but refuses the rate: a configuration error, not a lost link.
         // Say which value, stop retrying, publish nothing.
         NODELET_FATAL("%s: refusing to start, invalid configuration: baud = %d (%s refuses it: %s)",
-                      getName().c_str(), params_.link.baud, device_.c_str(), ec.message().c_str());
+                      getName().c_str(), params_.link.baud, settings_.device.c_str(),
+                      ec.message().c_str());
         {
           std::lock_guard<std::mutex> lock(mutex_);
           last_error_ = "baud " + std::to_string(params_.link.baud) + " refused: " + ec.message();
@@ -206,13 +183,13 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     if (ec) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        last_error_ = device_ + ": " + ec.message();
+        last_error_ = settings_.device + ": " + ec.message();
       }
       boost::system::error_code ignored;
       port_->close(ignored);
       port_.reset();
       NODELET_WARN_THROTTLE(10.0, "MikroKopter bridge: cannot open %s (%s); retrying",
-                            device_.c_str(), ec.message().c_str());
+                            settings_.device.c_str(), ec.message().c_str());
       scheduleReopen();
       return;
     }
@@ -223,13 +200,13 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
       last_error_.clear();
       writing_ = false;
     }
-    NODELET_INFO("MikroKopter bridge: %s open", device_.c_str());
+    NODELET_INFO("MikroKopter bridge: %s open", settings_.device.c_str());
     startRead();
   }
 
   void scheduleReopen() {
     reopen_timer_.expires_after(std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(reconnect_period_s_)));
+        std::chrono::duration<double>(settings_.reconnect_period_s)));
     reopen_timer_.async_wait([this](const boost::system::error_code& ec) {
       if (!ec) openPort();
     });
@@ -237,7 +214,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
 
   void closePort(const std::string& why) {
     if (!port_) return;
-    NODELET_WARN("MikroKopter bridge: %s lost (%s); reconnecting", device_.c_str(), why.c_str());
+    NODELET_WARN("MikroKopter bridge: %s lost (%s); reconnecting", settings_.device.c_str(),
+                 why.c_str());
     boost::system::error_code ignored;
     port_->close(ignored);
     port_.reset();
@@ -274,8 +252,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   }
 
   void startTick() {
-    tick_timer_.expires_after(
-        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(tick_period_s_)));
+    tick_timer_.expires_after(std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(settings_.tick_period_s)));
     tick_timer_.async_wait([this](const boost::system::error_code& ec) {
       if (ec) return;
       tick();
@@ -341,8 +319,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     }
     if (!c.accepted()) return;
     publishImu(c, r.stamp);
-    if (publish_range_ && c.range_due) publishRange(s, r.stamp);
-    if (s.has_voltage && (r.stamp - last_battery_stamp_).toSec() >= battery_period_s_) {
+    if (settings_.publish_range && c.range_due) publishRange(s, r.stamp);
+    if (s.has_voltage && (r.stamp - last_battery_stamp_).toSec() >= settings_.battery_period_s) {
       publishBattery(s, r.stamp);
       last_battery_stamp_ = r.stamp;
     }
@@ -352,7 +330,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     const mk::FlightCtrlSample& s = c.sample;
     sensor_msgs::ImuPtr m(new sensor_msgs::Imu);
     m->header.stamp = stamp;
-    m->header.frame_id = frame_id_;
+    m->header.frame_id = settings_.frame_id;
     // Orientation of B in W as the paper's eq. 1 (both z down); yaw 0 without a compass.
     const Eigen::Quaterniond q(
         geometry::worldFromBody(s.roll_rad, s.pitch_rad, s.has_yaw ? s.yaw_rad : 0.0));
@@ -360,10 +338,10 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     m->orientation.x = q.x();
     m->orientation.y = q.y();
     m->orientation.z = q.z();
-    const double av = angle_stddev_rad_ * angle_stddev_rad_;
+    const double av = settings_.angle_stddev_rad * settings_.angle_stddev_rad;
     m->orientation_covariance = {av, 0, 0, 0, av, 0, 0, 0, s.has_yaw ? 10 * av : 1e6};
     // Derived rates (no gyro for the axis) are flagged by a larger covariance.
-    const double rv = rate_stddev_radps_ * rate_stddev_radps_;
+    const double rv = settings_.rate_stddev_radps * settings_.rate_stddev_radps;
     m->angular_velocity.x = s.roll_rate_radps;
     m->angular_velocity.y = s.pitch_rate_radps;
     m->angular_velocity.z = s.has_yaw_rate ? s.yaw_rate_radps : 0.0;
@@ -375,7 +353,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
       m->linear_acceleration.x = s.acc_x_mps2;
       m->linear_acceleration.y = s.acc_y_mps2;
       m->linear_acceleration.z = s.acc_z_mps2;
-      const double v = acc_stddev_mps2_ * acc_stddev_mps2_;
+      const double v = settings_.acc_stddev_mps2 * settings_.acc_stddev_mps2;
       m->linear_acceleration_covariance = {v, 0, 0, 0, v, 0, 0, 0, v};
     } else {
       m->linear_acceleration_covariance[0] = -1;  // sensor_msgs/Imu: no data
@@ -388,11 +366,11 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   void publishRange(const mk::FlightCtrlSample& s, const ros::Time& stamp) {
     sensor_msgs::RangePtr m(new sensor_msgs::Range);
     m->header.stamp = stamp;
-    m->header.frame_id = sonar_frame_id_;
+    m->header.frame_id = settings_.sonar_frame_id;
     m->radiation_type = sensor_msgs::Range::ULTRASOUND;
-    m->field_of_view = static_cast<float>(range_fov_rad_);
-    m->min_range = static_cast<float>(range_min_m_);
-    m->max_range = static_cast<float>(range_max_m_);
+    m->field_of_view = static_cast<float>(settings_.range_fov_rad);
+    m->min_range = static_cast<float>(settings_.range_min_m);
+    m->max_range = static_cast<float>(settings_.range_max_m);
     m->range = static_cast<float>(s.altitude_m);
     range_pub_.publish(m);
   }
@@ -473,7 +451,7 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
                           : ps == mk::PortState::kClosed  ? DiagnosticStatus::ERROR
                                                           : DiagnosticStatus::WARN;
     st.summary(level, baud_refused_ ? "baud rate refused by the device" : mk::portStateName(ps));
-    st.add("device", device_);
+    st.add("device", settings_.device);
     st.add("baud", params_.link.baud);
     if (!last_error_.empty()) st.add("last_error", last_error_);
     st.add("connections", link_.counters().connections);
@@ -557,12 +535,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
     st.addf("latency_max_ms", "%.3f", 1e3 * latency_.max());
   }
 
-  // Configuration (written in onInit and, for the scaling, under mutex_).
-  std::string device_, frame_id_, sonar_frame_id_;
-  double reconnect_period_s_ = 0.5, tick_period_s_ = 0.001, battery_period_s_ = 0.1;
-  bool publish_range_ = true;
-  double range_min_m_ = 0.1, range_max_m_ = 3.0, range_fov_rad_ = 0.5;
-  double angle_stddev_rad_ = 0.005, rate_stddev_radps_ = 0.05, acc_stddev_mps2_ = 0.3;
+  // Configuration (written in start() and, for the scaling, under mutex_).
+  params::BridgeNodeSettings settings_;
   mk::MikroKopterParams params_;
   Clock::time_point t0_;
 
@@ -596,10 +570,8 @@ class MikroKopterBridgeNodelet : public nodelet::Nodelet {
   ros::Publisher imu_pub_, range_pub_, battery_pub_, latency_pub_;
   ros::Subscriber command_sub_;
   ros::ServiceServer enable_srv_;
-  ros::Timer diag_timer_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<MikroKopterBridgeConfig>> reconfigure_;
-  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  nodelets_ros::ReconfigureServer<MikroKopterBridgeConfig> reconfigure_;
+  nodelets_ros::PeriodicDiagnostics diagnostics_;
 };
 
 }  // namespace pole_quad

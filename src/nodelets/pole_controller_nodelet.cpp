@@ -25,21 +25,16 @@
 // control/setpoint messages are counted and ignored; with "topic" (the default) Joy is only
 // watched. ~joystick_buttons_enable (default true): Start (with the dead-man) enables and Back
 // disables the controller while in joystick mode.
-#include <diagnostic_updater/diagnostic_updater.h>
-#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/Vector3Stamped.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/Joy.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <cmath>
-#include <memory>
 #include <mutex>
 #include <string>
 
@@ -47,6 +42,7 @@
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
 #include "pole_quad/control/servo_cycle.h"
+#include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_controller_params_ros.h"
 #include "ros_adapters/ros_conventions.h"
 
@@ -54,24 +50,23 @@ namespace pole_quad {
 
 namespace ctl = pole_quad::control;
 
-class PoleControllerNodelet : public nodelet::Nodelet {
+// A wrong value refuses the start: no commands.
+class PoleControllerNodelet
+    : public nodelets_ros::CheckedNodelet<nodelets_ros::controllerConfigErrors> {
  private:
-  void onInit() override {
-    ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    // A wrong value: FATAL naming it, then nothing advertised or subscribed (no commands).
-    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::controllerConfigErrors(pnh))) return;
-    params_ = nodelets_ros::loadServoParams(pnh);
+  void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
+    params_ = nodelets_ros::load(pnh, ctl::servoParamTable());
     servo_.setServoParams(params_);
-    if (servo_.setInitialSetpoint(nodelets_ros::loadInitialSetpoint(pnh))) {
+    if (servo_.setInitialSetpoint(nodelets_ros::load(pnh, ctl::setpointParamTable()))) {
       NODELET_WARN("pole controller: initial set-point clipped into the safety envelope");
     }
-    const ctl::ServoCycleParams cp = nodelets_ros::loadServoCycleParams(pnh);
+    const ctl::ServoCycleParams cp = nodelets_ros::load(pnh, ctl::servoCycleParamTable());
     servo_.setParams(cp);
-    const params::ControllerNodeSettings settings = nodelets_ros::loadControllerNodeSettings(pnh);
+    const params::ControllerNodeSettings settings =
+        nodelets_ros::load(pnh, params::controllerNodeSettingsTable());
     pole_frame_ = settings.pole_frame;
     paper_frame_ = settings.paper_frame;
-    servo_.setJoystickParams(nodelets_ros::loadJoystickParams(pnh));
+    servo_.setJoystickParams(nodelets_ros::load(pnh, ctl::joystickParamTable()));
     servo_.setJoystickMode(settings.setpoint_source == "joystick");  // checked: topic or joystick
     servo_.setJoystickButtonsEnable(settings.joystick_buttons_enable);
 
@@ -93,19 +88,13 @@ class PoleControllerNodelet : public nodelet::Nodelet {
     joystick_mode_srv_ =
         pnh.advertiseService("joystick_mode", &PoleControllerNodelet::joystickModeCallback, this);
 
-    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<PoleControllerConfig>>(
-        reconfigure_mutex_, pnh);
-    reconfigure_->setCallback([this](PoleControllerConfig& c, uint32_t) {
+    reconfigure_.start(pnh, [this](PoleControllerConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
-      nodelets_ros::applyConfig(c, &params_);
+      nodelets_ros::applyReconfigurable(c, ctl::servoParamTable(), &params_);
       servo_.setServoParamsAtNextCycle(params_);
     });
-
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("pole_controller");
-    updater_->add("Pole controller", this, &PoleControllerNodelet::diagnose);
-    diag_timer_ =
-        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
+    diagnostics_.start(nh, pnh, getName(), "pole_controller", "Pole controller", this,
+                       &PoleControllerNodelet::diagnose);
     watchdog_timer_ =
         nh.createTimer(ros::Duration(cp.watchdog_period_s), &PoleControllerNodelet::watchdog, this);
     publishMode(ctl::ServoMode::kIdle);
@@ -270,11 +259,10 @@ class PoleControllerNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const ros::WallTime now = ros::WallTime::now();
-    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
+    span_.begin();
     const ctl::ServoCycleCounters& sc = servo_.counters();
     const ctl::PoleServoController& ctrl = servo_.controller();
-    const double rate = span > 0.0 ? (sc.cycles - last_cycles_) / span : 0.0;
+    const double rate = span_.rate(sc.cycles, &last_cycles_);
     st.add("mode", ctl::servoModeName(servo_.mode()));
     st.add("enabled", ctrl.enabled());
     st.add("cycle_rate_hz", rate);
@@ -321,8 +309,6 @@ class PoleControllerNodelet : public nodelet::Nodelet {
                                                 : "handed back to the pilot");
         break;
     }
-    last_diag_ = now;
-    last_cycles_ = sc.cycles;
   }
 
   std::mutex mutex_;  // guards the controller and the state below against the callback threads
@@ -332,15 +318,14 @@ class PoleControllerNodelet : public nodelet::Nodelet {
   ros::Time altitude_stamp_, last_cycle_stamp_;  // header stamps, carried to the commands
   AttitudeThrustCommand last_command_;
   uint64_t last_cycles_ = 0, setpoints_refused_ = 0;
-  ros::WallTime last_diag_;
+  nodelets_ros::DiagnosticsSpan span_;
 
   ros::Publisher command_pub_, mode_pub_, desired_velocity_pub_;
   ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_, joy_sub_;
   ros::ServiceServer enable_srv_, joystick_mode_srv_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<PoleControllerConfig>> reconfigure_;
-  std::unique_ptr<diagnostic_updater::Updater> updater_;
-  ros::Timer diag_timer_, watchdog_timer_;
+  nodelets_ros::ReconfigureServer<PoleControllerConfig> reconfigure_;
+  nodelets_ros::PeriodicDiagnostics diagnostics_;
+  ros::Timer watchdog_timer_;
 };
 
 }  // namespace pole_quad

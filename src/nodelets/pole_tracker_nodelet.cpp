@@ -12,13 +12,9 @@
 // seen); a late image counts first as missing, then as out of order. While either grew in the
 // last ~fault_warn_s (2 s) the "Pole tracker" status is WARN and its summary names it.
 #include <cv_bridge/cv_bridge.h>
-#include <diagnostic_updater/diagnostic_updater.h>
-#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/image_encodings.h>
-#include <boost/thread/recursive_mutex.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
@@ -34,25 +30,22 @@
 #include "pole_quad/camera/stamp_gap_counter.h"
 #include "pole_quad/vision/line_predictor.h"
 #include "pole_quad/vision/line_tracker.h"
-#include "ros_adapters/camera_intrinsics_ros.h"
+#include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_tracker_params_ros.h"
 
 namespace pole_quad {
 
-class PoleTrackerNodelet : public nodelet::Nodelet {
+// A missing calibration or a wrong value refuses the start: the EKF then has no lines and says so.
+class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::trackerConfigErrors> {
  private:
-  void onInit() override {
-    ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    // A missing calibration or a wrong value: FATAL naming it, then nothing advertised or
-    // subscribed (the EKF then has no lines and says so).
-    if (nodelets_ros::refuseToStart(getName(), nodelets_ros::trackerConfigErrors(pnh))) return;
-    camera_ = nodelets_ros::loadCameraIntrinsics(pnh);
-    pole_ = nodelets_ros::loadPoleParams(pnh);
-    predictor_ =
-        vision::LinePredictor(nodelets_ros::loadLinePredictorParams(pnh), camera_, pole_);
-    params_ = nodelets_ros::loadVisionParams(pnh);  // names checked above: does not throw
-    const params::TrackerNodeSettings settings = nodelets_ros::loadTrackerNodeSettings(pnh);
+  void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
+    camera_ = nodelets_ros::load(pnh, geometry::prefixedCameraParamTable());
+    pole_ = nodelets_ros::load(pnh, geometry::poleParamTable());
+    predictor_ = vision::LinePredictor(nodelets_ros::load(pnh, vision::linePredictorParamTable()),
+                                       camera_, pole_);
+    params_ = nodelets_ros::load(pnh, vision::visionParamTable());
+    const params::TrackerNodeSettings settings =
+        nodelets_ros::load(pnh, params::trackerNodeSettingsTable());
     camera::StampGapParams gap_params;
     gap_params.expected_rate_hz = settings.expected_rate_hz;
     if (!std::isfinite(gap_params.expected_rate_hz) || gap_params.expected_rate_hz < 0.0) {
@@ -87,13 +80,11 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
                               ros::TransportHints().tcpNoDelay());
     updateImageSubscription();
 
-    reconfigure_ =
-        std::make_unique<dynamic_reconfigure::Server<PoleTrackerConfig>>(reconfigure_mutex_, pnh);
-    reconfigure_->setCallback([this](PoleTrackerConfig& c, uint32_t) {
+    reconfigure_.start(pnh, [this](PoleTrackerConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
       use_prediction_ = c.use_prediction;
       vision::VisionParams candidate = params_;
-      nodelets_ros::applyConfig(c, &candidate);
+      nodelets_ros::applyReconfigurable(c, vision::visionParamTable(), &candidate);
       // The .cfg ranges clamp each value; the pairs (e.g. min_inliers <= samples_per_line)
       // are checked here, and a refused set keeps the running one.
       const std::vector<std::string> errors = vision::validate(candidate);
@@ -106,11 +97,8 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
       rebuild_ = true;
     });
 
-    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    updater_->setHardwareID("pole_tracker");
-    updater_->add("Pole tracker", this, &PoleTrackerNodelet::diagnose);
-    diag_timer_ =
-        nh.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { updater_->update(); });
+    diagnostics_.start(nh, pnh, getName(), "pole_tracker", "Pole tracker", this,
+                       &PoleTrackerNodelet::diagnose);
     NODELET_INFO("pole tracker: %s backend, %dx%d camera, fx %.1f", tracker_->backendName().c_str(),
                  camera_.width, camera_.height, camera_.fx);
   }
@@ -201,9 +189,8 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const ros::WallTime now = ros::WallTime::now();
-    const double span = last_diag_.isZero() ? 0.0 : (now - last_diag_).toSec();
-    const double rate = span > 0.0 ? frames_since_diag_ / span : 0.0;
+    span_.begin();
+    const double rate = span_.perSecond(frames_since_diag_);
     const vision::TrackerCounters& c = tracker_->counters();
     st.add("backend", tracker_->backendName());
     st.add("frame_rate_hz", rate);
@@ -234,7 +221,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
     st.add("frame_gaps", gaps_.gaps());
     st.add("images_out_of_order", gaps_.outOfOrder());
     st.add("nominal_interval_ms", 1e3 * gaps_.nominalInterval());
-    if (last_diag_.isZero() || frames_since_diag_ == 0) {
+    if (span_.first() || frames_since_diag_ == 0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no images");
     } else if (last_status_ == vision::TrackStatus::kLost) {
       st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "pole lost (%s)",
@@ -243,13 +230,13 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
       st.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%s at %.0f Hz",
                   vision::toString(last_status_), rate);
     }
-    if (!last_stream_fault_.isZero() && (now - last_stream_fault_).toSec() < fault_warn_s_) {
+    if (!last_stream_fault_.isZero() &&
+        (span_.now() - last_stream_fault_).toSec() < fault_warn_s_) {
       st.mergeSummaryf(diagnostic_msgs::DiagnosticStatus::WARN,
                        "frames_missing %lu, images_out_of_order %lu",
                        static_cast<unsigned long>(gaps_.framesMissing()),
                        static_cast<unsigned long>(gaps_.outOfOrder()));
     }
-    last_diag_ = now;
     frames_since_diag_ = 0;
     processing_sum_s_ = 0.0;
     processing_max_s_ = 0.0;
@@ -267,7 +254,7 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
   vision::RejectReason last_reason_ = vision::RejectReason::kNone;
   uint64_t frames_since_diag_ = 0, predicted_frames_ = 0, rebuilds_ = 0;
   double processing_sum_s_ = 0.0, processing_max_s_ = 0.0;
-  ros::WallTime last_diag_;
+  nodelets_ros::DiagnosticsSpan span_;
   camera::StampGapCounter gaps_;
   ros::WallTime last_stream_fault_;
   double fault_warn_s_ = 2.0;
@@ -278,10 +265,8 @@ class PoleTrackerNodelet : public nodelet::Nodelet {
   std::unique_ptr<image_transport::ImageTransport> it_;
   std::mutex subscription_mutex_;  // the connection callbacks may run on two threads
   image_transport::Subscriber image_sub_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<PoleTrackerConfig>> reconfigure_;
-  std::unique_ptr<diagnostic_updater::Updater> updater_;
-  ros::Timer diag_timer_;
+  nodelets_ros::ReconfigureServer<PoleTrackerConfig> reconfigure_;
+  nodelets_ros::PeriodicDiagnostics diagnostics_;
 };
 
 }  // namespace pole_quad

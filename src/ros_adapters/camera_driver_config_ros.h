@@ -20,20 +20,10 @@
 namespace pole_quad {
 namespace nodelets_ros {
 
-// Every parameter of the driver through its table (camera_param_table.h).
-inline camera::CameraDriverParams loadCameraDriverParams(
-    const ros::NodeHandle& pnh, std::vector<std::string>* errors = nullptr) {
-  camera::CameraDriverParams p;
-  const std::vector<std::string> e = loadParams(pnh, camera::cameraDriverParamTable(), &p);
-  if (errors) append(errors, e);
-  return p;
-}
-
 inline std::vector<std::string> cameraDriverConfigErrors(const ros::NodeHandle& pnh) {
-  std::vector<std::string> e;
-  const camera::CameraDriverParams p = loadCameraDriverParams(pnh, &e);
-  append(&e, params::validate(camera::cameraDriverParamTable(), p));
+  std::vector<std::string> e = configErrors(pnh, camera::cameraDriverParamTable());
   if (!e.empty()) return e;  // a source or mode that is not one: the calibration is moot
+  const camera::CameraDriverParams p = load(pnh, camera::cameraDriverParamTable());
   const std::string& source = p.source;
   const int width = p.capture.width, height = p.capture.height;
   const std::string& url = p.camera_info_url;

@@ -18,6 +18,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
@@ -59,6 +60,17 @@ bool fillState(const FilterState& m, Eigen::Matrix<double, N, 1>* x,
     (*x)[i] = m.state[i];
     for (int j = 0; j < N; ++j) (*P)(i, j) = m.covariance[N * i + j];
   }
+  return true;
+}
+
+// A FilterState message as a sample of N states appended to *samples; false when it is not one.
+template <int N, class Sample>
+bool appendState(const rosbag::MessageInstance& mi, std::vector<Sample>* samples) {
+  const FilterState::ConstPtr m = mi.instantiate<FilterState>();
+  Sample s;
+  if (!m || !fillState<N>(*m, &s.x, &s.P)) return false;
+  s.t = m->header.stamp.toSec();
+  samples->push_back(s);
   return true;
 }
 
@@ -148,23 +160,9 @@ inline bool readFlightBag(const std::string& path, const FlightBagTopics& topics
       const std::string topic = bareTopic(mi.getTopic());
       if (!usable.count(topic)) continue;
       if (topic == bareTopic(topics.horizontal)) {
-        const FilterState::ConstPtr m = mi.instantiate<FilterState>();
-        evaluation::HorizontalSample s;
-        if (!m || !detail::fillState<6>(*m, &s.x, &s.P)) {
-          ++refused[topic];
-          continue;
-        }
-        s.t = m->header.stamp.toSec();
-        log->horizontal.push_back(s);
+        if (!detail::appendState<6>(mi, &log->horizontal)) ++refused[topic];
       } else if (topic == bareTopic(topics.altitude)) {
-        const FilterState::ConstPtr m = mi.instantiate<FilterState>();
-        evaluation::AltitudeSample s;
-        if (!m || !detail::fillState<2>(*m, &s.x, &s.P)) {
-          ++refused[topic];
-          continue;
-        }
-        s.t = m->header.stamp.toSec();
-        log->altitude.push_back(s);
+        if (!detail::appendState<2>(mi, &log->altitude)) ++refused[topic];
       } else if (topic == vicon_topic) {
         const geometry_msgs::TransformStamped::ConstPtr m =
             mi.instantiate<geometry_msgs::TransformStamped>();

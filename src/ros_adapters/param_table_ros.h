@@ -1,12 +1,15 @@
 // The ROS loader of the parameter tables (pole_quad/params/param_table.h): the one function that
-// reads a table's parameters from a node's private namespace into its core struct, and the one
-// that applies a dynamic_reconfigure Config's reconfigurable entries to it.
+// reads a table's parameters from a node's private namespace into its core struct, the one
+// that applies a dynamic_reconfigure Config's reconfigurable entries to it, and the start-up
+// check of a node's tables (configErrors), so that a node's loader names only its tables.
 #pragma once
 
 #include <ros/node_handle.h>
 
 #include <boost/any.hpp>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "pole_quad/params/param_table.h"
@@ -145,6 +148,48 @@ void applyReconfigurable(const Config& c, const params::Table<S>& table, S* obje
 
 inline void append(std::vector<std::string>* to, const std::vector<std::string>& from) {
   to->insert(to->end(), from.begin(), from.end());
+}
+
+// The table's struct as the private namespace sets it (absent keys keep the struct's defaults);
+// a value of the wrong type leaves its member at the default and is appended to *errors.
+template <class S>
+S load(const ros::NodeHandle& pnh, const params::Table<S>& table,
+       std::vector<std::string>* errors = nullptr) {
+  S s;
+  const std::vector<std::string> e = loadParams(pnh, table, &s);
+  if (errors) append(errors, e);
+  return s;
+}
+
+namespace detail {
+
+// The core's validate(S) where S's area declares one (the table's ranges plus the cross-field
+// checks: estimation, control, vision, mikrokopter, geometry's camera), else the table's ranges.
+template <class S, class = void>
+struct HasCoreValidate : std::false_type {};
+template <class S>
+struct HasCoreValidate<S, std::void_t<decltype(validate(std::declval<const S&>()))>>
+    : std::true_type {};
+
+template <class S>
+std::vector<std::string> validated(const params::Table<S>& table, const S& s) {
+  if constexpr (HasCoreValidate<S>::value) {
+    return validate(s);
+  } else {
+    return params::validate(table, s);
+  }
+}
+
+}  // namespace detail
+
+// The start-up check of a node's parameters: for each table in turn, its values of the wrong
+// type, then those out of range or inconsistent. Empty: the node may start.
+template <class... S>
+std::vector<std::string> configErrors(const ros::NodeHandle& pnh,
+                                      const params::Table<S>&... tables) {
+  std::vector<std::string> e;
+  (append(&e, detail::validated(tables, load(pnh, tables, &e))), ...);
+  return e;
 }
 
 }  // namespace nodelets_ros

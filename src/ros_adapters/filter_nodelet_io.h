@@ -1,0 +1,86 @@
+// The input and output the horizontal EKF and the altitude KF nodelets share: the IMU messages
+// converted in ~imu_frame's convention and counted, and the estimate published twice, as
+// pole_quad/FilterState in the paper's W and as nav_msgs/Odometry in REP-103.
+#pragma once
+
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pole_quad/FilterState.h"
+#include "pole_quad/estimation/imu_sample.h"
+#include "pole_quad/estimation/measurement_outcome.h"
+#include "ros_adapters/filter_state_msg.h"
+#include "ros_adapters/ros_conventions.h"
+
+namespace pole_quad {
+namespace nodelets_ros {
+
+class ImuInput {
+ public:
+  // Reads ~imu_frame: false, keeping paper_frd, with *name the refused value, when it is
+  // neither convention.
+  bool readFrame(const ros::NodeHandle& pnh, std::string* name) {
+    return ros_conventions::readImuFrameParam(pnh, &frame_, name);
+  }
+  // False when m is no usable sample (imuSampleFromMsg). No lock: the frame is set in onInit.
+  bool convert(const sensor_msgs::Imu& m, estimation::ImuSample* s) const {
+    return ros_conventions::imuSampleFromMsg(m, frame_, s);
+  }
+  // Under the nodelet's mutex: counts a message received, and refused unless `converted`.
+  bool count(bool converted) {
+    ++received_;
+    if (!converted) ++refused_;
+    return converted;
+  }
+  uint64_t received() const { return received_; }
+  uint64_t refused() const { return refused_; }
+
+ private:
+  ros_conventions::ImuFrame frame_ = ros_conventions::ImuFrame::kPaperFrd;
+  uint64_t received_ = 0, refused_ = 0;
+};
+
+// FilterState on `topic` (frame ~paper_frame) and Odometry on `topic`/odometry (~pole_frame ->
+// ~base_frame), both with the stamp of the input fused.
+class FilterOutput {
+ public:
+  // Settings: the node's settings struct (pole_frame, paper_frame, base_frame).
+  template <class Settings>
+  void advertise(ros::NodeHandle& nh, const std::string& topic, const Settings& s) {
+    paper_frame_ = s.paper_frame;
+    pole_frame_ = s.pole_frame;
+    base_frame_ = s.base_frame;
+    state_pub_ = nh.advertise<FilterState>(topic, 5);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>(topic + "/odometry", 5);
+  }
+
+  // Returns the odometry, whose header and child frame a tf of the same pose takes.
+  template <int N>
+  nav_msgs::OdometryConstPtr publish(const ros::Time& stamp, const std::vector<std::string>& names,
+                                     const Eigen::Matrix<double, N, 1>& x,
+                                     const Eigen::Matrix<double, N, N>& P,
+                                     const estimation::OutcomeCounters& counters,
+                                     const ros_conventions::PaperPose& pose) {
+    state_pub_.publish(makeFilterState(stamp, paper_frame_, names, x, P, counters));
+    nav_msgs::OdometryPtr o(new nav_msgs::Odometry);
+    o->header.stamp = stamp;
+    o->header.frame_id = pole_frame_;
+    o->child_frame_id = base_frame_;
+    ros_conventions::fillOdometry(pose, o.get());
+    odom_pub_.publish(o);
+    return o;
+  }
+
+ private:
+  std::string paper_frame_ = "pole_ned", pole_frame_ = "pole", base_frame_ = "base_link";
+  ros::Publisher state_pub_, odom_pub_;
+};
+
+}  // namespace nodelets_ros
+}  // namespace pole_quad
