@@ -35,12 +35,8 @@ class AltitudeKfNodelet
   void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
     params_ = nodelets_ros::load(pnh, est::altitudeKfParamTable());
     estimator_ = est::AltitudeEstimator(params_);
-    std::string imu_frame;
-    if (!imu_.readFrame(pnh, &imu_frame)) {
-      NODELET_ERROR(
-          "altitude KF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
-          imu_frame.c_str());
-    }
+    const std::string imu_frame_error = imu_.readFrame(pnh);
+    if (!imu_frame_error.empty()) NODELET_ERROR("altitude KF: %s", imu_frame_error.c_str());
     output_.advertise(nh, "estimation/altitude",
                       nodelets_ros::load(pnh, params::altitudeKfNodeSettingsTable()));
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();

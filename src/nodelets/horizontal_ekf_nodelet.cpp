@@ -40,12 +40,8 @@ class HorizontalEkfNodelet
  private:
   void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
     params_ = nodelets_ros::load(pnh, est::horizontalEkfParamTable());
-    std::string imu_frame;
-    if (!imu_.readFrame(pnh, &imu_frame)) {
-      NODELET_ERROR(
-          "horizontal EKF: ~imu_frame '%s' is neither paper_frd nor rep103_flu; using paper_frd",
-          imu_frame.c_str());
-    }
+    const std::string imu_frame_error = imu_.readFrame(pnh);
+    if (!imu_frame_error.empty()) NODELET_ERROR("horizontal EKF: %s", imu_frame_error.c_str());
     cycle_params_ = nodelets_ros::load(pnh, est::horizontalCycleParamTable());
     estimator_ = est::HorizontalEstimator(params_, cycle_params_);
     const params::HorizontalEkfNodeSettings settings =

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "ros_adapters/param_table_ros.h"
+
 namespace pole_quad {
 namespace nodelets_ros {
 
@@ -25,6 +27,19 @@ inline void requireCameraKeys(const ros::NodeHandle& pnh, std::vector<std::strin
   requireKeys(pnh,
               {"camera/fx", "camera/fy", "camera/u0", "camera/v0", "camera/width", "camera/height"},
               "the camera calibration is required; see config/camera_ps3eye_320x240.yaml", errors);
+}
+
+// The check of a node that sees the pole through the camera (the tracker, the EKF): the
+// calibration and the pole's diameter must be given (no silent default camera), then its tables.
+template <class... S>
+std::vector<std::string> cameraNodeConfigErrors(const ros::NodeHandle& pnh,
+                                                const std::string& diameter_why,
+                                                const params::Table<S>&... tables) {
+  std::vector<std::string> e;
+  requireCameraKeys(pnh, &e);
+  requireKeys(pnh, {"pole_diameter_m"}, diameter_why, &e);
+  append(&e, configErrors(pnh, tables...));
+  return e;
 }
 
 // Logs each error as FATAL under `who`; true when the node must not start.

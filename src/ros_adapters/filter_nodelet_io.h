@@ -23,10 +23,12 @@ namespace nodelets_ros {
 
 class ImuInput {
  public:
-  // Reads ~imu_frame: false, keeping paper_frd, with *name the refused value, when it is
-  // neither convention.
-  bool readFrame(const ros::NodeHandle& pnh, std::string* name) {
-    return ros_conventions::readImuFrameParam(pnh, &frame_, name);
+  // Reads ~imu_frame; when it is neither convention, paper_frd is kept and the returned message
+  // (empty otherwise) says so, for the nodelet to log under its name.
+  std::string readFrame(const ros::NodeHandle& pnh) {
+    std::string name;
+    if (ros_conventions::readImuFrameParam(pnh, &frame_, &name)) return "";
+    return "~imu_frame '" + name + "' is neither paper_frd nor rep103_flu; using paper_frd";
   }
   // False when m is no usable sample (imuSampleFromMsg). No lock: the frame is set in onInit.
   bool convert(const sensor_msgs::Imu& m, estimation::ImuSample* s) const {

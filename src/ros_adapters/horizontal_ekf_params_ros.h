@@ -8,20 +8,14 @@
 #include "pole_quad/estimation/estimation_param_table.h"
 #include "pole_quad/params/node_settings.h"
 #include "ros_adapters/config_check_ros.h"
-#include "ros_adapters/param_table_ros.h"
 
 namespace pole_quad {
 namespace nodelets_ros {
 
-// The calibration must be given (no silent default camera) and every value in range.
 inline std::vector<std::string> horizontalEkfConfigErrors(const ros::NodeHandle& pnh) {
-  std::vector<std::string> e;
-  requireCameraKeys(pnh, &e);
-  requireKeys(pnh, {"pole_diameter_m"}, "the pole's diameter sets the range", &e);
-  append(&e, configErrors(pnh, estimation::horizontalEkfParamTable(),
-                          estimation::horizontalCycleParamTable(),
-                          params::horizontalEkfNodeSettingsTable()));
-  return e;
+  return cameraNodeConfigErrors(
+      pnh, "the pole's diameter sets the range", estimation::horizontalEkfParamTable(),
+      estimation::horizontalCycleParamTable(), params::horizontalEkfNodeSettingsTable());
 }
 
 }  // namespace nodelets_ros

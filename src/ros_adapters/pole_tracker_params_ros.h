@@ -10,22 +10,17 @@
 #include "pole_quad/params/node_settings.h"
 #include "pole_quad/vision/vision_param_table.h"
 #include "ros_adapters/config_check_ros.h"
-#include "ros_adapters/param_table_ros.h"
 
 namespace pole_quad {
 namespace nodelets_ros {
 
-// The calibration must be given (no silent default camera), the backend and polarity names
-// known and every threshold in range. (A visp backend on a build without ViSP is not an error
-// here: the nodelet falls back to ransac, loudly.)
+// The backend and polarity names must be known and every threshold in range. (A visp backend
+// on a build without ViSP is not an error here: the nodelet falls back to ransac, loudly.)
 inline std::vector<std::string> trackerConfigErrors(const ros::NodeHandle& pnh) {
-  std::vector<std::string> e;
-  requireCameraKeys(pnh, &e);
-  requireKeys(pnh, {"pole_diameter_m"}, "the pole's diameter sets the expected width", &e);
-  append(&e, configErrors(pnh, geometry::prefixedCameraParamTable(), geometry::poleParamTable(),
-                          vision::linePredictorParamTable(), params::trackerNodeSettingsTable(),
-                          vision::visionParamTable()));
-  return e;
+  return cameraNodeConfigErrors(pnh, "the pole's diameter sets the expected width",
+                                geometry::prefixedCameraParamTable(), geometry::poleParamTable(),
+                                vision::linePredictorParamTable(),
+                                params::trackerNodeSettingsTable(), vision::visionParamTable());
 }
 
 }  // namespace nodelets_ros
