@@ -12,6 +12,8 @@
 namespace pole_quad {
 namespace nodelets_ros {
 
+static_assert(detail::HasCoreValidate<estimation::AltitudeKfParams>::value);
+
 inline std::vector<std::string> altitudeKfConfigErrors(const ros::NodeHandle& pnh) {
   return configErrors(pnh, estimation::altitudeKfParamTable(),
                       params::altitudeKfNodeSettingsTable());

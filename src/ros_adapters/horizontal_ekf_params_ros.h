@@ -12,6 +12,9 @@
 namespace pole_quad {
 namespace nodelets_ros {
 
+static_assert(detail::HasCoreValidate<estimation::HorizontalEkfParams>::value &&
+              detail::HasCoreValidate<estimation::HorizontalCycleParams>::value);
+
 inline std::vector<std::string> horizontalEkfConfigErrors(const ros::NodeHandle& pnh) {
   return cameraNodeConfigErrors(
       pnh, "the pole's diameter sets the range", estimation::horizontalEkfParamTable(),

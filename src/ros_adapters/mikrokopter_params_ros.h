@@ -15,6 +15,11 @@
 namespace pole_quad {
 namespace mikrokopter_ros {
 
+static_assert(nodelets_ros::detail::HasCoreValidate<mikrokopter::LinkParams>::value &&
+              nodelets_ros::detail::HasCoreValidate<mikrokopter::CommandScaling>::value &&
+              nodelets_ros::detail::HasCoreValidate<mikrokopter::SampleConditionerParams>::value &&
+              nodelets_ros::detail::HasCoreValidate<mikrokopter::AnalogMap>::value);
+
 inline mikrokopter::AnalogMap loadAnalogMap(const ros::NodeHandle& nh) {
   return nodelets_ros::load(nh, mikrokopter::analogMapParamTable());
 }

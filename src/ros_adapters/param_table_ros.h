@@ -183,7 +183,9 @@ std::vector<std::string> validated(const params::Table<S>& table, const S& s) {
 }  // namespace detail
 
 // The start-up check of a node's parameters: for each table in turn, its values of the wrong
-// type, then those out of range or inconsistent. Empty: the node may start.
+// type, then those out of range or inconsistent. Empty: the node may start. (The node's header
+// asserts HasCoreValidate for each struct with cross-field checks, so that a missing
+// declaration cannot quietly drop them.)
 template <class... S>
 std::vector<std::string> configErrors(const ros::NodeHandle& pnh,
                                       const params::Table<S>&... tables) {

@@ -13,6 +13,10 @@
 namespace pole_quad {
 namespace nodelets_ros {
 
+static_assert(detail::HasCoreValidate<control::ServoParams>::value &&
+              detail::HasCoreValidate<control::JoystickParams>::value &&
+              detail::HasCoreValidate<control::ServoCycleParams>::value);
+
 inline std::vector<std::string> controllerConfigErrors(const ros::NodeHandle& pnh) {
   return configErrors(pnh, control::servoParamTable(), control::joystickParamTable(),
                       control::servoCycleParamTable(), control::setpointParamTable(),

@@ -14,6 +14,9 @@
 namespace pole_quad {
 namespace nodelets_ros {
 
+static_assert(detail::HasCoreValidate<geometry::CameraIntrinsics>::value &&
+              detail::HasCoreValidate<vision::VisionParams>::value);
+
 // The backend and polarity names must be known and every threshold in range. (A visp backend
 // on a build without ViSP is not an error here: the nodelet falls back to ransac, loudly.)
 inline std::vector<std::string> trackerConfigErrors(const ros::NodeHandle& pnh) {
