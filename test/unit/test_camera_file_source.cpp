@@ -12,6 +12,7 @@
 
 #include "pole_quad/camera/camera_error.h"
 #include "pole_quad/camera/file_frame_source.h"
+#include "test_camera_errors.h"
 
 using namespace pole_quad::camera;
 
@@ -46,6 +47,22 @@ void writeSequence(const std::string& dir, int first, int count) {
   }
 }
 
+// Frames first .. first + count - 1 as img_%03d.pgm in a fresh directory, and the parameters
+// that play them (the defaults otherwise).
+struct Sequence {
+  Sequence(int first, int count) {
+    writeSequence(dir.path(), first, count);
+    params.path = dir.path() + "/img_%03d.pgm";
+  }
+  TempDir dir;
+  FileSourceParams params;
+};
+
+void expectSize(const FileFrameSource& src, int width, int height) {
+  EXPECT_EQ(width, src.width());
+  EXPECT_EQ(height, src.height());
+}
+
 GrabResult grab(FileFrameSource* s, cv::Mat* m, FrameInfo* info) { return s->grab(0.0, m, info); }
 
 }  // namespace
@@ -70,16 +87,13 @@ TEST(CameraFileSource, PatternFormatting) {
 }
 
 TEST(CameraFileSource, SequencePlaysOnceWithStampsAtTheRate) {
-  TempDir dir;
-  writeSequence(dir.path(), 3, 5);
-  FileSourceParams p;
-  p.path = dir.path() + "/img_%03d.pgm";
+  Sequence seq(3, 5);
+  FileSourceParams& p = seq.params;
   p.rate_hz = 100.0;
   p.start_index = 3;
   FileFrameSource src(p);
   src.start();
-  EXPECT_EQ(64, src.width());
-  EXPECT_EQ(48, src.height());
+  expectSize(src, 64, 48);
   cv::Mat image(48, 64, CV_8UC1);
   FrameInfo info;
   for (int n = 0; n < 5; ++n) {
@@ -99,10 +113,8 @@ TEST(CameraFileSource, SequencePlaysOnceWithStampsAtTheRate) {
 }
 
 TEST(CameraFileSource, LoopingKeepsStampsAndSequenceIncreasing) {
-  TempDir dir;
-  writeSequence(dir.path(), 0, 3);
-  FileSourceParams p;
-  p.path = dir.path() + "/img_%03d.pgm";
+  Sequence seq(0, 3);
+  FileSourceParams& p = seq.params;
   p.rate_hz = 50.0;
   p.loop = true;
   FileFrameSource src(p);
@@ -123,8 +135,7 @@ TEST(CameraFileSource, TheCommittedFootageIs320x240) {
   p.path = std::string(POLE_QUAD_SOURCE_DIR) + "/test/data/camera/image.%04d.pgm";
   FileFrameSource src(p);
   src.start();
-  EXPECT_EQ(320, src.width());
-  EXPECT_EQ(240, src.height());
+  expectSize(src, 320, 240);
   cv::Mat image;
   FrameInfo info;
   int frames = 0;
@@ -140,21 +151,13 @@ TEST(CameraFileSource, MissingFootageIsAClearError) {
   FileSourceParams p;
   p.path = "/nonexistent/image.%04d.pgm";
   FileFrameSource seq(p);
-  try {
-    seq.start();
-    ADD_FAILURE() << "started on a missing sequence";
-  } catch (const CameraError& e) {
-    EXPECT_EQ(CameraError::Kind::kFileSource, e.kind());
-    EXPECT_NE(std::string::npos, std::string(e.what()).find("/nonexistent/image.0000.pgm"));
-  }
+  const auto missing = camera_test::startError(&seq, "started on a missing sequence");
+  EXPECT_EQ(CameraError::Kind::kFileSource, missing.kind);
+  EXPECT_NE(std::string::npos, missing.what.find("/nonexistent/image.0000.pgm"));
   p.path = "/nonexistent/flight.avi";
   FileFrameSource video(p);
-  try {
-    video.start();
-    ADD_FAILURE() << "started on a missing video";
-  } catch (const CameraError& e) {
-    EXPECT_NE(std::string::npos, std::string(e.what()).find("no video file /nonexistent"));
-  }
+  EXPECT_NE(std::string::npos, camera_test::startError(&video, "started on a missing video")
+                                   .what.find("no video file /nonexistent"));
   p.path = "";
   FileFrameSource empty(p);
   EXPECT_THROW(empty.start(), CameraError);
@@ -168,16 +171,13 @@ TEST(CameraFileSource, MissingFootageIsAClearError) {
 }
 
 TEST(CameraFileSource, BadFramesInTheMiddleAreSkippedWithAReason) {
-  TempDir dir;
-  writeSequence(dir.path(), 0, 4);
+  Sequence seq(0, 4);
   {  // frame 1: not an image at all
-    std::ofstream f(dir.path() + "/img_001.pgm", std::ios::trunc);
+    std::ofstream f(seq.dir.path() + "/img_001.pgm", std::ios::trunc);
     f << "this is not a PGM";
   }
-  ASSERT_TRUE(cv::imwrite(dir.path() + "/img_002.pgm", numbered(2, 32, 24)));  // resized
-  FileSourceParams p;
-  p.path = dir.path() + "/img_%03d.pgm";
-  FileFrameSource src(p);
+  ASSERT_TRUE(cv::imwrite(seq.dir.path() + "/img_002.pgm", numbered(2, 32, 24)));  // resized
+  FileFrameSource src(seq.params);
   src.start();
   cv::Mat image;
   FrameInfo info;
@@ -212,8 +212,7 @@ TEST(CameraFileSource, VideoFilePlaysAndLoops) {
   p.loop = true;
   FileFrameSource src(p);
   src.start();
-  EXPECT_EQ(64, src.width());
-  EXPECT_EQ(48, src.height());
+  expectSize(src, 64, 48);
   cv::Mat image;
   FrameInfo info;
   for (int n = 0; n < 9; ++n) {

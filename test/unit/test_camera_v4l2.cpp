@@ -2,12 +2,16 @@
 // errors, mmap streaming, mono8 conversion, kernel stamps, drop counting, controls, unplug.
 #include <linux/videodev2.h>
 
+#include <functional>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "pole_quad/camera/camera_error.h"
 #include "pole_quad/camera/v4l2_capture.h"
+#include "test_camera_errors.h"
 #include "test_camera_fake_v4l2.h"
 
 using pole_quad::camera::CameraControls;
@@ -35,17 +39,13 @@ struct Rig {
 // Expects start() to throw a CameraError of `kind`; returns its message.
 std::string startError(Rig* rig, CameraError::Kind kind) {
   rig->make();
-  try {
-    rig->cap->start();
-  } catch (const CameraError& e) {
-    EXPECT_EQ(kind, e.kind()) << e.what();
-    EXPECT_EQ(0, rig->dev->fds_open) << "descriptor leaked after a failed start";
-    EXPECT_EQ(0u, rig->dev->mapped) << "buffers left mapped after a failed start";
-    EXPECT_FALSE(rig->cap->running());
-    return e.what();
-  }
-  ADD_FAILURE() << "start() did not throw";
-  return "";
+  const auto e = camera_test::startError(rig->cap.get(), "start() did not throw");
+  if (!e.kind) return "";
+  EXPECT_EQ(kind, *e.kind) << e.what;
+  EXPECT_EQ(0, rig->dev->fds_open) << "descriptor leaked after a failed start";
+  EXPECT_EQ(0u, rig->dev->mapped) << "buffers left mapped after a failed start";
+  EXPECT_FALSE(rig->cap->running());
+  return e.what;
 }
 
 bool matchesPattern(const cv::Mat& m, uint8_t seed) {
@@ -59,10 +59,21 @@ bool matchesPattern(const cv::Mat& m, uint8_t seed) {
 
 }  // namespace
 
-TEST(CameraV4l2, DefaultModeIsThePapers320x240At100HzYuyv) {
+// The suite's tests share a rig (fake device, parameters, capture) and the frame they grab into.
+class CameraV4l2 : public ::testing::Test {
+ protected:
+  // The capture of the rig's parameters on its device, started.
+  void start() {
+    rig.make();
+    rig.cap->start();
+  }
   Rig rig;
-  rig.make();
-  rig.cap->start();
+  cv::Mat image;
+  FrameInfo info;
+};
+
+TEST_F(CameraV4l2, DefaultModeIsThePapers320x240At100HzYuyv) {
+  start();
   EXPECT_TRUE(rig.cap->running());
   EXPECT_EQ(320, rig.cap->width());
   EXPECT_EQ(240, rig.cap->height());
@@ -80,38 +91,94 @@ TEST(CameraV4l2, DefaultModeIsThePapers320x240At100HzYuyv) {
   rig.cap->stop();  // twice is harmless
 }
 
-TEST(CameraV4l2, RefusedSizeNamesTheOfferedModes) {
+// A start that must fail: what is wrong with the rig, the error's kind, and what its message
+// names. name is the test's name (the cases were separate tests before).
+struct StartFailure {
+  const char* name;
+  std::function<void(Rig*)> setup;
+  CameraError::Kind kind;
+  std::vector<std::string> named;
+};
+
+class CameraV4l2StartFailure : public ::testing::TestWithParam<StartFailure> {};
+
+TEST_P(CameraV4l2StartFailure, IsAClearError) {
   Rig rig;
-  rig.params.width = 800;
-  rig.params.height = 600;
-  const std::string msg = startError(&rig, CameraError::Kind::kModeRefused);
-  EXPECT_NE(std::string::npos, msg.find("800x600 @ 100 Hz")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("Fake PS3 Eye")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("YUYV 640x480 @ 60, 50, 40, 30, 15 Hz")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("YUYV 320x240 @ 187, 150, 137, 125, 100, 75")) << msg;
+  GetParam().setup(&rig);
+  const std::string msg = startError(&rig, GetParam().kind);
+  for (const std::string& part : GetParam().named) {
+    EXPECT_NE(std::string::npos, msg.find(part)) << msg;
+  }
 }
 
-TEST(CameraV4l2, RefusedRateIsAnErrorNotASilentFallback) {
-  Rig rig;
-  rig.params.rate_hz = 120.0;  // between the offered 125 and 100 Hz
-  const std::string msg = startError(&rig, CameraError::Kind::kModeRefused);
-  EXPECT_NE(std::string::npos, msg.find("320x240 @ 120 Hz")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("offered:")) << msg;
-}
+INSTANTIATE_TEST_SUITE_P(
+    CameraV4l2, CameraV4l2StartFailure,
+    ::testing::Values(
+        StartFailure{"RefusedSizeNamesTheOfferedModes",
+                     [](Rig* r) {
+                       r->params.width = 800;
+                       r->params.height = 600;
+                     },
+                     CameraError::Kind::kModeRefused,
+                     {"800x600 @ 100 Hz", "Fake PS3 Eye", "YUYV 640x480 @ 60, 50, 40, 30, 15 Hz",
+                      "YUYV 320x240 @ 187, 150, 137, 125, 100, 75"}},
+        // 120 Hz lies between the offered 125 and 100 Hz.
+        StartFailure{"RefusedRateIsAnErrorNotASilentFallback",
+                     [](Rig* r) { r->params.rate_hz = 120.0; },
+                     CameraError::Kind::kModeRefused,
+                     {"320x240 @ 120 Hz", "offered:"}},
+        // The PS3 Eye offers YUYV only.
+        StartFailure{"RefusedPixelFormatNamesIt",
+                     [](Rig* r) { r->params.pixel_format = PixelFormatPreference::kGrey; },
+                     CameraError::Kind::kModeRefused,
+                     {"in GREY", "YUYV 320x240"}},
+        StartFailure{
+            "UnconvertibleFormatsAreListedAsSuch",
+            [](Rig* r) {
+              r->dev->modes = {{pole_quad::camera::fourcc('M', 'J', 'P', 'G'), 320, 240, {100}}};
+            },
+            CameraError::Kind::kModeRefused,
+            {"MJPG 320x240 @ 100 Hz (not convertible to mono8)"}},
+        StartFailure{"DriverThatAdjustsTheFormatIsRefused",
+                     [](Rig* r) { r->dev->adjust_to_width = 352; },
+                     CameraError::Kind::kModeRefused,
+                     {"driver answered YUYV 352x240"}},
+        StartFailure{"DeviceAbsentIsAClearError",
+                     [](Rig* r) { r->dev->present = false; },
+                     CameraError::Kind::kDeviceAbsent,
+                     {"/dev/video0", "plugged in"}},
+        StartFailure{"WrongDevicePathIsAbsent",
+                     [](Rig* r) { r->params.device = "/dev/video7"; },
+                     CameraError::Kind::kDeviceAbsent,
+                     {"/dev/video7"}},
+        StartFailure{"DeviceBusyWhenAnotherProcessStreams",
+                     [](Rig* r) { r->dev->busy = true; },
+                     CameraError::Kind::kDeviceBusy,
+                     {"VIDIOC_S_FMT", "another process"}},
+        StartFailure{"DeviceBusyAtOpen",
+                     [](Rig* r) { r->dev->busy_on_open = true; },
+                     CameraError::Kind::kDeviceBusy,
+                     {"open on /dev/video0"}},
+        // E.g. the metadata node of a UVC camera.
+        StartFailure{"NodeWithoutVideoCaptureIsNotACamera",
+                     [](Rig* r) { r->dev->capture_capable = false; },
+                     CameraError::Kind::kNotACamera,
+                     {"streaming"}},
+        StartFailure{"UsbBandwidthExhaustedAtStreamOn",
+                     [](Rig* r) { r->dev->streamon_errno = ENOSPC; },
+                     CameraError::Kind::kIo,
+                     {"VIDIOC_STREAMON", "USB bandwidth"}},
+        StartFailure{"SingleGrantedBufferIsRefused",
+                     [](Rig* r) { r->dev->buffers_granted = 1; },
+                     CameraError::Kind::kIo,
+                     {"fewer than 2 buffers"}}),
+    [](const ::testing::TestParamInfo<StartFailure>& info) {
+      return std::string(info.param.name);
+    });
 
-TEST(CameraV4l2, RefusedPixelFormatNamesIt) {
-  Rig rig;
-  rig.params.pixel_format = PixelFormatPreference::kGrey;  // the PS3 Eye offers YUYV only
-  const std::string msg = startError(&rig, CameraError::Kind::kModeRefused);
-  EXPECT_NE(std::string::npos, msg.find("in GREY")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("YUYV 320x240")) << msg;
-}
-
-TEST(CameraV4l2, StepwiseSizesAndContinuousRatesAreNegotiated) {
-  Rig rig;
+TEST_F(CameraV4l2, StepwiseSizesAndContinuousRatesAreNegotiated) {
   rig.dev->stepwise = true;
-  rig.make();
-  rig.cap->start();
+  start();
   EXPECT_EQ(320, rig.cap->width());
   EXPECT_DOUBLE_EQ(100.0, rig.cap->rateHz());
   EXPECT_EQ("YUYV 320x240 @ 5-120 Hz", pole_quad::camera::describeModes(rig.cap->offeredModes()));
@@ -130,79 +197,10 @@ TEST(CameraV4l2, StepwiseSizesAndContinuousRatesAreNegotiated) {
   EXPECT_NE(std::string::npos, big_msg.find("YUYV 640x480")) << big_msg;
 }
 
-TEST(CameraV4l2, UnconvertibleFormatsAreListedAsSuch) {
-  Rig rig;
-  rig.dev->modes = {{pole_quad::camera::fourcc('M', 'J', 'P', 'G'), 320, 240, {100}}};
-  const std::string msg = startError(&rig, CameraError::Kind::kModeRefused);
-  EXPECT_NE(std::string::npos, msg.find("MJPG 320x240 @ 100 Hz (not convertible to mono8)")) << msg;
-}
-
-TEST(CameraV4l2, DriverThatAdjustsTheFormatIsRefused) {
-  Rig rig;
-  rig.dev->adjust_to_width = 352;
-  const std::string msg = startError(&rig, CameraError::Kind::kModeRefused);
-  EXPECT_NE(std::string::npos, msg.find("driver answered YUYV 352x240")) << msg;
-}
-
-TEST(CameraV4l2, DeviceAbsentIsAClearError) {
-  Rig rig;
-  rig.dev->present = false;
-  const std::string msg = startError(&rig, CameraError::Kind::kDeviceAbsent);
-  EXPECT_NE(std::string::npos, msg.find("/dev/video0")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("plugged in")) << msg;
-}
-
-TEST(CameraV4l2, WrongDevicePathIsAbsent) {
-  Rig rig;
-  rig.params.device = "/dev/video7";
-  const std::string msg = startError(&rig, CameraError::Kind::kDeviceAbsent);
-  EXPECT_NE(std::string::npos, msg.find("/dev/video7")) << msg;
-}
-
-TEST(CameraV4l2, DeviceBusyWhenAnotherProcessStreams) {
-  Rig rig;
-  rig.dev->busy = true;
-  const std::string msg = startError(&rig, CameraError::Kind::kDeviceBusy);
-  EXPECT_NE(std::string::npos, msg.find("VIDIOC_S_FMT")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("another process")) << msg;
-}
-
-TEST(CameraV4l2, DeviceBusyAtOpen) {
-  Rig rig;
-  rig.dev->busy_on_open = true;
-  const std::string msg = startError(&rig, CameraError::Kind::kDeviceBusy);
-  EXPECT_NE(std::string::npos, msg.find("open on /dev/video0")) << msg;
-}
-
-TEST(CameraV4l2, NodeWithoutVideoCaptureIsNotACamera) {
-  Rig rig;
-  rig.dev->capture_capable = false;  // e.g. the metadata node of a UVC camera
-  const std::string msg = startError(&rig, CameraError::Kind::kNotACamera);
-  EXPECT_NE(std::string::npos, msg.find("streaming")) << msg;
-}
-
-TEST(CameraV4l2, UsbBandwidthExhaustedAtStreamOn) {
-  Rig rig;
-  rig.dev->streamon_errno = ENOSPC;
-  const std::string msg = startError(&rig, CameraError::Kind::kIo);
-  EXPECT_NE(std::string::npos, msg.find("VIDIOC_STREAMON")) << msg;
-  EXPECT_NE(std::string::npos, msg.find("USB bandwidth")) << msg;
-}
-
-TEST(CameraV4l2, SingleGrantedBufferIsRefused) {
-  Rig rig;
-  rig.dev->buffers_granted = 1;
-  const std::string msg = startError(&rig, CameraError::Kind::kIo);
-  EXPECT_NE(std::string::npos, msg.find("fewer than 2 buffers")) << msg;
-}
-
-TEST(CameraV4l2, FramesConvertInPlaceWithKernelStamps) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image(240, 320, CV_8UC1, cv::Scalar(0));
+TEST_F(CameraV4l2, FramesConvertInPlaceWithKernelStamps) {
+  start();
+  image = cv::Mat(240, 320, CV_8UC1, cv::Scalar(0));
   const uint8_t* storage = image.data;
-  FrameInfo info;
   for (int k = 0; k < 3; ++k) {
     const double stamp = 1234.5 + 0.01 * k;
     ASSERT_TRUE(rig.dev->produce(stamp, static_cast<uint8_t>(7 * k)));
@@ -219,25 +217,17 @@ TEST(CameraV4l2, FramesConvertInPlaceWithKernelStamps) {
   EXPECT_EQ(3u, rig.cap->sequence().delivered());
 }
 
-TEST(CameraV4l2, GreyPreferredWhenOffered) {
-  Rig rig;
+TEST_F(CameraV4l2, GreyPreferredWhenOffered) {
   rig.dev->modes.push_back({kFourccGrey, 320, 240, {100}});
-  rig.make();
-  rig.cap->start();
+  start();
   EXPECT_EQ(kFourccGrey, rig.cap->pixelFormat());
-  cv::Mat image;
-  FrameInfo info;
   ASSERT_TRUE(rig.dev->produce(5.0, 3));
   ASSERT_EQ(GrabStatus::kFrame, rig.cap->grab(0.1, &image, &info).status);
   EXPECT_TRUE(matchesPattern(image, 3));
 }
 
-TEST(CameraV4l2, SequenceGapsAreCountedAsDrops) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image;
-  FrameInfo info;
+TEST_F(CameraV4l2, SequenceGapsAreCountedAsDrops) {
+  start();
   ASSERT_TRUE(rig.dev->produce(1.00));
   ASSERT_EQ(GrabStatus::kFrame, rig.cap->grab(0.1, &image, &info).status);
   rig.dev->skipSequence(3);  // the driver lost three frames on the bus
@@ -257,23 +247,15 @@ TEST(CameraV4l2, SequenceGapsAreCountedAsDrops) {
   EXPECT_EQ(7u, rig.cap->sequence().delivered());
 }
 
-TEST(CameraV4l2, NoFrameIsATimeout) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image;
-  FrameInfo info;
+TEST_F(CameraV4l2, NoFrameIsATimeout) {
+  start();
   const GrabResult r = rig.cap->grab(0.05, &image, &info);
   EXPECT_EQ(GrabStatus::kTimeout, r.status);
   EXPECT_NE(std::string::npos, r.message.find("50 ms")) << r.message;
 }
 
-TEST(CameraV4l2, DequeueErrorsAreTransientUntilTheyPersist) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image;
-  FrameInfo info;
+TEST_F(CameraV4l2, DequeueErrorsAreTransientUntilTheyPersist) {
+  start();
   rig.dev->dqbuf_errnos = {EIO, EIO};
   EXPECT_EQ(GrabStatus::kTransientError, rig.cap->grab(0.1, &image, &info).status);
   EXPECT_EQ(GrabStatus::kTransientError, rig.cap->grab(0.1, &image, &info).status);
@@ -292,24 +274,17 @@ TEST(CameraV4l2, DequeueErrorsAreTransientUntilTheyPersist) {
   EXPECT_NE(std::string::npos, r.message.find("VIDIOC_DQBUF")) << r.message;
 }
 
-TEST(CameraV4l2, UnexpectedDequeueErrorFailsTheStream) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image;
-  FrameInfo info;
+TEST_F(CameraV4l2, UnexpectedDequeueErrorFailsTheStream) {
+  start();
   rig.dev->dqbuf_errnos = {EINVAL};
   const GrabResult r = rig.cap->grab(0.1, &image, &info);
   EXPECT_EQ(GrabStatus::kFailed, r.status);
   EXPECT_NE(std::string::npos, r.message.find("Invalid argument")) << r.message;
 }
 
-TEST(CameraV4l2, CorruptAndShortFramesAreCountedNotDelivered) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image(240, 320, CV_8UC1, cv::Scalar(9));
-  FrameInfo info;
+TEST_F(CameraV4l2, CorruptAndShortFramesAreCountedNotDelivered) {
+  start();
+  image = cv::Mat(240, 320, CV_8UC1, cv::Scalar(9));
   ASSERT_TRUE(rig.dev->produce(3.0, 0, /*error_flag=*/true));
   EXPECT_EQ(GrabStatus::kTransientError, rig.cap->grab(0.1, &image, &info).status);
   ASSERT_TRUE(rig.dev->produce(3.01, 0, false, /*bytes=*/1000));
@@ -323,32 +298,22 @@ TEST(CameraV4l2, CorruptAndShortFramesAreCountedNotDelivered) {
   EXPECT_EQ(GrabStatus::kFrame, rig.cap->grab(0.1, &image, &info).status);
 }
 
-TEST(CameraV4l2, StampsOnAnUnknownClockAreFlagged) {
-  Rig rig;
+TEST_F(CameraV4l2, StampsOnAnUnknownClockAreFlagged) {
   rig.dev->monotonic_stamps = false;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image;
-  FrameInfo info;
+  start();
   ASSERT_TRUE(rig.dev->produce(3.0));
   ASSERT_EQ(GrabStatus::kFrame, rig.cap->grab(0.1, &image, &info).status);
   EXPECT_EQ(StampClock::kUnknown, info.clock);
 }
 
-TEST(CameraV4l2, DriverWithoutRateControlStillStreams) {
-  Rig rig;
+TEST_F(CameraV4l2, DriverWithoutRateControlStillStreams) {
   rig.dev->rate_settable = false;
-  rig.make();
-  rig.cap->start();
+  start();
   EXPECT_NE(std::string::npos, rig.cap->description().find("rate not settable"));
 }
 
-TEST(CameraV4l2, UnplugIsReportedAndReplugResumes) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
-  cv::Mat image;
-  FrameInfo info;
+TEST_F(CameraV4l2, UnplugIsReportedAndReplugResumes) {
+  start();
   ASSERT_TRUE(rig.dev->produce(1.0));
   ASSERT_EQ(GrabStatus::kFrame, rig.cap->grab(0.1, &image, &info).status);
   rig.dev->present = false;  // cable pulled
@@ -357,12 +322,9 @@ TEST(CameraV4l2, UnplugIsReportedAndReplugResumes) {
   EXPECT_NE(std::string::npos, r.message.find("device lost")) << r.message;
   rig.cap->stop();
   EXPECT_EQ(0, rig.dev->fds_open);
-  try {
-    rig.cap->start();
-    ADD_FAILURE() << "start() on an unplugged camera succeeded";
-  } catch (const CameraError& e) {
-    EXPECT_EQ(CameraError::Kind::kDeviceAbsent, e.kind());
-  }
+  EXPECT_EQ(
+      CameraError::Kind::kDeviceAbsent,
+      camera_test::startError(rig.cap.get(), "start() on an unplugged camera succeeded").kind);
   rig.dev->present = true;  // plugged back in
   rig.cap->start();
   ASSERT_TRUE(rig.dev->produce(9.0, 4));
@@ -372,10 +334,8 @@ TEST(CameraV4l2, UnplugIsReportedAndReplugResumes) {
   EXPECT_EQ(2, rig.dev->open_count);
 }
 
-TEST(CameraV4l2, ControlsDefaultToFixedExposureAndClampToRange) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
+TEST_F(CameraV4l2, ControlsDefaultToFixedExposureAndClampToRange) {
+  start();
   CameraControls c;
   c.gain = 100;  // the device's range is 0..63
   const auto report = rig.cap->applyControls(c);
@@ -391,15 +351,13 @@ TEST(CameraV4l2, ControlsDefaultToFixedExposureAndClampToRange) {
   EXPECT_NE(std::string::npos, report.text.find("white_balance_temperature: not supported"));
 }
 
-TEST(CameraV4l2, UvcCameraGetsAbsoluteExposureAndKeepsItsFrameRate) {
-  Rig rig;
+TEST_F(CameraV4l2, UvcCameraGetsAbsoluteExposureAndKeepsItsFrameRate) {
   // A UVC camera: absolute exposure in 100 us, exposure priority on, manual/aperture menu.
   rig.dev->controls.erase(V4L2_CID_EXPOSURE);
   rig.dev->controls[V4L2_CID_EXPOSURE_ABSOLUTE] = {3, 2047, 250};
   rig.dev->controls[V4L2_CID_EXPOSURE_AUTO_PRIORITY] = {0, 1, 1};
   rig.dev->controls[V4L2_CID_EXPOSURE_AUTO] = {0, 3, 3};
-  rig.make();
-  rig.cap->start();
+  start();
   const auto report = rig.cap->applyControls(CameraControls{});
   EXPECT_EQ(V4L2_EXPOSURE_MANUAL, rig.dev->controls[V4L2_CID_EXPOSURE_AUTO].value);
   EXPECT_EQ(80, rig.dev->controls[V4L2_CID_EXPOSURE_ABSOLUTE].value);  // 8 ms < 10 ms
@@ -411,10 +369,8 @@ TEST(CameraV4l2, UvcCameraGetsAbsoluteExposureAndKeepsItsFrameRate) {
   EXPECT_EQ(V4L2_EXPOSURE_APERTURE_PRIORITY, rig.dev->controls[V4L2_CID_EXPOSURE_AUTO].value);
 }
 
-TEST(CameraV4l2, AutoExposureFallsBackToTheMenuEntryTheDriverHas) {
-  Rig rig;
-  rig.make();
-  rig.cap->start();
+TEST_F(CameraV4l2, AutoExposureFallsBackToTheMenuEntryTheDriverHas) {
+  start();
   CameraControls c;
   c.auto_exposure = true;
   const auto report = rig.cap->applyControls(c);
@@ -423,19 +379,15 @@ TEST(CameraV4l2, AutoExposureFallsBackToTheMenuEntryTheDriverHas) {
   EXPECT_EQ(0, report.failed) << report.text;
 }
 
-TEST(CameraV4l2, ControlsOnAClosedDeviceFailCleanly) {
-  Rig rig;
+TEST_F(CameraV4l2, ControlsOnAClosedDeviceFailCleanly) {
   rig.make();
   const auto report = rig.cap->applyControls(CameraControls{});
   EXPECT_EQ(1, report.failed);
   EXPECT_NE(std::string::npos, report.text.find("not open"));
 }
 
-TEST(CameraV4l2, GrabBeforeStartFails) {
-  Rig rig;
+TEST_F(CameraV4l2, GrabBeforeStartFails) {
   rig.make();
-  cv::Mat image;
-  FrameInfo info;
   EXPECT_EQ(GrabStatus::kFailed, rig.cap->grab(0.0, &image, &info).status);
 }
 
@@ -444,22 +396,14 @@ TEST(CameraV4l2SystemCalls, AbsentNodeAndNonCameraNodeAreClearErrors) {
   CaptureParams p;
   p.device = "/dev/video_pole_quad_absent";
   V4l2Capture absent(p);
-  try {
-    absent.start();
-    ADD_FAILURE() << "opened a device that does not exist";
-  } catch (const CameraError& e) {
-    EXPECT_EQ(CameraError::Kind::kDeviceAbsent, e.kind()) << e.what();
-    EXPECT_NE(std::string::npos, std::string(e.what()).find("No such file")) << e.what();
-  }
+  const auto e = camera_test::startError(&absent, "opened a device that does not exist");
+  EXPECT_EQ(CameraError::Kind::kDeviceAbsent, e.kind) << e.what;
+  EXPECT_NE(std::string::npos, e.what.find("No such file")) << e.what;
   p.device = "/dev/null";  // opens, but VIDIOC_QUERYCAP fails with ENOTTY
   V4l2Capture not_a_camera(p);
-  try {
-    not_a_camera.start();
-    ADD_FAILURE() << "/dev/null accepted as a camera";
-  } catch (const CameraError& e) {
-    EXPECT_EQ(CameraError::Kind::kNotACamera, e.kind()) << e.what();
-    EXPECT_NE(std::string::npos, std::string(e.what()).find("/dev/null is not a V4L2 device"))
-        << e.what();
-  }
+  const auto not_v4l2 = camera_test::startError(&not_a_camera, "/dev/null accepted as a camera");
+  EXPECT_EQ(CameraError::Kind::kNotACamera, not_v4l2.kind) << not_v4l2.what;
+  EXPECT_NE(std::string::npos, not_v4l2.what.find("/dev/null is not a V4L2 device"))
+      << not_v4l2.what;
   EXPECT_FALSE(not_a_camera.running());
 }
