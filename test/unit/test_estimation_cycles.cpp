@@ -9,10 +9,12 @@
 #include "pole_quad/estimation/altitude_estimator.h"
 #include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/geometry/pole_projection.h"
+#include "test_estimation_inputs.h"
 
 using namespace pole_quad;
 using estimation::AltitudeEstimator;
 using estimation::HorizontalEstimator;
+using estimation_test::linesAt;
 using Frame = estimation::HorizontalEstimator::FrameOutcome;
 
 namespace {
@@ -28,21 +30,25 @@ estimation::ImuSample hoverImu(double t, double pitch = 0.0) {
   return s;
 }
 
-estimation::LineMeasurement linesAt(double t, double x, double y) {
-  geometry::PoleView view;
-  EXPECT_TRUE(geometry::projectPoleEdges(geometry::CameraIntrinsics(), geometry::PoleParams(), x, y,
-                                         0.0, 0.0, 0.0, &view));
-  estimation::LineMeasurement z;
-  z.stamp_s = t;
-  z.lines = view.lines;
-  return z;
-}
-
 estimation::HorizontalEkfParams trackerNoise() {
   estimation::HorizontalEkfParams p;
   p.line_alpha_sigma_rad = 0.002;
   p.line_beta_sigma_px = 0.2;
   return p;
+}
+
+// Frames use the newest IMU sample received, whatever its stamp.
+estimation::HorizontalCycleParams noImuDelay() {
+  estimation::HorizontalCycleParams c;
+  c.imu_delay_s = 0.0;
+  return c;
+}
+
+// Starts h from the lines seen at x = -1.2 m, y = 0 at t = 0, the IMU sample of t = 0 first;
+// the frame's outcome.
+auto startAtZero(HorizontalEstimator* h) {
+  h->addImu(hoverImu(0.0));
+  return h->addFrame(linesAt(0.0, -1.2, 0.0), true).outcome;
 }
 
 }  // namespace
@@ -78,13 +84,11 @@ TEST(HorizontalEstimator, YawIsZeroUnlessAsked) {
 }
 
 TEST(HorizontalEstimator, RestartsAfterVisionLostLongerThanTheLimit) {
-  estimation::HorizontalCycleParams c;
+  estimation::HorizontalCycleParams c = noImuDelay();
   c.reinit_after_lost_s = 1.0;
-  c.imu_delay_s = 0.0;
   HorizontalEstimator h(trackerNoise(), c);
+  ASSERT_EQ(startAtZero(&h), Frame::kInitialized);
   double t = 0.0;
-  h.addImu(hoverImu(t));
-  ASSERT_EQ(h.addFrame(linesAt(t, -1.2, 0.0), true).outcome, Frame::kInitialized);
   // Blind at 100 Hz: IMU-only steps until 1.0 s after the last lines, then a restart.
   int restarts_at = -1;
   for (int k = 1; k <= 120; ++k) {
@@ -110,11 +114,8 @@ TEST(HorizontalEstimator, RestartsAfterVisionLostLongerThanTheLimit) {
 }
 
 TEST(HorizontalEstimator, AGapTooLongToPredictOverRestartsFromTheNextLines) {
-  estimation::HorizontalCycleParams c;
-  c.imu_delay_s = 0.0;
-  HorizontalEstimator h(trackerNoise(), c);
-  h.addImu(hoverImu(0.0));
-  ASSERT_EQ(h.addFrame(linesAt(0.0, -1.2, 0.0), true).outcome, Frame::kInitialized);
+  HorizontalEstimator h(trackerNoise(), noImuDelay());
+  ASSERT_EQ(startAtZero(&h), Frame::kInitialized);
   // 0.8 s without a frame (max_predict_dt_s 0.5): not integrated over.
   h.addImu(hoverImu(0.8));
   const auto r = h.addFrame(linesAt(0.8, -1.2, 0.0), true);
@@ -125,11 +126,8 @@ TEST(HorizontalEstimator, AGapTooLongToPredictOverRestartsFromTheNextLines) {
 }
 
 TEST(HorizontalEstimator, AStaleFrameIsRefusedAndChangesNothing) {
-  estimation::HorizontalCycleParams c;
-  c.imu_delay_s = 0.0;
-  HorizontalEstimator h(trackerNoise(), c);
-  h.addImu(hoverImu(0.0));
-  h.addFrame(linesAt(0.0, -1.2, 0.0), true);
+  HorizontalEstimator h(trackerNoise(), noImuDelay());
+  startAtZero(&h);
   h.addImu(hoverImu(0.02));
   ASSERT_EQ(h.addFrame(linesAt(0.02, -1.2, 0.0), true).outcome, Frame::kStepped);
   const auto x = h.filter().state();
@@ -144,11 +142,9 @@ TEST(HorizontalEstimator, AStaleFrameIsRefusedAndChangesNothing) {
 }
 
 TEST(HorizontalEstimator, NewParametersApplyAtTheNextFrame) {
-  estimation::HorizontalCycleParams c;
-  c.imu_delay_s = 0.0;
+  estimation::HorizontalCycleParams c = noImuDelay();
   HorizontalEstimator h(trackerNoise(), c);
-  h.addImu(hoverImu(0.0));
-  h.addFrame(linesAt(0.0, -1.2, 0.0), true);
+  startAtZero(&h);
   h.addImu(hoverImu(0.01));
   EXPECT_EQ(h.addFrame(linesAt(0.01, -1.2, 0.0), true).cycle.attitude,
             estimation::Outcome::kAccepted);
@@ -186,6 +182,20 @@ TEST(HorizontalEstimator, AFrameUsesTheNewestSampleStampedImuDelayBeforeIt) {
   EXPECT_DOUBLE_EQ(newest.frameImu().stamp_s, 0.049);
 }
 
+namespace {
+// A 61 Hz IMU stream of a slowly pitching hover, handed to one estimator in stamp order.
+struct ImuStream {
+  const std::vector<double>& stamps;
+  std::size_t next = 0;
+  // Adds every sample not yet added that is stamped at or before until_s.
+  void feedUntil(HorizontalEstimator* e, double until_s) {
+    for (; next < stamps.size() && stamps[next] <= until_s; ++next) {
+      e->addImu(hoverImu(stamps[next], 0.01 * std::sin(stamps[next])));
+    }
+  }
+};
+}  // namespace
+
 // The property that makes a replay reproduce the flight: a sample stamped within imu_delay_s of
 // a frame may reach the filter before or after that frame's lines, and the estimates are the
 // same to the last bit either way.
@@ -196,19 +206,13 @@ TEST(HorizontalEstimator, EstimatesDoNotDependOnWhetherTheImuOrTheLinesArrivedFi
   std::vector<double> imu_stamps, frame_stamps;
   for (int k = 0; k < 100; ++k) imu_stamps.push_back(0.0164 * k);  // 61 Hz
   for (int k = 3; k < 160; ++k) frame_stamps.push_back(0.01 * k);  // 100 Hz
-  std::size_t i_early = 0, i_late = 0;
+  ImuStream early_imu{imu_stamps}, late_imu{imu_stamps};
   int compared = 0;
   for (double tf : frame_stamps) {
     // "early": every sample stamped before the frame has arrived. "late": samples stamped in
     // the last 15 ms before the frame arrive after its lines (a D frame's wire time).
-    while (i_early < imu_stamps.size() && imu_stamps[i_early] <= tf) {
-      early.addImu(hoverImu(imu_stamps[i_early], 0.01 * std::sin(imu_stamps[i_early])));
-      ++i_early;
-    }
-    while (i_late < imu_stamps.size() && imu_stamps[i_late] <= tf - 0.015) {
-      late.addImu(hoverImu(imu_stamps[i_late], 0.01 * std::sin(imu_stamps[i_late])));
-      ++i_late;
-    }
+    early_imu.feedUntil(&early, tf);
+    late_imu.feedUntil(&late, tf - 0.015);
     const double x = -1.2 + 0.05 * std::sin(tf);
     const auto a = early.addFrame(linesAt(tf, x, 0.0), true);
     const auto b = late.addFrame(linesAt(tf, x, 0.0), true);
@@ -221,17 +225,11 @@ TEST(HorizontalEstimator, EstimatesDoNotDependOnWhetherTheImuOrTheLinesArrivedFi
   // With imu_delay_s 0 the same two arrival orders give different estimates: the test can fail.
   c.imu_delay_s = 0.0;
   HorizontalEstimator e0(trackerNoise(), c), l0(trackerNoise(), c);
-  i_early = i_late = 0;
+  ImuStream e0_imu{imu_stamps}, l0_imu{imu_stamps};
   bool differed = false;
   for (double tf : frame_stamps) {
-    while (i_early < imu_stamps.size() && imu_stamps[i_early] <= tf) {
-      e0.addImu(hoverImu(imu_stamps[i_early], 0.01 * std::sin(imu_stamps[i_early])));
-      ++i_early;
-    }
-    while (i_late < imu_stamps.size() && imu_stamps[i_late] <= tf - 0.015) {
-      l0.addImu(hoverImu(imu_stamps[i_late], 0.01 * std::sin(imu_stamps[i_late])));
-      ++i_late;
-    }
+    e0_imu.feedUntil(&e0, tf);
+    l0_imu.feedUntil(&l0, tf - 0.015);
     e0.addFrame(linesAt(tf, -1.2, 0.0), true);
     l0.addFrame(linesAt(tf, -1.2, 0.0), true);
     differed |= !(e0.filter().state() == l0.filter().state());

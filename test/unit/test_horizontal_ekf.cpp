@@ -8,32 +8,16 @@
 
 #include "pole_quad/estimation/horizontal_ekf.h"
 #include "pole_quad/geometry/pole_projection.h"
+#include "test_estimation_inputs.h"
 
 using namespace pole_quad;
 using estimation::HorizontalEkf;
 using estimation::Outcome;
+using estimation_test::hoverImu;
+using estimation_test::kG;
+using estimation_test::linesAt;
 
 namespace {
-
-constexpr double kG = 9.81;
-
-estimation::ImuSample hoverImu(double t) {
-  estimation::ImuSample s;
-  s.stamp_s = t;
-  s.specific_force_mps2 = Eigen::Vector3d(0, 0, -kG);
-  return s;
-}
-
-estimation::LineMeasurement linesAt(double t, double x, double y, double roll = 0,
-                                    double pitch = 0) {
-  geometry::PoleView view;
-  EXPECT_TRUE(geometry::projectPoleEdges(geometry::CameraIntrinsics(), geometry::PoleParams(), x, y,
-                                         roll, pitch, 0.0, &view));
-  estimation::LineMeasurement z;
-  z.stamp_s = t;
-  z.lines = view.lines;
-  return z;
-}
 
 // The tracker's sub-pixel noise rather than the paper's simulated 1 deg / 4 px.
 constexpr double kAlphaSigma = 0.0035, kBetaSigma = 0.5;

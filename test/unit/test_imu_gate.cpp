@@ -10,33 +10,17 @@
 #include "pole_quad/estimation/horizontal_ekf.h"
 #include "pole_quad/estimation/imu_gate.h"
 #include "pole_quad/geometry/pole_projection.h"
+#include "test_estimation_inputs.h"
 
 using namespace pole_quad;
 using estimation::HorizontalEkf;
 using estimation::ImuGate;
 using estimation::ImuSample;
 using estimation::Outcome;
+using estimation_test::hoverImu;
+using estimation_test::linesAt;
 
 namespace {
-
-constexpr double kG = 9.81;
-
-ImuSample hoverImu(double t) {
-  ImuSample s;
-  s.stamp_s = t;
-  s.specific_force_mps2 = Eigen::Vector3d(0, 0, -kG);
-  return s;
-}
-
-estimation::LineMeasurement linesAt(double t, double x, double y) {
-  geometry::PoleView view;
-  EXPECT_TRUE(geometry::projectPoleEdges(geometry::CameraIntrinsics(), geometry::PoleParams(), x, y,
-                                         0.0, 0.0, 0.0, &view));
-  estimation::LineMeasurement z;
-  z.stamp_s = t;
-  z.lines = view.lines;
-  return z;
-}
 
 HorizontalEkf hoveringFilter(const estimation::HorizontalEkfParams& p, double x, double y) {
   HorizontalEkf ekf(p);
