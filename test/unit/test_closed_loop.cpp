@@ -12,6 +12,7 @@
 
 #include "pole_quad/sim/closed_loop_sim.h"
 #include "pole_quad/sim/quadrotor_plant.h"
+#include "test_sim_tool.h"
 
 using namespace pole_quad;
 
@@ -186,13 +187,10 @@ TEST(ClosedLoop, ThirtyHertzVisionIsWorseThanAHundred) {
 }
 
 TEST(ClosedLoopTool, HoverWritesTheTablesAndTheirConsistency) {
-  const std::string out = "/tmp/pole_quad_test_hover_" + std::to_string(::getpid());
-  const std::string cmd = std::string(POLE_QUAD_TOOL_DIR) +
-                          "/pole_quad_sim --scenario hover --duration 12 --seed 2 --out " + out +
-                          " > /dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  cv::FileStorage fs(out + "/metrics.json", cv::FileStorage::READ);
-  ASSERT_TRUE(fs.isOpened());
+  const std::string out = sim_tool_test::outDir("hover");
+  cv::FileStorage fs;
+  ASSERT_NO_FATAL_FAILURE(
+      sim_tool_test::runWritingMetrics("--scenario hover --duration 12 --seed 2", out, &fs));
   EXPECT_EQ(static_cast<std::string>(fs["scenario"]), "hover");
   const double rms_y = fs["estimation_rms"]["y_m"];
   EXPECT_GT(rms_y, 0.0);

@@ -10,12 +10,18 @@
 
 using namespace pole_quad::control;
 
-TEST(PiController, IntegratesWithDtAndClampsItsOutput) {
+namespace {
+PiGains piGains(double kp, double ki, double output_limit = PiGains().output_limit) {
   PiGains g;
-  g.kp = 2.0;
-  g.ki = 1.0;
-  g.output_limit = 5.0;
-  PiController pi(g);
+  g.kp = kp;
+  g.ki = ki;
+  g.output_limit = output_limit;
+  return g;
+}
+}  // namespace
+
+TEST(PiController, IntegratesWithDtAndClampsItsOutput) {
+  PiController pi(piGains(2.0, 1.0, 5.0));
   EXPECT_DOUBLE_EQ(pi.update(1.0, 0.0, 0.1), 2.0 + 0.1);
   // The same error over a step twice as long integrates twice as much.
   EXPECT_DOUBLE_EQ(pi.update(1.0, 0.0, 0.2), 2.0 + 0.3);
@@ -23,10 +29,7 @@ TEST(PiController, IntegratesWithDtAndClampsItsOutput) {
 }
 
 TEST(PiController, DoesNotWindUpBehindTheLimit) {
-  PiGains g;
-  g.kp = 1.0;
-  g.ki = 1.0;
-  g.output_limit = 1.0;
+  const PiGains g = piGains(1.0, 1.0, 1.0);
   PiController pi(g);
   for (int i = 0; i < 1000; ++i) pi.update(10.0, 0.0, 0.01);  // 10 s saturated
   EXPECT_LT(pi.integralTerm(), 1.0);
@@ -40,10 +43,7 @@ TEST(PiController, DoesNotWindUpBehindTheLimit) {
 }
 
 TEST(PiController, NonFiniteInputKeepsStateAndLastOutput) {
-  PiGains g;
-  g.kp = 1.0;
-  g.ki = 1.0;
-  PiController pi(g);
+  PiController pi(piGains(1.0, 1.0));
   const double out = pi.update(0.5, 0.0, 0.1);
   const double integral = pi.integralTerm();
   EXPECT_DOUBLE_EQ(pi.update(NAN, 0.0, 0.1), out);       // a NaN estimate
@@ -53,10 +53,7 @@ TEST(PiController, NonFiniteInputKeepsStateAndLastOutput) {
 }
 
 TEST(PiController, ResetIsBumpless) {
-  PiGains g;
-  g.kp = 3.0;
-  g.ki = 0.5;
-  PiController pi(g);
+  PiController pi(piGains(3.0, 0.5));
   pi.reset(0.42);
   EXPECT_NEAR(pi.update(0.0, 0.0, 0.01), 0.42, 1e-12);
 }

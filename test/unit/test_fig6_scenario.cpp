@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pole_quad/sim/fig6_scenario.h"
+#include "test_sim_tool.h"
 
 using namespace pole_quad;
 
@@ -46,13 +47,10 @@ TEST(Fig6, WithImuAttitudeTheAnglesImprove) {
 }
 
 TEST(Fig6, ToolWritesMetricsAndFigure) {
-  const std::string out = "/tmp/pole_quad_test_fig6_" + std::to_string(::getpid());
-  const std::string cmd = std::string(POLE_QUAD_TOOL_DIR) +
-                          "/pole_quad_sim --scenario fig6 --seed 1 --runs 5 --out " + out +
-                          " > /dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  cv::FileStorage fs(out + "/metrics.json", cv::FileStorage::READ);
-  ASSERT_TRUE(fs.isOpened());
+  const std::string out = sim_tool_test::outDir("fig6");
+  cv::FileStorage fs;
+  ASSERT_NO_FATAL_FAILURE(
+      sim_tool_test::runWritingMetrics("--scenario fig6 --seed 1 --runs 5", out, &fs));
   EXPECT_EQ(static_cast<int>(fs["runs"]), 5);
   const double rms_y = fs["states"]["y_m"]["rms"];
   EXPECT_GT(rms_y, 0.0);
@@ -62,13 +60,10 @@ TEST(Fig6, ToolWritesMetricsAndFigure) {
   const cv::Mat fig = cv::imread(out + "/fig6.png");
   EXPECT_GT(fig.cols, 800);
   // Unknown scenario and bad arguments are errors with a non-zero exit status.
-  EXPECT_NE(std::system((std::string(POLE_QUAD_TOOL_DIR) + "/pole_quad_sim --scenario nope --out " +
-                         out + " 2>/dev/null")
-                            .c_str()),
-            0);
-  EXPECT_NE(std::system((std::string(POLE_QUAD_TOOL_DIR) + "/pole_quad_sim --runs 0 --out " + out +
-                         " 2>/dev/null")
-                            .c_str()),
+  EXPECT_NE(
+      std::system(sim_tool_test::command("--scenario nope --out " + out + " 2>/dev/null").c_str()),
+      0);
+  EXPECT_NE(std::system(sim_tool_test::command("--runs 0 --out " + out + " 2>/dev/null").c_str()),
             0);
   std::system(("rm -rf " + out).c_str());
 }

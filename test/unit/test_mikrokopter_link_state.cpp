@@ -30,6 +30,21 @@ std::vector<Sent> run(LinkState& l, double t0, double t1, double dt = 0.001) {
   return out;
 }
 
+struct Commanded {
+  double t;
+  ExternControl e;
+};
+
+// The ExternControl ('b') frames among sent, decoded. Use under ASSERT_NO_FATAL_FAILURE.
+void externControls(const std::vector<Sent>& sent, std::vector<Commanded>* out) {
+  for (const auto& s : sent) {
+    if (s.f.command != 'b') continue;
+    ExternControl e;
+    ASSERT_TRUE(ExternControl::unpack(s.f.payload, e));
+    out->push_back({s.t, e});
+  }
+}
+
 ExternControl validCommand(int8_t nick) {
   ExternControl e;
   e.nick = nick;
@@ -102,30 +117,18 @@ TEST(MikroKopterLinkState, WatchdogSendsConfigZero50msAfterTheLastCommand) {
   }
   const double t_last = t - 0.01;
   EXPECT_EQ(l.controlState(), ControlState::kActive);
-  int commands = 0;
-  for (const auto& s : sent) {
-    if (s.f.command != 'b') continue;
-    ExternControl e;
-    ASSERT_TRUE(ExternControl::unpack(s.f.payload, e));
-    EXPECT_TRUE(e.valid());
-    ++commands;
-  }
-  EXPECT_EQ(commands, 50);  // 22-byte frames at 100 Hz fit the wire: every command goes out
+  std::vector<Commanded> commands;
+  ASSERT_NO_FATAL_FAILURE(externControls(sent, &commands));
+  for (const auto& c : commands) EXPECT_TRUE(c.e.valid());
+  EXPECT_EQ(commands.size(), 50u);  // 22-byte frames at 100 Hz fit the wire: every command goes out
   EXPECT_EQ(l.counters().releases_sent, releases0);
   // Stop commanding: the first Config = 0 goes out 50 ms (+ one 1 ms poll) later.
-  const auto after = run(l, t, t + 0.5);
-  double first_release = -1;
-  int releases = 0;
-  for (const auto& s : after) {
-    if (s.f.command != 'b') continue;
-    ExternControl e;
-    ASSERT_TRUE(ExternControl::unpack(s.f.payload, e));
-    EXPECT_FALSE(e.valid());
-    if (first_release < 0) first_release = s.t;
-    ++releases;
-  }
+  std::vector<Commanded> releases;
+  ASSERT_NO_FATAL_FAILURE(externControls(run(l, t, t + 0.5), &releases));
+  for (const auto& c : releases) EXPECT_FALSE(c.e.valid());
+  const double first_release = releases.empty() ? -1 : releases.front().t;
   EXPECT_NEAR(first_release - t_last, 0.050, 0.0025);
-  EXPECT_EQ(releases, 3);  // release_repeats
+  EXPECT_EQ(releases.size(), 3u);  // release_repeats
   EXPECT_EQ(l.controlState(), ControlState::kWatchdog);
   EXPECT_EQ(l.counters().watchdog_trips, 1u);
   // A new command re-arms it.

@@ -8,6 +8,12 @@
 #include "ros_adapters/param_validation.h"
 
 namespace pv = pole_quad::param_validation;
+using Camera = pole_quad::geometry::CameraIntrinsics;
+using Pole = pole_quad::geometry::PoleParams;
+using Ekf = pole_quad::estimation::HorizontalEkfParams;
+using Kf = pole_quad::estimation::AltitudeKfParams;
+using Link = pole_quad::mikrokopter::LinkParams;
+using Scaling = pole_quad::mikrokopter::CommandScaling;
 
 namespace {
 
@@ -16,35 +22,35 @@ void expectOneError(const pv::Errors& errors, const std::string& name, const std
   EXPECT_EQ(errors[0].rfind(name + " = " + value + " (", 0), 0u) << errors[0];
 }
 
+// The defaults of P with one change: validate() refuses them, naming the parameter and value.
+template <typename P, typename Change>
+void expectRefused(Change change, const std::string& name, const std::string& value) {
+  P p;
+  change(p);
+  expectOneError(pv::validate(p), name, value);
+}
+
 }  // namespace
 
 TEST(ParamValidation, DefaultsPass) {
-  EXPECT_TRUE(pv::validate(pole_quad::geometry::CameraIntrinsics()).empty());
-  EXPECT_TRUE(pv::validate(pole_quad::estimation::HorizontalEkfParams()).empty());
-  EXPECT_TRUE(pv::validate(pole_quad::estimation::AltitudeKfParams()).empty());
-  EXPECT_TRUE(pv::validate(pole_quad::mikrokopter::LinkParams()).empty());
-  EXPECT_TRUE(pv::validate(pole_quad::mikrokopter::CommandScaling()).empty());
+  EXPECT_TRUE(pv::validate(Camera()).empty());
+  EXPECT_TRUE(pv::validate(Ekf()).empty());
+  EXPECT_TRUE(pv::validate(Kf()).empty());
+  EXPECT_TRUE(pv::validate(Link()).empty());
+  EXPECT_TRUE(pv::validate(Scaling()).empty());
 }
 
 TEST(ParamValidation, ZeroOrNegativePoleDiameterIsRefused) {
-  pole_quad::geometry::PoleParams p;
-  p.diameter_m = 0.0;
-  expectOneError(pv::validate(p), "pole_diameter_m", "0");
-  p.diameter_m = -0.15;
-  expectOneError(pv::validate(p), "pole_diameter_m", "-0.15");
-  pole_quad::estimation::HorizontalEkfParams ekf;
-  ekf.pole.diameter_m = -0.15;
-  expectOneError(pv::validate(ekf), "pole_diameter_m", "-0.15");
+  expectRefused<Pole>([](Pole& p) { p.diameter_m = 0.0; }, "pole_diameter_m", "0");
+  expectRefused<Pole>([](Pole& p) { p.diameter_m = -0.15; }, "pole_diameter_m", "-0.15");
+  expectRefused<Ekf>([](Ekf& e) { e.pole.diameter_m = -0.15; }, "pole_diameter_m", "-0.15");
 }
 
 TEST(ParamValidation, ACameraWithoutFocalLengthOrWithThePrincipalPointOutsideIsRefused) {
-  pole_quad::geometry::CameraIntrinsics c;
-  c.fx = 0.0;
-  expectOneError(pv::validate(c), "camera/fx", "0");
-  c = pole_quad::geometry::CameraIntrinsics();
-  c.u0 = 400.0;  // outside a 320-px image
-  expectOneError(pv::validate(c), "camera/u0", "400");
-  c = pole_quad::geometry::CameraIntrinsics();
+  expectRefused<Camera>([](Camera& c) { c.fx = 0.0; }, "camera/fx", "0");
+  // outside a 320-px image
+  expectRefused<Camera>([](Camera& c) { c.u0 = 400.0; }, "camera/u0", "400");
+  Camera c;
   c.width = 0;
   const pv::Errors e = pv::validate(c);
   ASSERT_FALSE(e.empty());
@@ -66,19 +72,17 @@ TEST(ParamValidation, CalibrationForAnotherModeOrNoneIsRefused) {
 }
 
 TEST(ParamValidation, FilterNoisesMustBePositive) {
-  pole_quad::estimation::HorizontalEkfParams h;
-  h.line_beta_sigma_px = 0.0;  // an infinitely trusted line: a singular innovation
-  expectOneError(pv::validate(h), "line_beta_sigma_px", "0");
-  h = pole_quad::estimation::HorizontalEkfParams();
-  h.gate_probability = 1.0;  // an infinite gate
-  expectOneError(pv::validate(h), "gate_probability", "1");
-  pole_quad::estimation::AltitudeKfParams a;
-  a.sonar_min_range_m = 2.0;
-  a.sonar_max_range_m = 1.0;
-  expectOneError(pv::validate(a), "sonar_max_range_m", "1");
-  a = pole_quad::estimation::AltitudeKfParams();
-  a.sonar_scale = -1.0;
-  expectOneError(pv::validate(a), "sonar_scale", "-1");
+  // An infinitely trusted line: a singular innovation.
+  expectRefused<Ekf>([](Ekf& h) { h.line_beta_sigma_px = 0.0; }, "line_beta_sigma_px", "0");
+  // An infinite gate.
+  expectRefused<Ekf>([](Ekf& h) { h.gate_probability = 1.0; }, "gate_probability", "1");
+  expectRefused<Kf>(
+      [](Kf& a) {
+        a.sonar_min_range_m = 2.0;
+        a.sonar_max_range_m = 1.0;
+      },
+      "sonar_max_range_m", "1");
+  expectRefused<Kf>([](Kf& a) { a.sonar_scale = -1.0; }, "sonar_scale", "-1");
 }
 
 TEST(ParamValidation, ABaudRateNoSerialPortAcceptsIsRefused) {
@@ -87,20 +91,18 @@ TEST(ParamValidation, ABaudRateNoSerialPortAcceptsIsRefused) {
   EXPECT_FALSE(pv::isStandardBaud(57601));
   EXPECT_FALSE(pv::isStandardBaud(0));
   EXPECT_FALSE(pv::isStandardBaud(-9600));
-  pole_quad::mikrokopter::LinkParams l;
-  l.baud = 56000;  // a Windows-only rate, not in termios
-  expectOneError(pv::validate(l), "baud", "56000");
-  l = pole_quad::mikrokopter::LinkParams();
-  l.debug_renew_s = 5.0;  // the FlightCtrl drops the subscription after 4 s
-  expectOneError(pv::validate(l), "debug_renew_s", "5");
+  // A Windows-only rate, not in termios.
+  expectRefused<Link>([](Link& l) { l.baud = 56000; }, "baud", "56000");
+  // The FlightCtrl drops the subscription after 4 s.
+  expectRefused<Link>([](Link& l) { l.debug_renew_s = 5.0; }, "debug_renew_s", "5");
 }
 
 TEST(ParamValidation, CommandScalingSignsAndGasRange) {
-  pole_quad::mikrokopter::CommandScaling s;
-  s.roll_sign = 0.5;
-  expectOneError(pv::validate(s), "roll_sign", "0.5");
-  s = pole_quad::mikrokopter::CommandScaling();
-  s.gas_min = 200;
-  s.gas_max = 100;
-  expectOneError(pv::validate(s), "gas_max", "100");
+  expectRefused<Scaling>([](Scaling& s) { s.roll_sign = 0.5; }, "roll_sign", "0.5");
+  expectRefused<Scaling>(
+      [](Scaling& s) {
+        s.gas_min = 200;
+        s.gas_max = 100;
+      },
+      "gas_max", "100");
 }

@@ -31,6 +31,19 @@ bool correct(const vision::TrackResult& r, const sim::RenderedFrame& f) {
   return true;
 }
 
+// Tallies a result: lost (no valid lines) or wrong (valid but not correct).
+void tally(const vision::TrackResult& r, const sim::RenderedFrame& f, int* lost, int* wrong) {
+  if (!r.valid())
+    ++*lost;
+  else if (!correct(r, f))
+    ++*wrong;
+}
+
+geometry::CameraPose cameraPoseOf(const sim::VehiclePose& q) {
+  return sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad, q.pitch_rad,
+                                                  q.yaw_rad);
+}
+
 Scores runSinusoid(vision::TrackerBackend backend, int frames) {
   const geometry::CameraIntrinsics cam;
   sim::PoleRenderer renderer(cam, geometry::PoleParams(), sim::RenderParams(), 1);
@@ -43,11 +56,8 @@ Scores runSinusoid(vision::TrackerBackend backend, int frames) {
   double sa = 0, sb = 0;
   int n = 0;
   for (int k = 0; k < frames; ++k) {
-    const sim::VehiclePose q = motion.at(0.01 * k);
     sim::RenderedFrame f;
-    renderer.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
-                                                             q.pitch_rad, q.yaw_rad),
-                    rng, &f);
+    renderer.render(cameraPoseOf(motion.at(0.01 * k)), rng, &f);
     const auto r = tracker.update(f.image);
     ++s.frames;
     if (!r.valid()) {
@@ -104,18 +114,12 @@ TEST(LineTracker, PredictionKeepsTrackAtRatesWherePreviousLineLosesIt) {
     std::mt19937 rng(5), pred_noise_rng(6);
     std::normal_distribution<double> pred_noise(0.0, 1.0);  // a 1 px-noisy prediction
     for (int k = 0; k < 300; ++k) {
-      const sim::VehiclePose q = motion.at(0.01 * k);
       sim::RenderedFrame f;
-      renderer.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
-                                                               q.pitch_rad, q.yaw_rad),
-                      rng, &f);
+      renderer.render(cameraPoseOf(motion.at(0.01 * k)), rng, &f);
       std::array<geometry::ImageLine, 2> pred = f.truth;
       for (auto& l : pred) l.beta += pred_noise(pred_noise_rng);
-      const auto r = tracker.update(f.image, use_prediction ? &pred : nullptr);
-      if (!r.valid())
-        ++lost[use_prediction];
-      else if (!correct(r, f))
-        ++wrong[use_prediction];
+      tally(tracker.update(f.image, use_prediction ? &pred : nullptr), f, &lost[use_prediction],
+            &wrong[use_prediction]);
     }
   }
   EXPECT_GE(lost[0], 5);  // the previous-line search loses the pole repeatedly
@@ -138,6 +142,18 @@ class BadInput : public ::testing::Test {
     sim::RenderedFrame f;
     r.render(sim::PoleRenderer::cameraPoseFromVehicle(-1.2, y, -1.0, 0.02, 0.0, 0.0), rng_, &f);
     return f;
+  }
+  // Tracks frames renderings with nuisances p, the vehicle stepping dy_m sideways per frame.
+  struct Tally {
+    int lost = 0, wrong = 0;
+  };
+  Tally track(const sim::RenderParams& p, int frames, double dy_m) {
+    Tally t;
+    for (int k = 0; k < frames; ++k) {
+      const auto f = frame(p, dy_m * k);
+      tally(tracker_.update(f.image), f, &t.lost, &t.wrong);
+    }
+    return t;
   }
   static bool sameNuisances(const sim::RenderParams& a, const sim::RenderParams& b) {
     return a.distractor_offset_px == b.distractor_offset_px &&
@@ -179,17 +195,9 @@ TEST_F(BadInput, WrongSizeOrEncodingIsRejectedAndCounted) {
 }
 
 TEST_F(BadInput, PoleLeavingTheViewIsLostOrCorrect) {
-  int lost = 0, wrong = 0;
-  for (int k = 0; k <= 250; ++k) {
-    const auto f = frame(sim::RenderParams(), 0.004 * k);  // 1 m sideways: out of view
-    const auto r = tracker_.update(f.image);
-    if (!r.valid())
-      ++lost;
-    else if (!correct(r, f))
-      ++wrong;
-  }
-  EXPECT_EQ(wrong, 0);
-  EXPECT_GE(lost, 20);
+  const Tally t = track(sim::RenderParams(), 251, 0.004);  // 1 m sideways: out of view
+  EXPECT_EQ(t.wrong, 0);
+  EXPECT_GE(t.lost, 20);
   EXPECT_GT(tracker_.counters().lost, 0u);
 }
 
@@ -197,34 +205,18 @@ TEST_F(BadInput, OccluderOverAThirdOfThePoleHeight) {
   sim::RenderParams p;
   p.occluder_top_fraction = 0.33;
   p.occluder_bottom_fraction = 0.66;
-  int lost = 0, wrong = 0;
-  for (int k = 0; k < 50; ++k) {
-    const auto f = frame(p, 0.002 * k);
-    const auto r = tracker_.update(f.image);
-    if (!r.valid())
-      ++lost;
-    else if (!correct(r, f))
-      ++wrong;
-  }
-  EXPECT_EQ(wrong, 0);
-  EXPECT_EQ(lost, 0);  // two thirds of the samples suffice
+  const Tally t = track(p, 50, 0.002);
+  EXPECT_EQ(t.wrong, 0);
+  EXPECT_EQ(t.lost, 0);  // two thirds of the samples suffice
 }
 
 TEST_F(BadInput, StrongBackgroundEdgeBesideThePoleEdge) {
   for (double off : {3.0, 5.0, 8.0}) {
     sim::RenderParams p;
     p.distractor_offset_px = off;
-    int wrong = 0, lost = 0;
-    for (int k = 0; k < 40; ++k) {
-      const auto f = frame(p, 0.002 * k);
-      const auto r = tracker_.update(f.image);
-      if (!r.valid())
-        ++lost;
-      else if (!correct(r, f))
-        ++wrong;
-    }
-    EXPECT_EQ(wrong, 0) << "offset " << off << " px, lost " << lost;
-    std::printf("distractor %.0f px: %d lost, %d wrong of 40\n", off, lost, wrong);
+    const Tally t = track(p, 40, 0.002);
+    EXPECT_EQ(t.wrong, 0) << "offset " << off << " px, lost " << t.lost;
+    std::printf("distractor %.0f px: %d lost, %d wrong of 40\n", off, t.lost, t.wrong);
   }
 }
 
@@ -260,19 +252,11 @@ TEST(LineTracker, ExposureChangesRollingShutterAndMotionBlur) {
   std::mt19937 rng(21);
   int lost = 0, wrong = 0;
   for (int k = 0; k < 300; ++k) {
-    auto pose = [&](double t) {
-      const sim::VehiclePose q = motion.at(t);
-      return sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad, q.pitch_rad,
-                                                      q.yaw_rad);
-    };
+    auto pose = [&](double t) { return cameraPoseOf(motion.at(t)); };
     sim::RenderedFrame f;
     ((k / 25) % 2 ? rd : rb).render(pose(0.01 * k), pose(0.01 * k + 0.01), rng, &f);
     ASSERT_TRUE(rb.truthLines(pose(0.01 * k + 0.0065), &f.truth));
-    const auto r = tracker.update(f.image);
-    if (!r.valid())
-      ++lost;
-    else if (!correct(r, f))
-      ++wrong;
+    tally(tracker.update(f.image), f, &lost, &wrong);
   }
   EXPECT_EQ(lost, 0);
   EXPECT_EQ(wrong, 0);
@@ -319,11 +303,8 @@ TEST(LineTracker, SetParamsKeepsTheTrackAndAppliesTheNewThresholds) {
   std::mt19937 rng(9);
   vision::LineTracker tracker(vision::VisionParams(), cam, 0.15);
   auto frame = [&](int k) {
-    const sim::VehiclePose q = motion.at(0.01 * k);
     sim::RenderedFrame f;
-    renderer.render(sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
-                                                             q.pitch_rad, q.yaw_rad),
-                    rng, &f);
+    renderer.render(cameraPoseOf(motion.at(0.01 * k)), rng, &f);
     return f;
   };
   for (int k = 0; k < 50; ++k) tracker.update(frame(k).image);
