@@ -71,9 +71,10 @@ static void BM_V4l2GrabCycle(benchmark::State& state) {
 }
 BENCHMARK(BM_V4l2GrabCycle);
 
-static void BM_FileSourcePgmSequence(benchmark::State& state) {
+// Grabs 320x240 frames of the footage at path, played in a loop, as fast as they decode.
+static void grabLooping(benchmark::State& state, const std::string& path) {
   FileSourceParams p;
-  p.path = sourceDir() + "/test/data/camera/image.%04d.pgm";
+  p.path = path;
   p.loop = true;
   FileFrameSource src(p);
   src.start();
@@ -83,6 +84,11 @@ static void BM_FileSourcePgmSequence(benchmark::State& state) {
     src.grab(0.0, &image, &info);
     benchmark::DoNotOptimize(image.data);
   }
+  src.stop();
+}
+
+static void BM_FileSourcePgmSequence(benchmark::State& state) {
+  grabLooping(state, sourceDir() + "/test/data/camera/image.%04d.pgm");
 }
 BENCHMARK(BM_FileSourcePgmSequence);
 
@@ -97,18 +103,7 @@ static void BM_FileSourceMjpegVideo(benchmark::State& state) {
       w.write(bgr);
     }
   }
-  FileSourceParams p;
-  p.path = path;
-  p.loop = true;
-  FileFrameSource src(p);
-  src.start();
-  cv::Mat image(240, 320, CV_8UC1);
-  FrameInfo info;
-  for (auto _ : state) {
-    src.grab(0.0, &image, &info);
-    benchmark::DoNotOptimize(image.data);
-  }
-  src.stop();
+  grabLooping(state, path);
   ::unlink(path.c_str());
 }
 BENCHMARK(BM_FileSourceMjpegVideo);

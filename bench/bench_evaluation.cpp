@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "../test/unit/test_sway_trajectory.h"
 #include "pole_quad/evaluation/flight_evaluation.h"
 #include "pole_quad/evaluation/flight_replayer.h"
 #include "pole_quad/geometry/frame_conventions.h"
@@ -17,18 +18,9 @@
 
 namespace ev = pole_quad::evaluation;
 namespace sim = pole_quad::sim;
+using sway_test::stateAt;
 
 namespace {
-
-sim::PlantState stateAt(double t) {
-  const double w1 = 2 * M_PI * 0.5, w2 = 2 * M_PI * 0.4;
-  sim::PlantState s;
-  s.t = t;
-  s.position_m << -1.2 + 0.05 * std::sin(w1 * t), 0.03 * std::sin(w2 * t), -1.0;
-  s.velocity_mps << 0.05 * w1 * std::cos(w1 * t), 0.03 * w2 * std::cos(w2 * t), 0.0;
-  s.accel_mps2 << -0.05 * w1 * w1 * std::sin(w1 * t), -0.03 * w2 * w2 * std::sin(w2 * t), 0.0;
-  return s;
-}
 
 // 60 s of recorded sensor data. Rendering 6000 frames would dominate the set-up: 2 s of
 // frames (one period of the sway's 0.5 Hz term) are rendered and played 30 times.

@@ -25,22 +25,14 @@
 #include "pole_quad/sim/closed_loop_sim.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/sensor_models.h"
+#include "test_sway_trajectory.h"
 
 namespace sim = pole_quad::sim;
+using sway_test::stateAt;
 
 namespace {
 
 const double kStart = 50.0, kDuration = 4.0;
-
-sim::PlantState stateAt(double t) {
-  const double w1 = 2 * M_PI * 0.5, w2 = 2 * M_PI * 0.4;
-  sim::PlantState s;
-  s.t = t;
-  s.position_m << -1.2 + 0.05 * std::sin(w1 * t), 0.03 * std::sin(w2 * t), -1.0;
-  s.velocity_mps << 0.05 * w1 * std::cos(w1 * t), 0.03 * w2 * std::cos(w2 * t), 0.0;
-  s.accel_mps2 << -0.05 * w1 * w1 * std::sin(w1 * t), -0.03 * w2 * w2 * std::sin(w2 * t), 0.0;
-  return s;
-}
 
 void writeSensorBag(const std::string& path) {
   rosbag::Bag bag(path, rosbag::bagmode::Write);
