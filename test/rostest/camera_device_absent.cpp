@@ -15,6 +15,8 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 
+#include "ros_test_helpers.h"
+
 namespace {
 
 class Watcher {
@@ -41,15 +43,7 @@ class Watcher {
   // Waits until pred() holds (checked under the lock) or timeout_s passes.
   template <typename Pred>
   bool waitFor(double timeout_s, Pred pred) {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-    while (ros::WallTime::now() < deadline) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (pred()) return true;
-      }
-      ros::WallDuration(0.05).sleep();
-    }
-    return false;
+    return ros_test::waitForLocked(mutex, timeout_s, pred);
   }
   std::mutex mutex;
   std::vector<diagnostic_msgs::DiagnosticStatus> statuses;
@@ -128,8 +122,5 @@ TEST(CameraDeviceAbsent, SourceThatAppearsLaterIsPickedUp) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "camera_device_absent_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "camera_device_absent_test");
 }

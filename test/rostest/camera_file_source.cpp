@@ -7,12 +7,13 @@
 #include <vector>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+
+#include "ros_test_helpers.h"
 
 namespace {
 
@@ -25,8 +26,13 @@ struct Frame {
   ros::Time received;
 };
 
+// The driver's image + camera_info pairs, collected on a spinner thread while it lives.
 class Collector {
  public:
+  Collector() {
+    sub_ = it_.subscribeCamera("camera/image_raw", 50, &Collector::onFrame, this);
+    spinner_.start();
+  }
   void onFrame(const sensor_msgs::ImageConstPtr& image,
                const sensor_msgs::CameraInfoConstPtr& info) {
     Frame f;
@@ -56,6 +62,12 @@ class Collector {
   }
   std::mutex mutex;
   std::vector<Frame> frames;
+
+ private:
+  ros::NodeHandle nh_;
+  image_transport::ImageTransport it_{nh_};
+  image_transport::CameraSubscriber sub_;
+  ros::AsyncSpinner spinner_{1};  // last: stops first
 };
 
 std::vector<Frame> collect(Collector* c, double seconds) {
@@ -97,17 +109,8 @@ void checkStream(const std::vector<Frame>& frames, double rate_hz) {
 }  // namespace
 
 TEST(CameraFileSource, StreamsFootageWithConsistentStampsAndCalibration) {
-  ros::NodeHandle nh;
   Collector c;
-  image_transport::ImageTransport it(nh);
-  image_transport::CameraSubscriber sub =
-      it.subscribeCamera("camera/image_raw", 50, &Collector::onFrame, &c);
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(15.0);
-  while (c.frames.size() < 5 && ros::WallTime::now() < deadline) {
-    ros::WallDuration(0.05).sleep();
-  }
+  ros_test::waitForLocked(c.mutex, 15.0, [&] { return c.frames.size() >= 5; });
   ASSERT_GE(c.frames.size(), 5u) << "no frames on camera/image_raw";
   const std::vector<Frame> frames = collect(&c, 2.0);
   checkStream(frames, 100.0);
@@ -121,28 +124,16 @@ TEST(CameraFileSource, StreamsFootageWithConsistentStampsAndCalibration) {
 }
 
 TEST(CameraFileSource, RateChangeThroughReconfigureRestartsThePlayback) {
-  ros::NodeHandle nh;
   Collector c;
-  image_transport::ImageTransport it(nh);
-  image_transport::CameraSubscriber sub =
-      it.subscribeCamera("camera/image_raw", 50, &Collector::onFrame, &c);
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
   ASSERT_TRUE(ros::service::waitForService("camera_driver/set_parameters", 10000));
-  dynamic_reconfigure::Reconfigure srv;
-  dynamic_reconfigure::DoubleParameter rate;
-  rate.name = "frame_rate";
-  rate.value = 50.0;
-  srv.request.config.doubles.push_back(rate);
-  ASSERT_TRUE(ros::service::call("camera_driver/set_parameters", srv));
+  ASSERT_TRUE(ros_test::setParameter("camera_driver", "frame_rate", 50.0));
   ros::WallDuration(0.5).sleep();  // the restart happens at the capture thread's next cycle
   const std::vector<Frame> frames = collect(&c, 2.0);
   checkStream(frames, 50.0);
   EXPECT_GT(frames.size(), 75u);
   EXPECT_LT(frames.size(), 125u) << "still playing at the old rate";
   // Back to 100 Hz so that the rest of the suite sees the default.
-  srv.request.config.doubles[0].value = 100.0;
-  ASSERT_TRUE(ros::service::call("camera_driver/set_parameters", srv));
+  ASSERT_TRUE(ros_test::setParameter("camera_driver", "frame_rate", 100.0));
 }
 
 TEST(CameraFileSource, DiagnosticsReportTheStream) {
@@ -158,14 +149,8 @@ TEST(CameraFileSource, DiagnosticsReportTheStream) {
       });
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (ros::WallTime::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> lock(m);
-      if (statuses.size() >= 2) break;
-    }
-    ros::WallDuration(0.1).sleep();
-  }
+  ros_test::waitForLocked(
+      m, 10.0, [&] { return statuses.size() >= 2; }, 0.1);
   std::lock_guard<std::mutex> lock(m);
   ASSERT_GE(statuses.size(), 2u) << "no camera diagnostics";
   const auto& s = statuses.back();
@@ -185,8 +170,5 @@ TEST(CameraFileSource, DiagnosticsReportTheStream) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "camera_file_source_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "camera_file_source_test");
 }

@@ -2,7 +2,6 @@
 // The tests run in order and share one harness: rate, enable, commands, watchdog, faults,
 // hang, disconnect.
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "pole_quad/AttitudeThrustCommand.h"
+#include "ros_test_helpers.h"
 
 namespace {
 
@@ -100,15 +100,7 @@ class Harness {
   }
 
   bool waitFor(const std::function<bool()>& cond, double timeout_s) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-    while (ros::WallTime::now() < end) {
-      {
-        std::lock_guard<std::mutex> l(mu_);
-        if (cond()) return true;
-      }
-      ros::WallDuration(0.005).sleep();
-    }
-    return false;
+    return ros_test::waitForLocked(mu_, timeout_s, cond, 0.005);
   }
   // The named status as published after `after` (waits for a fresh one).
   Status freshStatus(const std::string& name, ros::Time after) {
@@ -122,6 +114,13 @@ class Harness {
         },
         3.0);
     return s;
+  }
+  Status link() { return freshStatus("MikroKopter link", ros::Time::now()); }
+  // Injects a fault and returns the link's status wait_s later.
+  Status linkAfterFault(const std::string& f, double wait_s) {
+    fault(f);
+    ros::WallDuration(wait_s).sleep();
+    return link();
   }
   long counter(const Status& s, const std::string& key) {
     auto it = s.values.find(key);
@@ -142,9 +141,23 @@ class Harness {
     s.data = f;
     fault_pub_.publish(s);
   }
+  // n commands at 100 Hz; the time the last was sent.
+  ros::Time commandAt100Hz(int n, double pitch, double roll) {
+    ros::Time t_last;
+    for (int i = 0; i < n; ++i) {
+      command(pitch, roll, 0.5, true);
+      t_last = ros::Time::now();
+      ros::WallDuration(0.01).sleep();
+    }
+    return t_last;
+  }
   std::size_t imuCount() {
     std::lock_guard<std::mutex> l(mu_);
     return imu_rx_.size();
+  }
+  std::size_t extCount() {
+    std::lock_guard<std::mutex> l(mu_);
+    return ext_.size();
   }
 
   ros::NodeHandle nh_;
@@ -205,10 +218,7 @@ TEST(MikroKopterBridge, ImuRateIsTheLinkBudgetAndStampsPrecedeReception) {
 }
 
 TEST(MikroKopterBridge, NoCommandReachesTheFcBeforeTheExplicitEnable) {
-  for (int i = 0; i < 30; ++i) {
-    h->command(0.1, 0.0, 0.5, true);
-    ros::WallDuration(0.01).sleep();
-  }
+  h->commandAt100Hz(30, 0.1, 0.0);
   ros::WallDuration(0.2).sleep();
   std::lock_guard<std::mutex> l(h->mu_);
   EXPECT_TRUE(h->ext_.empty()) << h->ext_.size() << " ExternControl frames while disabled";
@@ -221,17 +231,8 @@ TEST(MikroKopterBridge, CommandsArriveAfterEnable) {
   ASSERT_TRUE(h->enable_.call(srv));
   EXPECT_TRUE(srv.response.success);
   ros::WallDuration(0.5).sleep();  // the enable's initial hand-back frames go first
-  std::size_t n0;
-  {
-    std::lock_guard<std::mutex> l(h->mu_);
-    n0 = h->ext_.size();
-  }
-  ros::Time t_last;
-  for (int i = 0; i < 100; ++i) {
-    h->command(0.1, -0.05, 0.5, true);
-    t_last = ros::Time::now();
-    ros::WallDuration(0.01).sleep();
-  }
+  const std::size_t n0 = h->extCount();
+  const ros::Time t_last = h->commandAt100Hz(100, 0.1, -0.05);
   std::lock_guard<std::mutex> l(h->mu_);
   int valid = 0;
   for (std::size_t i = n0; i < h->ext_.size(); ++i) {
@@ -280,13 +281,13 @@ TEST(MikroKopterBridge, WatchdogShowsInDiagnostics) {
 }
 
 TEST(MikroKopterBridge, InjectedFaultsAreCountedExactlyAndValidFramesStillDecode) {
-  const Status before = h->freshStatus("MikroKopter link", ros::Time::now());
+  const Status before = h->link();
   const std::size_t imu0 = h->imuCount();
   h->fault("bad_crc 5");
   h->fault("truncated 3");
   h->fault("garbage 40");
   ros::WallDuration(1.5).sleep();
-  const Status after = h->freshStatus("MikroKopter link", ros::Time::now());
+  const Status after = h->link();
   EXPECT_EQ(h->counter(after, "rejected_bad_crc") - h->counter(before, "rejected_bad_crc"), 5);
   EXPECT_EQ(h->counter(after, "rejected_truncated") - h->counter(before, "rejected_truncated"), 3);
   EXPECT_EQ(h->counter(after, "rejected_garbage") - h->counter(before, "rejected_garbage"), 40);
@@ -301,16 +302,14 @@ TEST(MikroKopterBridge, InjectedFaultsAreCountedExactlyAndValidFramesStillDecode
 }
 
 TEST(MikroKopterBridge, LabelsShowTheAnalogMapAndTheFirmware) {
-  const Status s = h->freshStatus("MikroKopter link", ros::Time::now());
+  const Status s = h->link();
   EXPECT_EQ(s.values.count("map_voltage") ? s.values.at("map_voltage") : "", "9 'Voltage [0.1V]'");
   EXPECT_EQ(s.values.count("map_angle_nick") ? s.values.at("map_angle_nick") : "", "0 'AngleNick'");
   EXPECT_EQ(s.values.count("firmware") ? s.values.at("firmware") : "", "0.84c (protocol 11.0)");
 }
 
 TEST(MikroKopterBridge, HungFlightCtrlIsReportedStaleThenRecovers) {
-  h->fault("hang 1.2");
-  ros::WallDuration(0.9).sleep();
-  const Status s = h->freshStatus("MikroKopter link", ros::Time::now());
+  const Status s = h->linkAfterFault("hang 1.2", 0.9);
   EXPECT_EQ(s.message, "stale");
   EXPECT_EQ(s.level, diagnostic_msgs::DiagnosticStatus::WARN);
   const std::size_t n = h->imuCount();
@@ -318,10 +317,8 @@ TEST(MikroKopterBridge, HungFlightCtrlIsReportedStaleThenRecovers) {
 }
 
 TEST(MikroKopterBridge, RecoversAfterTheSimulatorClosesAndReopensItsEnd) {
-  const Status before = h->freshStatus("MikroKopter link", ros::Time::now());
-  h->fault("disconnect 1.0");
-  ros::WallDuration(0.3).sleep();
-  const Status closed = h->freshStatus("MikroKopter link", ros::Time::now());
+  const Status before = h->link();
+  const Status closed = h->linkAfterFault("disconnect 1.0", 0.3);
   EXPECT_EQ(closed.message, "port closed");
   EXPECT_EQ(closed.level, diagnostic_msgs::DiagnosticStatus::ERROR);
   const std::size_t n = h->imuCount();
@@ -331,28 +328,17 @@ TEST(MikroKopterBridge, RecoversAfterTheSimulatorClosesAndReopensItsEnd) {
   ASSERT_TRUE(h->waitFor([&] { return h->imu_rx_.size() > n + 60; }, 6.0));
   // Back within the 1 s outage + reconnect period + one second of frames.
   EXPECT_LT((ros::WallTime::now() - t0).toSec(), 3.5);
-  const Status after = h->freshStatus("MikroKopter link", ros::Time::now());
+  const Status after = h->link();
   EXPECT_EQ(after.message, "streaming");
   EXPECT_EQ(h->counter(after, "disconnects") - h->counter(before, "disconnects"), 1);
   EXPECT_EQ(h->counter(after, "connections") - h->counter(before, "connections"), 1);
 }
 
 TEST(MikroKopterBridge, ReconfiguredScalingAppliesToTheNextCommands) {
-  dynamic_reconfigure::Reconfigure srv;
-  dynamic_reconfigure::DoubleParameter p;
-  p.name = "nick_units_per_rad";
-  p.value = 100.0;
-  srv.request.config.doubles.push_back(p);
-  ASSERT_TRUE(ros::service::call("/mikrokopter/mikrokopter_bridge/set_parameters", srv));
-  std::size_t n0;
-  {
-    std::lock_guard<std::mutex> l(h->mu_);
-    n0 = h->ext_.size();
-  }
-  for (int i = 0; i < 30; ++i) {
-    h->command(0.1, 0.0, 0.5, true);
-    ros::WallDuration(0.01).sleep();
-  }
+  ASSERT_TRUE(
+      ros_test::setParameter("/mikrokopter/mikrokopter_bridge", "nick_units_per_rad", 100.0));
+  const std::size_t n0 = h->extCount();
+  h->commandAt100Hz(30, 0.1, 0.0);
   ros::WallDuration(0.05).sleep();
   std::lock_guard<std::mutex> l(h->mu_);
   int valid = 0;

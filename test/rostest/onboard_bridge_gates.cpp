@@ -16,6 +16,7 @@
 
 #include "pole_quad/mikrokopter/frame_codec.h"
 #include "pole_quad/mikrokopter/messages.h"
+#include "ros_test_helpers.h"
 
 namespace mk = pole_quad::mikrokopter;
 
@@ -132,16 +133,13 @@ TEST(OnboardBridgeGates, SonarRateAndImplausibleFrames) {
   ros::WallDuration(0.5).sleep();
   const ros::WallTime asked = ros::WallTime::now();
   std::map<std::string, std::string> d;
-  while (ros::WallTime::now() - asked < ros::WallDuration(3.0)) {
-    {
-      std::lock_guard<std::mutex> l(diag_mutex);
-      if (link_diag_rx > asked) {
-        d = link_diag;
-        break;
-      }
-    }
-    ros::WallDuration(0.02).sleep();
-  }
+  ros_test::waitForLocked(
+      diag_mutex, 3.0,
+      [&] {
+        if (link_diag_rx > asked) d = link_diag;
+        return link_diag_rx > asked;
+      },
+      0.02);
   ASSERT_FALSE(d.empty());
   EXPECT_EQ(d["rejected_implausible_imu"], "8");
   // Every good frame became one IMU message: 200 + 100 + 8, none of the 8 bad ones.
@@ -150,8 +148,5 @@ TEST(OnboardBridgeGates, SonarRateAndImplausibleFrames) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "onboard_bridge_gates_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "onboard_bridge_gates_test");
 }

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <string>
 #include "pole_quad/PoleLines.h"
+#include "ros_test_helpers.h"
 
 namespace {
 
@@ -41,6 +42,14 @@ Outcome run(const std::string& command) {
   return r;
 }
 
+// A shell refusing its configuration: exit status 2, and the output names the value.
+void expectRefused(const std::string& command, const std::string& message) {
+  SCOPED_TRACE(command);
+  const Outcome r = run(command);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+}
+
 bool advertised(const std::string& topic) {
   ros::master::V_TopicInfo topics;
   ros::master::getTopics(topics);
@@ -68,11 +77,9 @@ void ignore(const pole_quad::PoleLines::ConstPtr&) {}
 
 TEST(OnboardConfigCheck, NodeletsWithAWrongValueAdvertiseNothing) {
   // The good altitude KF beside them comes up: the manager ran the loads.
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(20.0);
-  while (ros::WallTime::now() < end && !advertised("/bad/estimation/altitude")) {
-    ros::WallDuration(0.1).sleep();
-  }
-  ASSERT_TRUE(advertised("/bad/estimation/altitude")) << "the valid nodelet did not start";
+  ASSERT_TRUE(ros_test::waitFor(
+      20.0, [] { return advertised("/bad/estimation/altitude"); }, 0.1))
+      << "the valid nodelet did not start";
   ros::WallDuration(1.0).sleep();  // the others were loaded at the same time
   EXPECT_FALSE(advertised("/bad/pole/lines")) << "tracker with pole_diameter_m = -0.15";
   EXPECT_FALSE(advertised("/bad/mikrokopter/attitude_thrust_command"))
@@ -91,75 +98,58 @@ TEST(OnboardConfigCheck, StandaloneShellsExitWithStatusTwoAndNameTheValue) {
   const std::string cfg = configDir();
   ASSERT_FALSE(cfg.empty());
   // A zero pole diameter (the EKF's range comes from it).
-  Outcome r =
-      run("horizontal_ekf __name:=bad_ekf _pole_diameter_m:=0.0 "
-          "_camera/fx:=270.0 _camera/fy:=270.0 _camera/u0:=160.0 _camera/v0:=120.0 "
-          "_camera/width:=320 _camera/height:=240");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("pole_diameter_m = 0 ("), std::string::npos) << r.output;
+  expectRefused(
+      "horizontal_ekf __name:=bad_ekf _pole_diameter_m:=0.0 "
+      "_camera/fx:=270.0 _camera/fy:=270.0 _camera/u0:=160.0 _camera/v0:=120.0 "
+      "_camera/width:=320 _camera/height:=240",
+      "pole_diameter_m = 0 (");
   // A tracker without its calibration: no silent default camera any more.
-  r = run("pole_tracker __name:=bad_tracker _pole_diameter_m:=0.15");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("/bad_tracker/camera/fx is not set"), std::string::npos) << r.output;
+  expectRefused("pole_tracker __name:=bad_tracker _pole_diameter_m:=0.15",
+                "/bad_tracker/camera/fx is not set");
   // A gain beyond its reconfigure range.
-  r = run("pole_controller __name:=bad_controller _velocity_kp:=25.0");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("velocity_kp = 25 (must be in [0, 20])"), std::string::npos) << r.output;
+  expectRefused("pole_controller __name:=bad_controller _velocity_kp:=25.0",
+                "velocity_kp = 25 (must be in [0, 20])");
   // The live camera streaming 640x480 with the shipped 320x240 calibration, and with none.
-  r =
-      run("camera_driver __name:=bad_camera _device:=/dev/pole_quad_none "
-          "_width:=640 _height:=480");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("calibrated for 320x240, but width x height = 640x480"),
-            std::string::npos)
-      << r.output;
-  r =
-      run("camera_driver __name:=bad_camera2 _device:=/dev/pole_quad_none "
-          "_camera_info_url:=file:///nonexistent/pole_quad_camera.yaml");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("(no calibration"), std::string::npos) << r.output;
+  expectRefused(
+      "camera_driver __name:=bad_camera _device:=/dev/pole_quad_none "
+      "_width:=640 _height:=480",
+      "calibrated for 320x240, but width x height = 640x480");
+  expectRefused(
+      "camera_driver __name:=bad_camera2 _device:=/dev/pole_quad_none "
+      "_camera_info_url:=file:///nonexistent/pole_quad_camera.yaml",
+      "(no calibration");
   // Calibrations whose matrix shapes make camera_calibration_parsers abort (a ROS_ASSERT on
   // "rows: 2") or allocate 11 GB: refused before that parser reads them, for the live camera
   // and for recorded footage alike (status 2, not the abort's 134 or a bad_alloc).
   const std::string findings = findingsDir();
   ASSERT_FALSE(findings.empty());
-  r =
-      run("camera_driver __name:=bad_camera3 _device:=/dev/pole_quad_none "
-          "_camera_info_url:=file://" +
-          findings + "/calibration_rows_assert.yaml");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("camera_matrix: rows = 2 (must be 3)"), std::string::npos) << r.output;
-  r =
-      run("camera_driver __name:=bad_camera4 _source:=file _file_path:=/nonexistent/%04d.pgm "
-          "_camera_info_url:=file://" +
-          findings + "/calibration_distortion_11GB.yaml");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("distortion_coefficients: rows = 100000 (must be 1)"), std::string::npos)
-      << r.output;
+  expectRefused(
+      "camera_driver __name:=bad_camera3 _device:=/dev/pole_quad_none "
+      "_camera_info_url:=file://" +
+          findings + "/calibration_rows_assert.yaml",
+      "camera_matrix: rows = 2 (must be 3)");
+  expectRefused(
+      "camera_driver __name:=bad_camera4 _source:=file _file_path:=/nonexistent/%04d.pgm "
+      "_camera_info_url:=file://" +
+          findings + "/calibration_distortion_11GB.yaml",
+      "distortion_coefficients: rows = 100000 (must be 1)");
   // A baud rate no serial port takes.
-  r =
-      run("mikrokopter_bridge __name:=bad_bridge _device:=/dev/pole_quad_none "
-          "_baud:=57601");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("baud = 57601 ("), std::string::npos) << r.output;
+  expectRefused(
+      "mikrokopter_bridge __name:=bad_bridge _device:=/dev/pole_quad_none "
+      "_baud:=57601",
+      "baud = 57601 (");
 }
 
 TEST(OnboardConfigCheck, TheTrackerSubscribesToImagesOnlyWhileItsLinesAreListenedTo) {
   ros::NodeHandle nh;
   ros::Publisher images = nh.advertise<sensor_msgs::Image>("/lazy/camera/image_raw", 1);
   auto waitFor = [&](unsigned n) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
-    while (ros::WallTime::now() < end && images.getNumSubscribers() != n) {
-      ros::WallDuration(0.05).sleep();
-    }
+    ros_test::waitFor(10.0, [&] { return images.getNumSubscribers() == n; });
     return images.getNumSubscribers();
   };
   // The tracker is up (its lines advertised) but nobody listens: no image subscription.
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(15.0);
-  while (ros::WallTime::now() < end && !advertised("/lazy/pole/lines")) {
-    ros::WallDuration(0.1).sleep();
-  }
-  ASSERT_TRUE(advertised("/lazy/pole/lines"));
+  ASSERT_TRUE(ros_test::waitFor(
+      15.0, [] { return advertised("/lazy/pole/lines"); }, 0.1));
   ros::WallDuration(0.5).sleep();
   EXPECT_EQ(images.getNumSubscribers(), 0u);
   {
@@ -170,8 +160,5 @@ TEST(OnboardConfigCheck, TheTrackerSubscribesToImagesOnlyWhileItsLinesAreListene
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "onboard_config_check_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "onboard_config_check_test");
 }

@@ -14,14 +14,13 @@
 
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
+#include "ros_test_helpers.h"
 
 namespace {
 
 class Harness {
  public:
   Harness() {
-    horizontal_pub_ = nh_.advertise<pole_quad::FilterState>("/estimation/horizontal", 10);
-    altitude_pub_ = nh_.advertise<pole_quad::FilterState>("/estimation/altitude", 10);
     joy_pub_ = nh_.advertise<sensor_msgs::Joy>("/joy", 10);
     setpoint_pub_ = nh_.advertise<geometry_msgs::PointStamped>("/control/setpoint", 2);
     mode_sub_ = nh_.subscribe("/control/mode", 10, &Harness::onMode, this);
@@ -49,8 +48,8 @@ class Harness {
         a.header.stamp = h.header.stamp;
         a.state = {-0.6, 0.0};
         a.updates = n;
-        altitude_pub_.publish(a);
-        horizontal_pub_.publish(h);
+        estimates_.altitude.publish(a);
+        estimates_.horizontal.publish(h);
         {
           std::lock_guard<std::mutex> l(mu_);
           if (joy_on_ && n % 2 == 0) {
@@ -80,15 +79,16 @@ class Harness {
   }
   // A key of the controller's diagnostics, as published after `after`.
   double diag(const std::string& key, const ros::WallTime& after) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(3.0);
-    while (ros::WallTime::now() < end) {
-      {
-        std::lock_guard<std::mutex> l(mu_);
-        if (diag_rx_ > after && diag_.count(key)) return std::stod(diag_[key]);
-      }
-      ros::WallDuration(0.01).sleep();
-    }
-    return std::nan("");
+    double value = std::nan("");
+    ros_test::waitForLocked(
+        mu_, 3.0,
+        [&] {
+          if (diag_rx_ <= after || !diag_.count(key)) return false;
+          value = std::stod(diag_[key]);
+          return true;
+        },
+        0.01);
+    return value;
   }
   int invalidCommands() {
     std::lock_guard<std::mutex> l(mu_);
@@ -115,7 +115,8 @@ class Harness {
   }
 
   ros::NodeHandle nh_;
-  ros::Publisher horizontal_pub_, altitude_pub_, joy_pub_;
+  ros_test::EstimateFeed estimates_;
+  ros::Publisher joy_pub_;
   ros::Subscriber mode_sub_, cmd_sub_, diag_sub_;
   std::mutex mu_;
   sensor_msgs::Joy joy_;
@@ -193,8 +194,5 @@ TEST(OnboardJoystick, ThePadEnablesMovesFreezesAndDisables) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "onboard_joystick_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "onboard_joystick_test");
 }

@@ -7,7 +7,6 @@
 #include <sensor_msgs/image_encodings.h>
 #include <std_msgs/Float64.h>
 #include <std_msgs/Int16MultiArray.h>
-#include <std_srvs/SetBool.h>
 
 #include <dirent.h>
 #include <unistd.h>
@@ -25,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "pole_quad/sim/pole_renderer.h"
+#include "ros_test_helpers.h"
 
 namespace {
 
@@ -140,13 +139,6 @@ double nearestRank(std::vector<double> v, double q) {
   return v[std::min(rank, v.size()) - 1];
 }
 
-bool call(const std::string& service, bool on) {
-  std_srvs::SetBool srv;
-  srv.request.data = on;
-  return ros::service::waitForService(service, ros::Duration(10.0)) &&
-         ros::service::call(service, srv) && srv.response.success;
-}
-
 }  // namespace
 
 TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
@@ -154,28 +146,17 @@ TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
   ros::AsyncSpinner spinner(2);
   spinner.start();
 
-  const pole_quad::geometry::CameraIntrinsics cam;
-  pole_quad::sim::PoleRenderer renderer(cam, pole_quad::geometry::PoleParams(),
-                                        pole_quad::sim::RenderParams(), 3);
-  const auto pose = pole_quad::sim::PoleRenderer::cameraPoseFromVehicle(kX, kY, kZ, 0, 0, 0);
-  std::mt19937 rng(11);
   std::vector<cv::Mat> frames;
-  pole_quad::sim::RenderedFrame f;
-  for (int i = 0; i < 8; ++i) {
-    ASSERT_TRUE(renderer.render(pose, rng, &f));
-    frames.push_back(f.image.clone());
-  }
+  ASSERT_NO_FATAL_FAILURE(ros_test::renderHoverFrames(kX, kY, kZ, 11, 8, &frames));
 
   // The bridge streaming from the simulated FC (IMU flowing) and the tracker listening.
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
-  while (ros::WallTime::now() < deadline && h.image_pub_.getNumSubscribers() == 0) {
-    ros::WallDuration(0.05).sleep();
-  }
+  ros_test::waitFor(20.0, [&] { return h.image_pub_.getNumSubscribers() > 0; });
   ASSERT_GT(h.image_pub_.getNumSubscribers(), 0u);
 
   h.stream(frames, 1.0);  // bootstrap the tracker, initialise the EKF
-  ASSERT_TRUE(call("/pole_controller/enable", true));
-  ASSERT_TRUE(call("/mikrokopter/mikrokopter_bridge/enable_external_control", true));
+  ASSERT_TRUE(ros_test::callSetBool("/pole_controller/enable", true));
+  ASSERT_TRUE(
+      ros_test::callSetBool("/mikrokopter/mikrokopter_bridge/enable_external_control", true));
   const double measure_s = 6.0;
   // CPU of the whole onboard stack (one manager: tracker, EKF, KF, controller, bridge).
   const int manager = findProcess("onboard_manager");
@@ -183,21 +164,20 @@ TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
   const ros::WallTime wall0 = ros::WallTime::now();
   h.stream(frames, measure_s);
   const double cpu_fraction = (cpuSeconds(manager) - cpu0) / (ros::WallTime::now() - wall0).toSec();
-  ASSERT_TRUE(call("/pole_controller/enable", false));
+  ASSERT_TRUE(ros_test::callSetBool("/pole_controller/enable", false));
   ros::WallDuration(0.3).sleep();  // the last samples, then a fresh diagnostics round
   const ros::WallTime asked = ros::WallTime::now();
   std::map<std::string, std::string> diag;
-  while (ros::WallTime::now() - asked < ros::WallDuration(3.0)) {
-    {
-      std::lock_guard<std::mutex> l(h.mutex_);
-      for (const auto& s : h.diag_) {
-        if (s.first.find("MikroKopter external control") == std::string::npos) continue;
-        if (std::stod(s.second.at("_rx")) > asked.toSec() + 0.05) diag = s.second;
-      }
-    }
-    if (!diag.empty()) break;
-    ros::WallDuration(0.02).sleep();
-  }
+  ros_test::waitForLocked(
+      h.mutex_, 3.0,
+      [&] {
+        for (const auto& s : h.diag_) {
+          if (s.first.find("MikroKopter external control") == std::string::npos) continue;
+          if (std::stod(s.second.at("_rx")) > asked.toSec() + 0.05) diag = s.second;
+        }
+        return !diag.empty();
+      },
+      0.02);
   spinner.stop();
 
   std::lock_guard<std::mutex> l(h.mutex_);
@@ -240,8 +220,5 @@ TEST(OnboardLatency, ImageStampToExternControlWriteIsMeasuredPerFrame) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "onboard_latency_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "onboard_latency_test");
 }

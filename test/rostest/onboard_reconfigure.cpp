@@ -2,14 +2,12 @@
 // the next cycle without a jump in the command (blended in over gain_transition_s),
 // commands are stamped with the estimate's stamp, nothing before ~enable; control/
 // desired_velocity carries the position loop's velocity set-point with the command's stamp.
-#include <dynamic_reconfigure/Reconfigure.h>
 #include <dynamic_reconfigure/client.h>
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/Vector3Stamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
-#include <std_srvs/SetBool.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,14 +20,13 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
+#include "ros_test_helpers.h"
 
 namespace {
 
 class Feeder {
  public:
   Feeder() {
-    h_pub_ = nh_.advertise<pole_quad::FilterState>("/estimation/horizontal", 10);
-    a_pub_ = nh_.advertise<pole_quad::FilterState>("/estimation/altitude", 10);
     cmd_sub_ = nh_.subscribe("/mikrokopter/attitude_thrust_command", 1000, &Feeder::command, this);
     mode_sub_ = nh_.subscribe("/control/mode", 10, &Feeder::mode, this);
     velocity_sub_ =
@@ -43,7 +40,7 @@ class Feeder {
     a.header.stamp = stamp;
     a.state = {-0.6, 0.0};
     a.covariance = {1e-4, 0, 0, 1e-4};
-    a_pub_.publish(a);
+    estimates_.altitude.publish(a);
     if (!horizontal_) return stamp;
     pole_quad::FilterState h;
     h.header.stamp = stamp;
@@ -51,8 +48,16 @@ class Feeder {
     h.covariance.assign(36, 0.0);
     if (fix_) ++updates_;  // a vision fix: the EKF's line-update count grows
     h.updates = updates_;
-    h_pub_.publish(h);
+    estimates_.horizontal.publish(h);
     return stamp;
+  }
+
+  // The controller up: its enable service (false if it never came), then (up to 5 s) its
+  // subscription to the estimates.
+  bool waitForController() {
+    if (!ros::service::waitForService("/pole_controller/enable", ros::Duration(15.0))) return false;
+    ros_test::waitFor(5.0, [this] { return estimates_.horizontal.getNumSubscribers() > 0; });
+    return true;
   }
 
   void run(double seconds, std::vector<ros::Time>* stamps) {
@@ -77,7 +82,7 @@ class Feeder {
     return velocities_;
   }
   ros::NodeHandle nh_;
-  ros::Publisher h_pub_, a_pub_;
+  ros_test::EstimateFeed estimates_;
   bool fix_ = true, horizontal_ = true;
 
  private:
@@ -101,20 +106,13 @@ class Feeder {
   uint32_t updates_ = 0;
 };
 
-bool enable(bool on) {
-  std_srvs::SetBool en;
-  en.request.data = on;
-  return ros::service::call("/pole_controller/enable", en) && en.response.success;
-}
+bool enable(bool on) { return ros_test::callSetBool("/pole_controller/enable", on); }
 
+// True when the controller took the gain and reports it back.
 bool setGain(const std::string& name, double value) {
-  dynamic_reconfigure::Reconfigure srv;
-  dynamic_reconfigure::DoubleParameter p;
-  p.name = name;
-  p.value = value;
-  srv.request.config.doubles.push_back(p);
-  if (!ros::service::call("/pole_controller/set_parameters", srv)) return false;
-  for (const auto& d : srv.response.config.doubles) {
+  dynamic_reconfigure::Config answer;
+  if (!ros_test::setParameter("/pole_controller", name, value, &answer)) return false;
+  for (const auto& d : answer.doubles) {
     if (d.name == name) return std::fabs(d.value - value) < 1e-12;
   }
   return false;
@@ -126,12 +124,8 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycleWithoutAJump) {
   Feeder f;
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  ASSERT_TRUE(ros::service::waitForService("/pole_controller/enable", ros::Duration(15.0)));
+  ASSERT_TRUE(f.waitForController());
   ASSERT_TRUE(ros::service::waitForService("/pole_controller/set_parameters", ros::Duration(5.0)));
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
-  while (f.h_pub_.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) {
-    ros::WallDuration(0.05).sleep();
-  }
   // The dynamic_reconfigure client, as `rosrun dynamic_reconfigure dynparam set` uses it.
   dynamic_reconfigure::Client<pole_quad::PoleControllerConfig> client("/pole_controller");
   pole_quad::PoleControllerConfig config;
@@ -144,9 +138,7 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycleWithoutAJump) {
   f.run(0.5, nullptr);
   EXPECT_TRUE(f.commands().empty()) << "commanded before ~enable";
 
-  std_srvs::SetBool en;
-  en.request.data = true;
-  ASSERT_TRUE(ros::service::call("/pole_controller/enable", en));
+  ASSERT_TRUE(enable(true));
   std::vector<ros::Time> before;
   f.run(1.0, &before);
   config.position_kp = 0.5;
@@ -271,11 +263,7 @@ TEST(OnboardReconfigure, LostVisionHoldsLevelThenHandsBackAndDisableIsImmediate)
   Feeder f;
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  ASSERT_TRUE(ros::service::waitForService("/pole_controller/enable", ros::Duration(15.0)));
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
-  while (f.h_pub_.getNumSubscribers() == 0 && ros::WallTime::now() < deadline) {
-    ros::WallDuration(0.05).sleep();
-  }
+  ASSERT_TRUE(f.waitForController());
   ASSERT_TRUE(setGain("lost_handback_after_s", 0.6));  // hold 0.1 s .. 0.6 s, then hand back
   ASSERT_TRUE(enable(false));
   ASSERT_TRUE(enable(true));
@@ -326,8 +314,5 @@ TEST(OnboardReconfigure, LostVisionHoldsLevelThenHandsBackAndDisableIsImmediate)
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "onboard_reconfigure_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "onboard_reconfigure_test");
 }

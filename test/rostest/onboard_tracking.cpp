@@ -4,7 +4,6 @@
 // answered and counted.
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -28,7 +27,7 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
-#include "pole_quad/sim/pole_renderer.h"
+#include "ros_test_helpers.h"
 
 namespace {
 
@@ -38,10 +37,10 @@ constexpr double kImageRateHz = 50.0, kImuRateHz = 70.0, kSonarRateHz = 20.0;
 class Harness {
  public:
   Harness() {
-    lines_sub_ = nh_.subscribe("/pole/lines", 500, &Harness::onLines, this);
-    state_sub_ = nh_.subscribe("/estimation/horizontal", 500, &Harness::onState, this);
-    alt_sub_ = nh_.subscribe("/estimation/altitude", 500, &Harness::onAltitude, this);
-    odom_sub_ = nh_.subscribe("/estimation/horizontal/odometry", 500, &Harness::onOdom, this);
+    lines_sub_ = collect("/pole/lines", &lines_);
+    state_sub_ = collect("/estimation/horizontal", &states_);
+    alt_sub_ = collect("/estimation/altitude", &altitude_);
+    odom_sub_ = collect("/estimation/horizontal/odometry", &odom_);
     diag_sub_ = nh_.subscribe("/diagnostics", 100, &Harness::onDiag, this);
     cmd_sub_ = nh_.subscribe("/mikrokopter/attitude_thrust_command", 500, &Harness::onCommand, this,
                              ros::TransportHints().tcpNoDelay());
@@ -51,16 +50,11 @@ class Harness {
   }
 
   bool connected(double timeout_s) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-    while (ros::WallTime::now() < end) {
-      if (image_pub_.getNumSubscribers() > 0 && imu_pub_.getNumSubscribers() > 0 &&
-          sonar_pub_.getNumSubscribers() > 0 && lines_sub_.getNumPublishers() > 0 &&
-          state_sub_.getNumPublishers() > 0 && alt_sub_.getNumPublishers() > 0) {
-        return true;
-      }
-      ros::WallDuration(0.05).sleep();
-    }
-    return false;
+    return ros_test::waitFor(timeout_s, [this] {
+      return image_pub_.getNumSubscribers() > 0 && imu_pub_.getNumSubscribers() > 0 &&
+             sonar_pub_.getNumSubscribers() > 0 && lines_sub_.getNumPublishers() > 0 &&
+             state_sub_.getNumPublishers() > 0 && alt_sub_.getNumPublishers() > 0;
+    });
   }
 
   // Streams the sensors for duration_s; images cycle through frames.
@@ -114,26 +108,18 @@ class Harness {
   std::vector<pole_quad::PoleLines> lines_;
   std::vector<pole_quad::FilterState> states_, altitude_;
   std::vector<nav_msgs::Odometry> odom_;
-  std::map<std::string, std::map<std::string, std::string>> diag_;  // status name -> key -> value
-  std::vector<std::pair<ros::Time, ros::Time>> commands_;           // stamp, reception
+  ros_test::Diagnostics diag_;
+  std::vector<std::pair<ros::Time, ros::Time>> commands_;  // stamp, reception
   ros::Time stream_end_;
 
  private:
-  void onLines(const pole_quad::PoleLines::ConstPtr& m) {
-    std::lock_guard<std::mutex> l(mutex_);
-    lines_.push_back(*m);
-  }
-  void onState(const pole_quad::FilterState::ConstPtr& m) {
-    std::lock_guard<std::mutex> l(mutex_);
-    states_.push_back(*m);
-  }
-  void onAltitude(const pole_quad::FilterState::ConstPtr& m) {
-    std::lock_guard<std::mutex> l(mutex_);
-    altitude_.push_back(*m);
-  }
-  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
-    std::lock_guard<std::mutex> l(mutex_);
-    odom_.push_back(*m);
+  // Keeps every message of a topic in *to.
+  template <typename M>
+  ros::Subscriber collect(const std::string& topic, std::vector<M>* to) {
+    return nh_.subscribe<M>(topic, 500, [this, to](const typename M::ConstPtr& m) {
+      std::lock_guard<std::mutex> l(mutex_);
+      to->push_back(*m);
+    });
   }
   void onCommand(const pole_quad::AttitudeThrustCommand::ConstPtr& m) {
     const ros::Time rx = ros::Time::now();
@@ -142,11 +128,7 @@ class Harness {
   }
   void onDiag(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);
-    for (const auto& s : m->status) {
-      auto& kv = diag_[s.name];
-      kv["_message"] = s.message;
-      for (const auto& v : s.values) kv[v.key] = v.value;
-    }
+    ros_test::storeDiagnostics(*m, &diag_, "_message");
   }
 
   ros::NodeHandle nh_;
@@ -156,8 +138,8 @@ class Harness {
 };
 
 // The first diagnostic status whose name contains part, or null.
-const std::map<std::string, std::string>* findStatus(
-    const std::map<std::string, std::map<std::string, std::string>>& d, const std::string& part) {
+const std::map<std::string, std::string>* findStatus(const ros_test::Diagnostics& d,
+                                                     const std::string& part) {
   for (const auto& s : d) {
     if (s.first.find(part) != std::string::npos) return &s.second;
   }
@@ -174,17 +156,9 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   spinner.start();
 
   // A few noisy frames of the hover, rendered once and cycled.
-  const pole_quad::geometry::CameraIntrinsics cam;
-  pole_quad::sim::PoleRenderer renderer(cam, pole_quad::geometry::PoleParams(),
-                                        pole_quad::sim::RenderParams(), 3);
-  const auto pose = pole_quad::sim::PoleRenderer::cameraPoseFromVehicle(kX, kY, kZ, 0, 0, 0);
-  std::mt19937 rng(7);
   std::vector<cv::Mat> frames;
   pole_quad::sim::RenderedFrame f;
-  for (int i = 0; i < 8; ++i) {
-    ASSERT_TRUE(renderer.render(pose, rng, &f));
-    frames.push_back(f.image.clone());
-  }
+  ASSERT_NO_FATAL_FAILURE(ros_test::renderHoverFrames(kX, kY, kZ, 7, 8, &frames, &f));
   ASSERT_TRUE(f.pole_in_view);
   const std::array<pole_quad::geometry::ImageLine, 2> truth = f.truth;  // same pose every frame
   ASSERT_TRUE(h.connected(15.0));
@@ -192,12 +166,7 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   const double phase1_s = 2.5, phase2_s = 1.5;
   h.stream(frames, phase1_s);
   // Switch the tracker to the EKF-predicted search (rebuilds the core tracker).
-  dynamic_reconfigure::Reconfigure srv;
-  dynamic_reconfigure::BoolParameter b;
-  b.name = "use_prediction";
-  b.value = true;
-  srv.request.config.bools.push_back(b);
-  ASSERT_TRUE(ros::service::call("/pole_tracker/set_parameters", srv));
+  ASSERT_TRUE(ros_test::setParameter("/pole_tracker", "use_prediction", true));
   // And the controller on: its commands must carry the stamps of the images they come from.
   std_srvs::SetBool enable;
   enable.request.data = true;
@@ -318,8 +287,5 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
 }
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "onboard_tracking_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  return ros_test::runAllTests(argc, argv, "onboard_tracking_test");
 }

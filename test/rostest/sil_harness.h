@@ -22,8 +22,15 @@
 #include <vector>
 
 #include "pole_quad/PoleLines.h"
+#include "ros_test_helpers.h"
 
 namespace sil_test {
+
+// The flight the SIL tests fly: the paper's stand-off, 1.2 m from the pole axis, 1 m high, and
+// the safety radius around that axis the vehicle must stay outside (the controller's
+// min_standoff_m).
+constexpr double kStandoffM = -1.2, kHeightM = 1.0;
+constexpr double kSafetyRadiusM = 0.6;
 
 struct TruthSample {
   double t = 0.0;                    // wall seconds since the harness started
@@ -61,12 +68,7 @@ class SilHarness {
 
   // Waits (wall time) until pred() holds; false on timeout.
   bool waitFor(const std::function<bool()>& pred, double timeout_s) {
-    const double end = now() + timeout_s;
-    while (now() < end && ros::ok()) {
-      if (pred()) return true;
-      ros::WallDuration(0.02).sleep();
-    }
-    return pred();
+    return ros_test::waitFor(timeout_s, pred, 0.02);
   }
   void sleep(double s) { ros::WallDuration(s).sleep(); }
 
@@ -147,16 +149,10 @@ class SilHarness {
     return ok;
   }
 
-  static bool callSetBool(const std::string& name, bool value, double timeout_s = 10.0) {
-    if (!ros::service::waitForService(name, ros::Duration(timeout_s))) return false;
-    std_srvs::SetBool s;
-    s.request.data = value;
-    return ros::service::call(name, s) && s.response.success;
-  }
   // Both switches (the controller's, then the bridge's external control).
   bool enable() {
-    return callSetBool("pole_controller/enable", true) &&
-           callSetBool("mikrokopter/mikrokopter_bridge/enable_external_control", true);
+    return ros_test::callSetBool("pole_controller/enable", true) &&
+           ros_test::callSetBool("mikrokopter/mikrokopter_bridge/enable_external_control", true);
   }
 
   void inject(const std::string& fault) {
@@ -270,18 +266,14 @@ class SilHarness {
 
   void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
     std::lock_guard<std::mutex> l(m_);
-    for (const auto& st : m->status) {
-      auto& kv = diag_[st.name];
-      kv["summary"] = st.message;
-      for (const auto& v : st.values) kv[v.key] = v.value;
-    }
+    ros_test::storeDiagnostics(*m, &diag_, "summary");
   }
 
   ros::NodeHandle nh_;
   ros::WallTime start_;
   ros::AsyncSpinner spinner_{2};
   ros::Subscriber truth_sub_, mode_sub_, lines_sub_, diag_sub_;
-  std::map<std::string, std::map<std::string, std::string>> diag_;
+  ros_test::Diagnostics diag_;
   ros::Publisher setpoint_pub_, fault_pub_;
   std::mutex m_;
   std::vector<TruthSample> truth_;

@@ -5,10 +5,9 @@
 // within 0.3 m of the set-point throughout; the simulator's diagnostics name the fault.
 #include "sil_harness.h"
 
-namespace {
-constexpr double kStandoffM = -1.2, kHeightM = 1.0;
-constexpr double kSafetyRadiusM = 0.6;
-}  // namespace
+using sil_test::kHeightM;
+using sil_test::kSafetyRadiusM;
+using sil_test::kStandoffM;
 
 TEST(SilLostVision, BlankCameraHoldsLevelThenRecovers) {
   sil_test::SilHarness h;

@@ -10,10 +10,9 @@
 
 #include "sil_harness.h"
 
-namespace {
-constexpr double kStandoffM = -1.2, kHeightM = 1.0;
-constexpr double kSafetyRadiusM = 0.6;
-}  // namespace
+using sil_test::kHeightM;
+using sil_test::kSafetyRadiusM;
+using sil_test::kStandoffM;
 
 TEST(SilSerialDrop, WatchdogHandsBackTheBridgeReconnectsAndServoResumesOnlyWhenEnabledAgain) {
   sil_test::SilHarness h;
