@@ -26,7 +26,8 @@
 
 namespace {
 
-constexpr double kStandoffM = -1.2, kHeightM = 1.0;
+using sil_test::kHeightM;
+using sil_test::kStandoffM;
 
 struct FaultSpec {
   std::string fault, clear, diag_status, diag_key;

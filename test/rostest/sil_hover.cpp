@@ -5,10 +5,9 @@
 // closer to the pole than the controller's 0.6 m envelope, the mode servoing throughout.
 #include "sil_harness.h"
 
-namespace {
-constexpr double kStandoffM = -1.2, kHeightM = 1.0;
-constexpr double kSafetyRadiusM = 0.6;  // the controller's min_standoff_m
-}  // namespace
+using sil_test::kHeightM;
+using sil_test::kSafetyRadiusM;
+using sil_test::kStandoffM;
 
 TEST(SilHover, ServoHoldsTheStandoffFor20Seconds) {
   sil_test::SilHarness h;
