@@ -134,7 +134,9 @@ TEST(PoleServo, HeightReferenceFollowsATrapezoidToANewSetpoint) {
     max_step = std::max(max_step, servo.heightReference() - prev);
     EXPECT_LE(servo.heightReference(), 1.0 + 1e-12) << t;
     prev = servo.heightReference();
-    if (i == 100) EXPECT_NEAR(prev, 0.6 + 0.5 * 0.3 * 0.667 * 0.667 + 0.2 * 0.333, 0.01);
+    if (i == 100) {
+      EXPECT_NEAR(prev, 0.6 + 0.5 * 0.3 * 0.667 * 0.667 + 0.2 * 0.333, 0.01);
+    }
   }
   EXPECT_DOUBLE_EQ(servo.heightReference(), 1.0);
   EXPECT_NEAR(max_step, 0.002, 1e-9);  // 0.2 m/s x 10 ms
