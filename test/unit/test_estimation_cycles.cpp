@@ -74,6 +74,8 @@ TEST(HorizontalEstimator, WaitsForImuThenForLinesThenStartsFromThem) {
 
 TEST(HorizontalEstimator, YawIsZeroUnlessAsked) {
   HorizontalEstimator h;
+  // Before any sample: a zero sample, not a read of an empty buffer.
+  EXPECT_EQ(h.latestImu().attitude_rad, Eigen::Vector3d::Zero());
   h.addImu(hoverImu(0.0));
   EXPECT_EQ(h.latestImu().attitude_rad.z(), 0.0);
   estimation::HorizontalCycleParams c;

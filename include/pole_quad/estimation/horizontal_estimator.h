@@ -78,8 +78,8 @@ class HorizontalEstimator {
   const HorizontalEkfParams& ekfParams() const { return ekf_params_; }
   const HorizontalCycleParams& cycleParams() const { return cycle_params_; }
   bool haveImu() const { return have_imu_; }
-  // The newest sample received (yaw already ruled).
-  const ImuSample& latestImu() const { return recent_.back(); }
+  // The newest sample received (yaw already ruled); a zero sample before the first.
+  const ImuSample& latestImu() const { return recent_.empty() ? frame_imu_ : recent_.back(); }
   // The sample the last frame was fused with.
   const ImuSample& frameImu() const { return frame_imu_; }
   const Counters& counters() const { return counters_; }
