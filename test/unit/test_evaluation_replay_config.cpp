@@ -21,9 +21,10 @@ TEST(EvaluationReplayConfig, ReadsThePackageConfig) {
   EXPECT_DOUBLE_EQ(p.ekf.line_alpha_sigma_rad, 0.002);
   EXPECT_DOUBLE_EQ(p.ekf.yaw_sigma_rad, 0.005);
   EXPECT_FALSE(p.ekf.use_tracker_covariance);
-  EXPECT_FALSE(p.use_imu_yaw);  // "false  # ... (the paper: ...)": the comment is dropped
-  EXPECT_TRUE(p.fuse_imu_attitude);
-  EXPECT_DOUBLE_EQ(p.reinit_after_lost_s, 1.0);
+  EXPECT_FALSE(p.cycle.use_imu_yaw);  // "false  # ... (the paper: ...)": the comment is dropped
+  EXPECT_TRUE(p.cycle.fuse_imu_attitude);
+  EXPECT_DOUBLE_EQ(p.cycle.reinit_after_lost_s, 1.0);
+  EXPECT_DOUBLE_EQ(p.cycle.imu_delay_s, 0.0);
   EXPECT_DOUBLE_EQ(p.camera.fx, 270.0);
   EXPECT_EQ(p.camera.width, 320);
   EXPECT_DOUBLE_EQ(p.ekf.camera.v0, 120.0);
@@ -46,6 +47,22 @@ std::string writeConfig(const std::string& name, const std::string& tracker,
 }
 
 }  // namespace
+
+// Every cycle setting of horizontal_ekf.yaml reaches the replay, as the nodelet reads it.
+TEST(EvaluationReplayConfig, TheHorizontalCycleSettingsComeFromTheSameTable) {
+  ev::ReplayParams p;
+  std::string error;
+  const std::string dir =
+      writeConfig("cycle", "", "imu_delay_s: 0.02\nreinit_after_lost_s: 2.5\nuse_imu_yaw: true\n");
+  ASSERT_TRUE(ev::loadReplayConfig(dir, &p, &error)) << error;
+  EXPECT_DOUBLE_EQ(p.cycle.imu_delay_s, 0.02);
+  EXPECT_DOUBLE_EQ(p.cycle.reinit_after_lost_s, 2.5);
+  EXPECT_TRUE(p.cycle.use_imu_yaw);
+  // Out of its declared range [0, 0.2]: refused with the name and the range.
+  const std::string bad = writeConfig("cycle_bad", "", "imu_delay_s: 1.5\n");
+  EXPECT_FALSE(ev::loadReplayConfig(bad, &p, &error));
+  EXPECT_NE(error.find("imu_delay_s"), std::string::npos) << error;
+}
 
 TEST(EvaluationReplayConfig, BadValuesAndMissingFilesAreNamed) {
   ev::ReplayParams p;

@@ -21,10 +21,8 @@ struct ReplayParams {
   vision::VisionParams vision;
   estimation::HorizontalEkfParams ekf;
   estimation::AltitudeKfParams altitude;
-  // The horizontal EKF nodelet's own settings (config/horizontal_ekf.yaml).
-  double reinit_after_lost_s = 1.0;  // vision lost this long: restart from the next lines [s]
-  bool fuse_imu_attitude = true;
-  bool use_imu_yaw = false;  // false: yaw 0 in the line update (the paper's assumption)
+  // The horizontal EKF nodelet's cycle settings (config/horizontal_ekf.yaml): the same table.
+  estimation::HorizontalCycleParams cycle;
 };
 
 // Reads DIR/pole_tracker.yaml, DIR/horizontal_ekf.yaml and DIR/altitude_kf.yaml over the

@@ -5,22 +5,10 @@ namespace evaluation {
 
 namespace est = pole_quad::estimation;
 
-namespace {
-
-est::HorizontalCycleParams cycleParams(const ReplayParams& p) {
-  est::HorizontalCycleParams c;
-  c.reinit_after_lost_s = p.reinit_after_lost_s;
-  c.fuse_imu_attitude = p.fuse_imu_attitude;
-  c.use_imu_yaw = p.use_imu_yaw;
-  return c;
-}
-
-}  // namespace
-
 FlightReplayer::FlightReplayer(const ReplayParams& params)
     : params_(params),
       tracker_(new vision::LineTracker(params.vision, params.camera, params.pole_diameter_m)),
-      horizontal_(params.ekf, cycleParams(params)),
+      horizontal_(params.ekf, params.cycle),
       altitude_(params.altitude) {}
 
 void FlightReplayer::imu(const est::ImuSample& s) {

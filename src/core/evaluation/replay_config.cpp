@@ -33,19 +33,26 @@ bool loadReplayConfig(const std::string& dir, ReplayParams* p, std::string* erro
   // The horizontal EKF: its own camera block and diameter, the tracker's where it has none.
   p->ekf.camera = p->camera;
   p->ekf.pole.diameter_m = p->pole_diameter_m;
-  estimation::HorizontalCycleParams cycle;
-  cycle.use_imu_yaw = p->use_imu_yaw;
-  cycle.fuse_imu_attitude = p->fuse_imu_attitude;
-  cycle.reinit_after_lost_s = p->reinit_after_lost_s;
   if (!params::loadYaml(ekf, ekf_path, estimation::horizontalEkfParamTable(), &p->ekf, error) ||
-      !params::loadYaml(ekf, ekf_path, estimation::horizontalCycleParamTable(), &cycle, error))
+      !params::loadYaml(ekf, ekf_path, estimation::horizontalCycleParamTable(), &p->cycle, error))
     return false;
-  p->use_imu_yaw = cycle.use_imu_yaw;
-  p->fuse_imu_attitude = cycle.fuse_imu_attitude;
-  p->reinit_after_lost_s = cycle.reinit_after_lost_s;
 
-  return params::loadYaml(altitude, altitude_path, estimation::altitudeKfParamTable(), &p->altitude,
-                          error);
+  if (!params::loadYaml(altitude, altitude_path, estimation::altitudeKfParamTable(), &p->altitude,
+                        error))
+    return false;
+
+  // The values the nodelets would refuse to start with are refused here too (the first named).
+  std::vector<std::string> errors = vision::validate(p->vision);
+  for (const std::vector<std::string>& more :
+       {geometry::validate(p->camera), estimation::validate(p->ekf), estimation::validate(p->cycle),
+        estimation::validate(p->altitude)}) {
+    errors.insert(errors.end(), more.begin(), more.end());
+  }
+  if (!errors.empty()) {
+    *error = errors.front();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace evaluation
