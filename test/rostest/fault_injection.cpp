@@ -141,7 +141,10 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
       ASSERT_TRUE(h.enable());
     }
   }
-  const bool recovered = h.waitFor([&] { return atStandoff(h, 0.06); }, f.recover_within_s);
+  // Recovered: the controller servoing the vehicle at the stand-off (the pilot's hover can be
+  // there too while the controller is still idle).
+  const bool recovered =
+      h.waitFor([&] { return h.mode() == "servoing" && atStandoff(h, 0.06); }, f.recover_within_s);
   const double t_end = h.now();
   const sil_test::SilHarness::Score s = h.score(t_fault, t_end);
   // Diagnostics arrive about once a second: the count may show up to a period after the
