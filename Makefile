@@ -110,6 +110,18 @@ sanitize: deps
 	  $(SAN_WS)/run_tests.log $(SAN_WS)/ros_home/log
 	@/usr/bin/python3 $(ROOT)/scripts/test_summary $(SAN_WS)/build/test_results
 
+# The approach campaign (scripts/approach_campaign): N SIL approaches from 2 m to the 1.2 m
+# stand-off through launch/sim.launch, seeds SEED0.. (arrival, stalls, true speed peak, 1 s
+# range-velocity error); table in $(WS)/campaign_approach/campaign.md. Not part of `make test`.
+# CAMPAIGN_JOBS > 1 flies in parallel (each flight takes about a core; default sequential).
+N ?= 20
+SEED0 ?= 1
+CAMPAIGN_JOBS ?= 1
+.PHONY: campaign-approach
+campaign-approach: build
+	$(DEVEL) && /usr/bin/python3 $(ROOT)/scripts/approach_campaign $(WS_ABS) \
+	  $(WS_ABS)/campaign_approach --runs $(N) --seed0 $(SEED0) --jobs $(CAMPAIGN_JOBS)
+
 lint: workspace
 	cd $(WS_ABS)/src && catkin_lint -W2 pole_quad
 
