@@ -67,7 +67,7 @@ bench: build
 
 # The main job: the demo mission in the software-in-the-loop simulator through the real
 # nodelets (launch/demo.launch: servo in from 2 m to 1.2 m, side-step, climb, hand back),
-# recorded and evaluated against the simulated Vicon (scripts/run_demo); then the paper's
+# recorded and evaluated against the simulator's exact truth (scripts/run_demo); then the paper's
 # Fig. 6 and the offline closed-loop hover of Fig. 12 (pole_quad_sim, no ROS master).
 demo: build
 	@mkdir -p $(ROOT)/demo_output

@@ -15,6 +15,8 @@
 #include <std_msgs/String.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <map>
 #include <set>
 #include <string>
@@ -50,28 +52,54 @@ inline std::string bareTopic(const std::string& t) {
 
 namespace detail {
 
+// The N states named in want (FilterState.names), wherever the filter puts them: a filter
+// may carry more (e.g. bias states after the physical ones). A message without names is
+// taken positionally when it holds exactly N states.
 template <int N>
-bool fillState(const FilterState& m, Eigen::Matrix<double, N, 1>* x,
-               Eigen::Matrix<double, N, N>* P) {
-  if (m.state.size() != static_cast<std::size_t>(N) ||
-      m.covariance.size() != static_cast<std::size_t>(N * N))
-    return false;
+bool fillState(const FilterState& m, const std::array<const char*, N>& want,
+               Eigen::Matrix<double, N, 1>* x, Eigen::Matrix<double, N, N>* P) {
+  const std::size_t n = m.state.size();
+  if (m.covariance.size() != n * n) return false;
+  std::array<std::size_t, N> idx;
+  if (m.names.empty()) {
+    if (n != static_cast<std::size_t>(N)) return false;
+    for (int i = 0; i < N; ++i) idx[i] = i;
+  } else {
+    if (m.names.size() != n) return false;
+    for (int i = 0; i < N; ++i) {
+      const auto it = std::find(m.names.begin(), m.names.end(), want[i]);
+      if (it == m.names.end()) return false;
+      idx[i] = static_cast<std::size_t>(it - m.names.begin());
+    }
+  }
   for (int i = 0; i < N; ++i) {
-    (*x)[i] = m.state[i];
-    for (int j = 0; j < N; ++j) (*P)(i, j) = m.covariance[N * i + j];
+    (*x)[i] = m.state[idx[i]];
+    for (int j = 0; j < N; ++j) (*P)(i, j) = m.covariance[n * idx[i] + idx[j]];
   }
   return true;
 }
 
-// A FilterState message as a sample of N states appended to *samples; false when it is not one.
+// A FilterState message as a sample of the states in want appended to *samples; false when
+// it does not hold them.
 template <int N, class Sample>
-bool appendState(const rosbag::MessageInstance& mi, std::vector<Sample>* samples) {
+bool appendState(const rosbag::MessageInstance& mi, const std::array<const char*, N>& want,
+                 std::vector<Sample>* samples) {
   const FilterState::ConstPtr m = mi.instantiate<FilterState>();
   Sample s;
-  if (!m || !fillState<N>(*m, &s.x, &s.P)) return false;
+  if (!m || !fillState<N>(*m, want, &s.x, &s.P)) return false;
   s.t = m->header.stamp.toSec();
   samples->push_back(s);
   return true;
+}
+
+inline const std::array<const char*, 6>& horizontalStateNames() {
+  static const std::array<const char*, 6> n = {"x_m",    "y_m",      "vx_mps",
+                                               "vy_mps", "roll_rad", "pitch_rad"};
+  return n;
+}
+inline const std::array<const char*, 2>& altitudeStateNames() {
+  static const std::array<const char*, 2> n = {"z_m", "vz_mps"};
+  return n;
 }
 
 }  // namespace detail
@@ -160,9 +188,11 @@ inline bool readFlightBag(const std::string& path, const FlightBagTopics& topics
       const std::string topic = bareTopic(mi.getTopic());
       if (!usable.count(topic)) continue;
       if (topic == bareTopic(topics.horizontal)) {
-        if (!detail::appendState<6>(mi, &log->horizontal)) ++refused[topic];
+        if (!detail::appendState<6>(mi, detail::horizontalStateNames(), &log->horizontal))
+          ++refused[topic];
       } else if (topic == bareTopic(topics.altitude)) {
-        if (!detail::appendState<2>(mi, &log->altitude)) ++refused[topic];
+        if (!detail::appendState<2>(mi, detail::altitudeStateNames(), &log->altitude))
+          ++refused[topic];
       } else if (topic == vicon_topic) {
         const geometry_msgs::TransformStamped::ConstPtr m =
             mi.instantiate<geometry_msgs::TransformStamped>();
@@ -234,7 +264,7 @@ inline bool readFlightBag(const std::string& path, const FlightBagTopics& topics
   }
   for (const auto& r : refused) {
     log->notes.push_back("topic " + r.first + ": " + std::to_string(r.second) +
-                         " messages refused (wrong size or frame)");
+                         " messages refused (wrong size, a state name missing, or wrong frame)");
   }
   // Stamps from a different clock than the recording (e.g. sim time recorded on wall time):
   // measure the interval from the first estimate instead.

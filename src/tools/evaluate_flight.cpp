@@ -3,6 +3,11 @@
 //   evaluate_flight BAG... --out DIR [--interval T0 T1] [--vicon-topic T]
 //                   [--vicon-to-pole x,y,z,yaw_deg] [--marker-in-body x,y,z]
 //                   [--latency-ms L] [--max-offset-ms M] [--truth auto|vicon|ground_truth]
+//                   [--free-rotation]
+// --truth auto (default): the simulator's exact truth (sim/ground_truth) when the bag has it,
+// else Vicon. Vicon's world is taken as levelled (z up): only its yaw and translation are
+// fitted, unless --free-rotation (a full 3-D rotation, which absorbs the filter's mean
+// tilt error: for comparison only).
 // The Vicon stamp offset, the Vicon world -> pole transform and the body-to-marker offset are
 // estimated from each flight unless given. --vicon-to-pole: the pole frame (REP-103, z up)
 // in the Vicon world, p_vicon = Rz(yaw) p_pole + (x, y, z) (as sil_simulator's
@@ -67,7 +72,9 @@ int main(int argc, char** argv) {
       "latency-ms", po::value(&latency_ms),
       "Vicon stamp minus estimate stamp [ms] (default: estimated)")(
       "max-offset-ms", po::value(&max_offset_ms), "search range of the offset [ms] (100)")(
-      "truth", po::value(&truth), "auto | vicon | ground_truth (sim/ground_truth)")(
+      "truth", po::value(&truth),
+      "auto (sim/ground_truth when recorded, else Vicon) | vicon | ground_truth")(
+      "free-rotation", "fit a full 3-D Vicon rotation instead of yaw only (comparison)")(
       "bag", po::value(&bags), "bag files");
   po::positional_options_description pos;
   pos.add("bag", -1);
@@ -98,6 +105,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   params.alignment.max_offset_s = max_offset_ms / 1000.0;
+  params.alignment.level_vicon = vm.count("free-rotation") == 0;
   if (vm.count("latency-ms")) {
     if (!std::isfinite(latency_ms)) {
       std::cerr << "evaluate_flight: --latency-ms must be a number\n";

@@ -33,6 +33,7 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_replayer.h"
+#include "pole_quad/evaluation/innovation_whiteness.h"
 #include "ros_adapters/flight_bag.h"
 #include "ros_adapters/ros_conventions.h"
 #include "tools/tool_options.h"
@@ -160,7 +161,9 @@ int main(int argc, char** argv) {
 
   // Outputs are written at the record time of the message that produced them.
   ros::Time now;
+  std::vector<double> nis[2];
   replayer->on_horizontal = [&](const ev::ReplayHorizontal& h) {
+    for (int i = 0; i < 2; ++i) nis[i].push_back(h.line_nis[i]);
     bag_out.write("/estimation/horizontal", now,
                   filterState<6>(h.t, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"},
                                  h.x, h.P, h.updates, h.rejections));
@@ -306,5 +309,16 @@ int main(int argc, char** argv) {
       (unsigned long long)c.horizontal_resets, (unsigned long long)c.init_failures,
       (unsigned long long)c.cycles_without_imu, (unsigned long long)c.altitude_published,
       (unsigned long long)c.altitude_resets);
+  // Innovation whiteness (no truth needed): each edge's NIS, 2 dof.
+  for (int i = 0; i < 2; ++i) {
+    const ev::Whiteness w = ev::innovationWhiteness(nis[i], 2, 10);
+    std::printf(
+        "  %s edge NIS: %d updates, mean %.2f (expect 2), %.1f %% under chi2(2) 99 %%; "
+        "autocorrelation lags 1, 2, 5, 10: %.2f %.2f %.2f %.2f (white: +-%.3f), %d of 10 "
+        "lags outside\n",
+        i == 0 ? "left" : "right", w.samples, w.nis_mean, 100.0 * w.within_band,
+        w.autocorrelation[0], w.autocorrelation[1], w.autocorrelation[4], w.autocorrelation[9],
+        w.band, w.lags_outside);
+  }
   return rc;
 }

@@ -69,8 +69,12 @@ TEST(ReplayRegression, BagsStayWithinTheirTolerances) {
     const std::string interval = " --interval " + std::to_string(static_cast<double>(b["t0"])) +
                                  " " + std::to_string(static_cast<double>(b["t1"]));
     const std::string replayed = work + "/" + name + "_replay.bag";
-    int rc = run(tools + "/evaluate_flight " + replayed + interval + " --out " + work + "/" + name,
-                 &out);
+    // bags/expected_metrics.yaml was measured against Vicon with a free 3-D rotation fit:
+    // compared like with like (the default, the exact truth, judges the filter itself).
+    const std::string judge = " --truth vicon --free-rotation";
+    int rc = run(
+        tools + "/evaluate_flight " + replayed + interval + judge + " --out " + work + "/" + name,
+        &out);
     ASSERT_TRUE(rc == 0 || rc == 2) << out;
     cv::FileStorage fs(work + "/" + name + "/metrics.json",
                        cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
@@ -85,8 +89,8 @@ TEST(ReplayRegression, BagsStayWithinTheirTolerances) {
     }
     // The replay (recorded lines) reproduces the live estimates' Table I.
     if (!retrack) {
-      rc = run(tools + "/evaluate_flight " + bag + interval + " --out " + work + "/" + name +
-                   "_recorded",
+      rc = run(tools + "/evaluate_flight " + bag + interval + judge + " --out " + work + "/" +
+                   name + "_recorded",
                &out);
       ASSERT_TRUE(rc == 0 || rc == 2) << out;
       cv::FileStorage rec(work + "/" + name + "_recorded/metrics.json",

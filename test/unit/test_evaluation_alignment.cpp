@@ -69,7 +69,7 @@ TEST(EvaluationAlignment, RecoversLatencyTransformAndMarkerOffset) {
   const ev::FlightEvaluation e = ev::evaluateFlight(log, p);
   ASSERT_EQ(e.truth_source, "vicon");
   ASSERT_TRUE(e.alignment.ok) << e.alignment.message;
-  EXPECT_EQ(e.alignment.rotation_method, "umeyama");
+  EXPECT_EQ(e.alignment.rotation_method, "yaw_positions");
   EXPECT_NEAR(e.alignment.time_offset_s, c.vicon_latency_s, 0.001);  // within 1 ms
   EXPECT_LT(angleBetween(e.alignment.rotation, syn::worldFromVicon(c)), 0.2 * M_PI / 180.0);
   // Translation and marker offset share the 1 cm position noise through the attitude
@@ -97,10 +97,86 @@ TEST(EvaluationAlignment, HoverUsesTheAttitudeForTheRotation) {
   c.motion_scale = 0.02;  // +-6 mm in x: Umeyama's rotation would be noise
   const ev::FlightEvaluation e = ev::evaluateFlight(syn::make(c), ev::EvaluationParams());
   ASSERT_TRUE(e.alignment.ok) << e.alignment.message;
-  EXPECT_EQ(e.alignment.rotation_method, "attitude");
+  EXPECT_EQ(e.alignment.rotation_method, "yaw_attitude");
   // The attitude noise (0.01 rad per sample) averages down over 3000 samples.
   EXPECT_LT(angleBetween(e.alignment.rotation, syn::worldFromVicon(c)), 0.1 * M_PI / 180.0);
   EXPECT_NEAR(e.estimation.rms[ev::kX], 0.01, 0.0015);
+}
+
+TEST(EvaluationAlignment, FreeRotationIsStillAvailable) {
+  syn::Config c;
+  c.attitude_amplitude_rad = 0.4;
+  ev::EvaluationParams p;
+  p.alignment.level_vicon = false;
+  const ev::FlightEvaluation e = ev::evaluateFlight(syn::make(c), p);
+  ASSERT_TRUE(e.alignment.ok) << e.alignment.message;
+  EXPECT_EQ(e.alignment.rotation_method, "umeyama");
+  EXPECT_LT(angleBetween(e.alignment.rotation, syn::worldFromVicon(c)), 0.2 * M_PI / 180.0);
+  c.motion_scale = 0.02;
+  const ev::FlightEvaluation h = ev::evaluateFlight(syn::make(c), p);
+  EXPECT_EQ(h.alignment.rotation_method, "attitude");
+  EXPECT_LT(angleBetween(h.alignment.rotation, syn::worldFromVicon(c)), 0.1 * M_PI / 180.0);
+}
+
+// A constant pitch error of the filter (0.6 deg, the demo's) in a hover: a free rotation
+// fitted to the attitudes tilts the truth by it and reports none; the levelled Vicon world
+// (gravity fixes the tilt, only the yaw is fitted) reports it.
+TEST(EvaluationAlignment, LevelViconKeepsTheFiltersMeanAttitudeError) {
+  syn::Config c;
+  c.motion_scale = 0.02;
+  c.pitch_bias_rad = 0.6 * M_PI / 180.0;
+  const ev::FlightLog log = syn::make(c);
+  const ev::FlightEvaluation level = ev::evaluateFlight(log, ev::EvaluationParams());
+  ASSERT_TRUE(level.alignment.ok) << level.alignment.message;
+  EXPECT_NEAR(level.estimation.bias[ev::kPitch], c.pitch_bias_rad, 0.0005);
+  EXPECT_LT(angleBetween(level.alignment.rotation, syn::worldFromVicon(c)), 0.05 * M_PI / 180.0);
+  // 0.6 deg against 0.57 deg of noise: part of the samples leave 3 sigma.
+  EXPECT_LT(level.estimation.within_3sigma[ev::kPitch], 0.99);
+  ev::EvaluationParams free_p;
+  free_p.alignment.level_vicon = false;
+  const ev::FlightEvaluation free_e = ev::evaluateFlight(log, free_p);
+  ASSERT_TRUE(free_e.alignment.ok);
+  EXPECT_LT(std::abs(free_e.estimation.bias[ev::kPitch]), 0.1 * c.pitch_bias_rad);
+}
+
+// The simulator's exact truth is the default when the log has it; Vicon's noise enters the
+// consistency figures only when Vicon is the truth.
+TEST(EvaluationFlight, ExactTruthByDefaultAndViconNoiseInTheNees) {
+  syn::Config c;
+  c.ground_truth = true;
+  // Estimates as precise as Vicon: its noise is half of the error.
+  c.position_sigma_m = 0.0005;
+  c.velocity_sigma_mps = 0.005;
+  c.attitude_amplitude_rad = 0.4;
+  c.marker_offset_m.setZero();
+  // Vicon samples at the estimates' instants: an interpolated one would carry less noise.
+  c.vicon_phase = 0.0;
+  c.vicon_latency_s = 0.0;
+  const ev::FlightLog log = syn::make(c);
+  const ev::FlightEvaluation gt = ev::evaluateFlight(log, ev::EvaluationParams());
+  EXPECT_EQ(gt.truth_source, "ground_truth");
+  EXPECT_EQ(gt.truth_sigma.norm(), 0.0);
+  EXPECT_NEAR(gt.consistency.horizontal_nees_mean, 6.0, 0.5);
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(gt.estimation.nees[i], 1.0, 0.12) << i;
+
+  ev::EvaluationParams p;
+  p.truth = ev::TruthSource::kVicon;
+  p.vicon_attitude_sigma_rad = 0.0;  // the synthetic Vicon's orientation is exact
+  p.alignment.estimate_marker_offset = false;
+  p.alignment.estimate_offset = false;
+  const ev::FlightEvaluation vi = ev::evaluateFlight(log, p);
+  ASSERT_EQ(vi.truth_source, "vicon");
+  // Slope over +-5 samples at 100 Hz: 0.5 mm / sqrt(0.011 s^2) = 4.8 mm/s.
+  EXPECT_NEAR(vi.truth_sigma[ev::kVx], 0.0005 / std::sqrt(0.011), 1e-5);
+  EXPECT_NEAR(vi.truth_sigma[ev::kX], 0.0005, 1e-12);
+  EXPECT_NEAR(vi.consistency.horizontal_nees_mean, 6.0, 0.7);
+  EXPECT_NEAR(vi.estimation.nees[ev::kX], 1.0, 0.15);
+  EXPECT_NEAR(vi.estimation.nees[ev::kVx], 1.0, 0.15);
+  // Without it the same flight looks inconsistent: x, y, vx, vy errors twice their variance.
+  p.vicon_position_sigma_m = 0.0;
+  const ev::FlightEvaluation bare = ev::evaluateFlight(log, p);
+  EXPECT_GT(bare.consistency.horizontal_nees_mean, 8.5);
+  EXPECT_GT(bare.estimation.nees[ev::kX], 1.6);
 }
 
 TEST(EvaluationAlignment, GivenTransformAndOffsetAreUsed) {

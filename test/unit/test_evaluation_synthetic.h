@@ -29,6 +29,9 @@ struct Config {
   double attitude_amplitude_rad = 0.15;
   double position_sigma_m = 0.01, velocity_sigma_mps = 0.02, attitude_sigma_rad = 0.01;
   double vicon_sigma_m = 0.0005;
+  double pitch_bias_rad = 0.0;  // a constant error of the estimated pitch
+  bool ground_truth = false;    // also the simulator's exact truth (sim/ground_truth)
+  double vicon_phase = 0.55;  // Vicon sample k at (k + phase) / rate: its clock is not the camera's
   unsigned seed = 7;
 };
 
@@ -78,7 +81,8 @@ inline FlightLog make(const Config& c) {
     h.t = c.start_s + t;
     h.x << tr.p.x() + c.position_sigma_m * n01(rng), tr.p.y() + c.position_sigma_m * n01(rng),
         tr.v.x() + c.velocity_sigma_mps * n01(rng), tr.v.y() + c.velocity_sigma_mps * n01(rng),
-        tr.roll + c.attitude_sigma_rad * n01(rng), tr.pitch + c.attitude_sigma_rad * n01(rng);
+        tr.roll + c.attitude_sigma_rad * n01(rng),
+        tr.pitch + c.pitch_bias_rad + c.attitude_sigma_rad * n01(rng);
     Eigen::Matrix<double, 6, 1> d;
     d << c.position_sigma_m, c.position_sigma_m, c.velocity_sigma_mps, c.velocity_sigma_mps,
         c.attitude_sigma_rad, c.attitude_sigma_rad;
@@ -105,7 +109,7 @@ inline FlightLog make(const Config& c) {
   const Eigen::Vector3d T = worldTranslation(c);
   const int nv = static_cast<int>(c.duration_s * c.vicon_rate_hz);
   for (int k = 0; k < nv; ++k) {
-    const double t = (k + 0.55) / c.vicon_rate_hz;  // Vicon's clock is not the camera's
+    const double t = (k + c.vicon_phase) / c.vicon_rate_hz;
     const Truth tr = truthAt(c, t);
     const Eigen::Matrix3d wrb = geometry::worldFromBody(tr.roll, tr.pitch, 0.0);
     const Eigen::Matrix3d M = R.transpose() * wrb * geometry::paperToRep();  // marker = FLU
@@ -115,6 +119,19 @@ inline FlightLog make(const Config& c) {
     v.position_m += c.vicon_sigma_m * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
     v.orientation = Eigen::Quaterniond(M);
     log.vicon.push_back(v);
+  }
+  if (c.ground_truth) {
+    for (int k = 0; k < nv; ++k) {
+      const double t = (k + 0.25) / c.vicon_rate_hz;
+      const Truth tr = truthAt(c, t);
+      TruthSample g;
+      g.t = c.start_s + t;
+      g.position_m = tr.p;
+      g.velocity_mps = tr.v;
+      g.roll_rad = tr.roll;
+      g.pitch_rad = tr.pitch;
+      log.ground_truth.push_back(g);
+    }
   }
   SetpointSample sp;
   sp.t = c.start_s;

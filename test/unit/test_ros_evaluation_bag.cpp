@@ -29,6 +29,9 @@ namespace {
 
 struct BagOptions {
   bool vicon = true, altitude = true, ground_truth = true;
+  // The horizontal state named, with two bias states after the six physical ones (an EKF
+  // that estimates the attitude bias); the first message lacks "pitch_rad" (refused).
+  bool bias_states = false;
 };
 
 void writeBag(const std::string& path, const syn::Config& c, const BagOptions& o) {
@@ -49,8 +52,21 @@ void writeBag(const std::string& path, const syn::Config& c, const BagOptions& o
     m.header.stamp = ros::Time(h.t);
     m.header.frame_id = "pole_ned";
     m.state.assign(h.x.data(), h.x.data() + 6);
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) m.covariance.push_back(h.P(i, j));
+    if (o.bias_states) {
+      m.names = {"x_m",      "y_m",       "vx_mps",        "vy_mps",
+                 "roll_rad", "pitch_rad", "roll_bias_rad", "pitch_bias_rad"};
+      if (&h == &log.horizontal.front()) m.names[5] = "pitch";
+      m.state.push_back(0.3);
+      m.state.push_back(-0.2);
+      Eigen::Matrix<double, 8, 8> P8 = Eigen::Matrix<double, 8, 8>::Identity() * 0.01;
+      P8.topLeftCorner<6, 6>() = h.P;
+      P8(0, 6) = P8(6, 0) = 1e-5;  // a cross term that must not leak into the 6x6 block
+      for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j) m.covariance.push_back(P8(i, j));
+    } else {
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) m.covariance.push_back(h.P(i, j));
+    }
     bag.write("/estimation/horizontal", m.header.stamp, m);
     pole_quad::PoleLines l;
     l.header.stamp = m.header.stamp;
@@ -132,6 +148,9 @@ class EvaluateFlightBag : public ::testing::Test {
     no_vicon.vicon = false;
     no_vicon.ground_truth = false;
     writeBag(dir_ + "/no_vicon.bag", c, no_vicon);
+    BagOptions biased;
+    biased.bias_states = true;
+    writeBag(dir_ + "/biased.bag", c, biased);
   }
   static std::string dir_;
 };
@@ -166,7 +185,7 @@ TEST_F(EvaluateFlightBag, ReaderConvertsFramesAndFindsTheViconTopic) {
 TEST_F(EvaluateFlightBag, ToolRecoversTheLatencyAndWritesTables) {
   std::string out;
   const std::string res = dir_ + "/out_full";
-  const int rc = run(dir_ + "/full.bag --out " + res, &out);
+  const int rc = run(dir_ + "/full.bag --truth vicon --out " + res, &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("Table I"), std::string::npos);
   cv::FileStorage fs(res + "/metrics.json", cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
@@ -181,6 +200,49 @@ TEST_F(EvaluateFlightBag, ToolRecoversTheLatencyAndWritesTables) {
   EXPECT_GT(static_cast<int>(f["table2"]["samples"]), 1900);
   std::ifstream png(res + "/fig12_0_full.png");
   EXPECT_TRUE(png.good());
+}
+
+TEST_F(EvaluateFlightBag, ToolDefaultsToTheExactTruth) {
+  std::string out;
+  const std::string res = dir_ + "/out_default";
+  ASSERT_EQ(run(dir_ + "/full.bag --out " + res, &out), 0) << out;
+  EXPECT_NE(out.find("full = ground_truth"), std::string::npos) << out;
+  cv::FileStorage fs(res + "/metrics.json", cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
+  const cv::FileNode f = fs["flights"][0];
+  EXPECT_EQ(static_cast<std::string>(f["truth_source"]), "ground_truth");
+  EXPECT_EQ(static_cast<double>(f["truth_noise"]["vx"]), 0.0);
+  EXPECT_NEAR(static_cast<double>(f["table1"]["x"]), 0.01, 0.0015);
+  EXPECT_NEAR(static_cast<double>(f["nees_per_state"]["x"]), 1.0, 0.1);
+  // With Vicon as the truth its noise is part of the consistency figures.
+  const std::string vi = dir_ + "/out_vicon_noise";
+  ASSERT_EQ(run(dir_ + "/full.bag --truth vicon --out " + vi, &out), 0) << out;
+  cv::FileStorage fv(vi + "/metrics.json", cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
+  EXPECT_NEAR(static_cast<double>(fv["flights"][0]["truth_noise"]["x"]), 0.0005, 1e-9);
+  EXPECT_NEAR(static_cast<double>(fv["flights"][0]["truth_noise"]["pitch"]), 0.1, 1e-9);  // deg
+}
+
+TEST_F(EvaluateFlightBag, StatesAreSelectedByName) {
+  ev::FlightLog plain, biased;
+  std::string error;
+  ASSERT_TRUE(pole_quad::tools::readFlightBag(dir_ + "/full.bag",
+                                              pole_quad::tools::FlightBagTopics(), &plain, &error))
+      << error;
+  ASSERT_TRUE(pole_quad::tools::readFlightBag(dir_ + "/biased.bag",
+                                              pole_quad::tools::FlightBagTopics(), &biased, &error))
+      << error;
+  // The first message of biased.bag lacks "pitch_rad": refused and named.
+  ASSERT_EQ(biased.horizontal.size() + 1, plain.horizontal.size());
+  bool named = false;
+  for (const auto& n : biased.notes)
+    named |= n.find("estimation/horizontal: 1 messages refused") != std::string::npos;
+  EXPECT_TRUE(named);
+  for (std::size_t k : {std::size_t(0), std::size_t(500), biased.horizontal.size() - 1}) {
+    EXPECT_EQ(biased.horizontal[k].t, plain.horizontal[k + 1].t);
+    EXPECT_EQ((biased.horizontal[k].x - plain.horizontal[k + 1].x).norm(), 0.0) << k;
+    EXPECT_EQ((biased.horizontal[k].P - plain.horizontal[k + 1].P).norm(), 0.0) << k;
+  }
+  const ev::FlightEvaluation e = ev::evaluateFlight(biased, ev::EvaluationParams());
+  EXPECT_NEAR(e.consistency.horizontal_nees_mean, 6.0, 0.6);
 }
 
 TEST_F(EvaluateFlightBag, GivenTransformAndGroundTruthAgree) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 
 namespace pole_quad {
 namespace evaluation {
@@ -20,15 +21,22 @@ struct AlignmentParams {
   enum class OffsetFrom { kAttitude, kPosition };
   OffsetFrom offset_from = OffsetFrom::kAttitude;
   double fixed_offset_s = 0.0;  // [s]
-  // Vicon world -> paper W (z down): estimated by Umeyama (no scale) unless given.
+  // Vicon world -> paper W (z down): estimated unless given.
   bool estimate_transform = true;
+  // Vicon's world is levelled to gravity at its calibration (z up), as the pole frame is:
+  // W R vicon = S Rz(yaw), only the yaw (and the translation) estimated. A free 3-D rotation
+  // (false) fitted to the filter's own positions or attitudes tilts the "truth" by the
+  // filter's mean attitude error (0.6 deg in pitch on the demo) and so hides it.
+  bool level_vicon = true;
   Eigen::Matrix3d fixed_rotation = Eigen::Matrix3d::Identity();   // W R vicon
   Eigen::Vector3d fixed_translation_m = Eigen::Vector3d::Zero();  // [m]
-  // How the rotation W R vicon is estimated. kPositions: Umeyama on the trajectory (needs
-  // motion in two directions); kAttitude: the mean of the rotations the estimated roll and
-  // pitch (yaw 0, the paper's vehicle facing the pole) imply with Vicon's orientation, which
-  // works in a hover; kAuto: kPositions when the trajectory's second-largest extent (RMS
-  // about its mean) exceeds min_extent_for_positions_m, else kAttitude.
+  // How the rotation W R vicon is estimated. kPositions: from the trajectory (level_vicon:
+  // the yaw of a 2-D Procrustes fit of the horizontal positions; else Umeyama; needs motion
+  // in two directions); kAttitude: the mean of the rotations the estimated roll and pitch
+  // (yaw 0, the paper's vehicle facing the pole) imply with Vicon's orientation (level_vicon:
+  // only its yaw), which works in a hover; kAuto: kPositions when the trajectory's
+  // second-largest extent (RMS about its mean) exceeds min_extent_for_positions_m, else
+  // kAttitude.
   enum class RotationMethod { kAuto, kPositions, kAttitude };
   RotationMethod rotation_method = RotationMethod::kAuto;
   double min_extent_for_positions_m = 0.1;  // [m]
@@ -45,7 +53,7 @@ struct AlignmentParams {
 
 // What the estimates are judged against.
 enum class TruthSource {
-  kAuto,         // Vicon when the log has it, else the simulator's exact truth
+  kAuto,         // the simulator's exact truth when the log has it, else Vicon
   kVicon,        // Vicon, aligned in time and space (the paper's procedure)
   kGroundTruth,  // the simulator's sim/ground_truth (already in W, no alignment)
 };
@@ -66,6 +74,11 @@ struct EvaluationParams {
   // NEES band: fraction of samples whose NEES is below the chi-square quantile at this
   // probability (0.9973 = the 3-sigma equivalent).
   double nees_probability = 0.9973;
+  // Vicon's own noise (the simulator's vicon/position_sigma_m, rotation_sigma_deg), added to
+  // the filter's covariance in the consistency figures (NEES, inside 3 sigma) when Vicon is
+  // the truth; its velocity's follows from the slope window. The exact truth adds none.
+  double vicon_position_sigma_m = 0.0005;              // [m]
+  double vicon_attitude_sigma_rad = 0.1 * M_PI / 180;  // [rad]
 };
 
 }  // namespace evaluation

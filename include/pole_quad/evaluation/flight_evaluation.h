@@ -34,9 +34,11 @@ struct TraceSample {
 };
 
 struct EstimationTable {
-  StateVector rms = StateVector::Constant(std::nan(""));            // Table I [m, m/s, rad]
-  StateVector bias = StateVector::Constant(std::nan(""));           // mean error (estimate - truth)
+  StateVector rms = StateVector::Constant(std::nan(""));   // Table I [m, m/s, rad]
+  StateVector bias = StateVector::Constant(std::nan(""));  // mean error (estimate - truth)
+  // Against sigma^2 plus the truth's own noise (FlightEvaluation::truth_sigma).
   StateVector within_3sigma = StateVector::Constant(std::nan(""));  // fraction [0..1]
+  StateVector nees = StateVector::Constant(std::nan(""));  // mean of e^2 / sigma^2 (expect 1)
   Eigen::Matrix<int, 8, 1> samples = Eigen::Matrix<int, 8, 1>::Zero();
 };
 
@@ -49,6 +51,7 @@ struct ControlTable {
 };
 
 struct Consistency {
+  // Over the six physical states (x, y, vx, vy, roll, pitch), with the truth's noise added.
   double horizontal_nees_mean = std::nan("");    // expected 6 for a consistent filter
   double altitude_nees_mean = std::nan("");      // expected 2
   double horizontal_within_band = std::nan("");  // fraction under the chi-square quantile
@@ -63,8 +66,11 @@ struct TrackerSummary {
 
 struct FlightEvaluation {
   std::string name;
-  std::string truth_source;                             // "vicon", "ground_truth" or "" (none)
-  ViconAlignment alignment;                             // when truth_source == "vicon"
+  std::string truth_source;  // "vicon", "ground_truth" or "" (none)
+  ViconAlignment alignment;  // when truth_source == "vicon"
+  // The truth's own noise per state (Vicon's; zero for the exact truth), part of the
+  // consistency figures' covariance.
+  StateVector truth_sigma = StateVector::Zero();
   double interval_start_s = 0.0, interval_end_s = 0.0;  // seconds from the start
   EstimationTable estimation;
   ControlTable control;

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -34,6 +36,9 @@ struct ReplayHorizontal {
   estimation::HorizontalEkf::State x;
   estimation::HorizontalEkf::Covariance P;
   std::uint64_t updates = 0, rejections = 0;  // line updates, as FilterState counts them
+  // NIS (2 dof) of this cycle's left and right edge updates; NaN where the edge was not
+  // fused (missing, gated, a start from the lines). For innovationWhiteness().
+  std::array<double, 2> line_nis = {std::nan(""), std::nan("")};
 };
 
 struct ReplayAltitude {

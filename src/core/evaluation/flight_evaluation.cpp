@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "pole_quad/estimation/chi_square.h"
 
@@ -53,16 +54,22 @@ bool altitudeAt(const std::vector<AltitudeSample>& alt, const std::vector<double
   return true;
 }
 
+// truth_var: the truth's own noise variance per state, added to the filter's in the
+// consistency figures (Vicon's; zero for the exact truth).
 struct Accumulator {
   StateVector sq = StateVector::Zero(), sum = StateVector::Zero(), in3 = StateVector::Zero();
+  StateVector nees = StateVector::Zero();
   Eigen::Matrix<int, 8, 1> n = Eigen::Matrix<int, 8, 1>::Zero();
+  StateVector truth_var = StateVector::Zero();
   void add(const TraceSample& s, int first, int count) {
     for (int i = first; i < first + count; ++i) {
       const double e = s.estimate[i] - s.truth[i];
       if (!std::isfinite(e)) continue;
+      const double var = s.sigma[i] * s.sigma[i] + truth_var[i];
       sq[i] += e * e;
       sum[i] += e;
-      if (std::abs(e) <= 3.0 * s.sigma[i]) in3[i] += 1.0;
+      if (e * e <= 9.0 * var) in3[i] += 1.0;
+      nees[i] += var > 0.0 ? e * e / var : std::numeric_limits<double>::infinity();
       ++n[i];
     }
   }
@@ -176,8 +183,8 @@ FlightEvaluation evaluateFlight(const FlightLog& log, const EvaluationParams& p)
   bool use_vicon = false, use_gt = false;
   switch (p.truth) {
     case TruthSource::kAuto:
-      use_vicon = have_vicon;
-      use_gt = !have_vicon && have_gt;
+      use_gt = have_gt;
+      use_vicon = !have_gt && have_vicon;
       break;
     case TruthSource::kVicon:
       use_vicon = have_vicon;
@@ -186,11 +193,14 @@ FlightEvaluation evaluateFlight(const FlightLog& log, const EvaluationParams& p)
       use_gt = have_gt;
       break;
   }
-  if (p.truth != TruthSource::kGroundTruth && !have_vicon) {
+  if (p.truth == TruthSource::kVicon && !have_vicon) {
     ev.problems.push_back(
         "no Vicon ground truth: Table I, the consistency figures and the alignment are not "
-        "evaluated" +
-        std::string(use_gt ? " against Vicon (the simulator's ground truth is used instead)" : ""));
+        "evaluated");
+  } else if (p.truth == TruthSource::kAuto && !have_vicon && !have_gt) {
+    ev.problems.push_back(
+        "no Vicon ground truth: Table I, the consistency figures and the alignment are not "
+        "evaluated");
   }
   if (p.truth == TruthSource::kGroundTruth && !have_gt) {
     ev.problems.push_back("no simulator ground truth (sim/ground_truth) in the log");
@@ -219,6 +229,19 @@ FlightEvaluation evaluateFlight(const FlightLog& log, const EvaluationParams& p)
     truth = log.ground_truth;
     ev.truth_source = "ground_truth";
   }
+  // Vicon's noise: positions and attitude as given; the velocity is the least-squares slope
+  // over +-k samples of spacing dt, whose noise is sigma_p / sqrt(sum of (t_j - t_mean)^2).
+  if (ev.truth_source == "vicon") {
+    const double dt = medianSpacing(stampsOf(vicon));
+    const int k =
+        dt > 0.0 ? std::max(1, static_cast<int>(std::lround(p.velocity_half_window_s / dt))) : 1;
+    const double stt = dt * dt * k * (k + 1.0) * (2.0 * k + 1.0) / 3.0;
+    const double sp = p.vicon_position_sigma_m, sa = p.vicon_attitude_sigma_rad;
+    const double sv = stt > 0.0 ? sp / std::sqrt(stt) : 0.0;
+    ev.truth_sigma << sp, sp, sp, sv, sv, sv, sa, sa;
+  } else {
+    ev.truth_sigma.setZero();
+  }
   const std::vector<double> tr_t = stampsOf(truth);
   const double tr_span = gapThreshold(tr_t, p.gap_factor, p.gap_min_s);
 
@@ -234,6 +257,7 @@ FlightEvaluation evaluateFlight(const FlightLog& log, const EvaluationParams& p)
 
   // Horizontal filter: x, y, vx, vy, roll, pitch at its own stamps.
   Accumulator acc;
+  acc.truth_var = ev.truth_sigma.cwiseAbs2();
   const double q_h = estimation::chiSquareQuantile(p.nees_probability, 6);
   const double q_a = estimation::chiSquareQuantile(p.nees_probability, 2);
   double nees_h = 0.0, nees_a = 0.0, band_h = 0.0, band_a = 0.0;
@@ -281,7 +305,9 @@ FlightEvaluation evaluateFlight(const FlightLog& log, const EvaluationParams& p)
       if (g.velocity_valid) {
         Eigen::Matrix<double, 6, 1> e;
         for (int i = 0; i < 6; ++i) e[i] = s.estimate[idx[i]] - s.truth[idx[i]];
-        const double nees = e.dot(h.P.ldlt().solve(e));
+        Eigen::Matrix<double, 6, 6> pt = h.P;
+        for (int i = 0; i < 6; ++i) pt(i, i) += acc.truth_var[idx[i]];
+        const double nees = e.dot(pt.ldlt().solve(e));
         if (std::isfinite(nees)) {
           nees_h += nees;
           band_h += nees <= q_h ? 1.0 : 0.0;
@@ -327,7 +353,10 @@ FlightEvaluation evaluateFlight(const FlightLog& log, const EvaluationParams& p)
       acc.add(s, kVz, 1);
       if (g.velocity_valid) {
         const Eigen::Vector2d e(s.estimate[kZ] - s.truth[kZ], s.estimate[kVz] - s.truth[kVz]);
-        const double nees = e.dot(al.P.ldlt().solve(e));
+        const Eigen::Matrix2d pt =
+            al.P +
+            Eigen::Vector2d(acc.truth_var[kZ], acc.truth_var[kVz]).asDiagonal().toDenseMatrix();
+        const double nees = e.dot(pt.ldlt().solve(e));
         if (std::isfinite(nees)) {
           nees_a += nees;
           band_a += nees <= q_a ? 1.0 : 0.0;
@@ -346,6 +375,7 @@ FlightEvaluation evaluateFlight(const FlightLog& log, const EvaluationParams& p)
     ev.estimation.rms[i] = std::sqrt(acc.sq[i] / n);
     ev.estimation.bias[i] = acc.sum[i] / n;
     ev.estimation.within_3sigma[i] = acc.in3[i] / n;
+    ev.estimation.nees[i] = acc.nees[i] / n;
   }
   if (ev.consistency.horizontal_samples > 0) {
     ev.consistency.horizontal_nees_mean = nees_h / ev.consistency.horizontal_samples;

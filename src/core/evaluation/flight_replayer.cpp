@@ -58,6 +58,10 @@ void FlightReplayer::horizontalCycle(const est::LineMeasurement& z, bool have_li
   h.P = ekf.covariance();
   h.updates = ekf.lineCounters().count(est::Outcome::kAccepted);
   h.rejections = ekf.lineCounters().rejected();
+  if (r.outcome == est::HorizontalEstimator::FrameOutcome::kStepped && !r.cycle.reinitialized) {
+    for (int i = 0; i < 2; ++i)
+      if (r.cycle.lines[i] == est::Outcome::kAccepted) h.line_nis[i] = ekf.lastLineNis()[i];
+  }
   on_horizontal(h);
 }
 

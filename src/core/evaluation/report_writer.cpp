@@ -72,6 +72,15 @@ std::vector<ReportRow> reportRows(const std::vector<FlightEvaluation>& f) {
     add("within_3sigma", names[i], "fraction",
         [=](const FlightEvaluation& e) { return e.estimation.within_3sigma[i]; });
   }
+  for (int i = 0; i < 8; ++i) {
+    add("nees_per_state", names[i], "(expect 1)",
+        [=](const FlightEvaluation& e) { return e.estimation.nees[i]; });
+  }
+  for (int i = 0; i < 8; ++i) {
+    const double k = i >= 6 ? kDeg : 1.0;
+    add("truth_noise", names[i], units[i],
+        [=](const FlightEvaluation& e) { return k * e.truth_sigma[i]; });
+  }
   for (int i = 0; i < 6; ++i) {
     add("table2", names[i], units[i], [=](const FlightEvaluation& e) { return e.control.rms[i]; });
   }
@@ -152,12 +161,19 @@ std::string markdownReport(const std::vector<FlightEvaluation>& f) {
   o << "# Flight evaluation\n\n";
   o << "Truth:";
   for (const auto& e : f)
-    o << " " << e.name << " = " << (e.truth_source.empty() ? "none" : e.truth_source) << ";";
-  o << "\n";
+    o << " " << e.name << " = " << (e.truth_source.empty() ? "none" : e.truth_source)
+      << (e.truth_source == "vicon" && e.alignment.ok ? " (" + e.alignment.rotation_method + ")"
+                                                      : std::string())
+      << ";";
+  o << "\n\nThe consistency figures use the filter's covariance plus the truth's own noise "
+       "(\"Truth noise\"; zero for the simulator's exact truth); the horizontal NEES is over "
+       "x, y, vx, vy, roll, pitch.\n";
   section("table1", "Table I: estimation RMS error", 4);
   section("bias", "Mean estimation error (estimate - truth)", 4);
   section("within_3sigma", "Fraction of estimates inside 3 sigma", 3);
   section("consistency", "Filter consistency (NEES)", 3);
+  section("nees_per_state", "Normalised squared error per state", 2);
+  section("truth_noise", "Truth noise (1 sigma) in the consistency figures", 4);
   section("table2", "Table II: control RMS error (truth - set-point)", 4);
   o << "\nTable II: positions against control/setpoint; vx, vy against ";
   o << (f.empty() ? std::string("-") : f.front().control.velocity_reference);

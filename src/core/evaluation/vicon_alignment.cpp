@@ -26,6 +26,12 @@ Eigen::Matrix3d projectToRotation(const Eigen::Matrix3d& m) {
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
+// W R vicon for a levelled Vicon world (z up) whose x axis is at yaw in the pole frame's:
+// S Rz(yaw).
+Eigen::Matrix3d levelRotation(double yaw) {
+  return fluFromFrd() * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
 struct Pairs {
   std::vector<Eigen::Vector3d> p;   // estimate positions in W
   std::vector<Eigen::Vector3d> m;   // marker positions
@@ -74,7 +80,25 @@ Fit fitPairs(const Pairs& pr, const AlignmentParams& ap, bool use_positions) {
   const int iterations = std::max(1, ap.refit_iterations);
   for (int it = 0; it < iterations; ++it) {
     if (ap.estimate_transform) {
-      if (use_positions) {
+      if (use_positions && ap.level_vicon) {
+        // S p = Rz(yaw) src + S T: the yaw of the horizontal components' 2-D Procrustes fit.
+        const Eigen::Matrix3d s = fluFromFrd();
+        Eigen::Vector3d ms = Eigen::Vector3d::Zero(), md = Eigen::Vector3d::Zero();
+        for (std::size_t i = 0; i < n; ++i) {
+          ms += pr.m[i] + pr.M[i] * f.o;
+          md += s * pr.p[i];
+        }
+        ms /= static_cast<double>(n);
+        md /= static_cast<double>(n);
+        double sc = 0.0, ss = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          const Eigen::Vector3d a = pr.m[i] + pr.M[i] * f.o - ms, b = s * pr.p[i] - md;
+          sc += a.x() * b.x() + a.y() * b.y();
+          ss += a.x() * b.y() - a.y() * b.x();
+        }
+        f.R = levelRotation(std::atan2(ss, sc));
+        f.T = s * md - f.R * ms;
+      } else if (use_positions) {
         Eigen::Matrix3Xd src(3, n), dst(3, n);
         for (std::size_t i = 0; i < n; ++i) {
           src.col(i) = pr.m[i] + pr.M[i] * f.o;
@@ -88,7 +112,13 @@ Fit fitPairs(const Pairs& pr, const AlignmentParams& ap, bool use_positions) {
         Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
         for (std::size_t i = 0; i < n; ++i)
           sum += pr.B[i] * fluFromFrd().transpose() * pr.M[i].transpose();
-        f.R = projectToRotation(sum);
+        if (ap.level_vicon) {
+          // The yaw maximising trace(R^T sum) over R = S Rz(yaw).
+          const Eigen::Matrix3d c = fluFromFrd().transpose() * sum;
+          f.R = levelRotation(std::atan2(c(1, 0) - c(0, 1), c(0, 0) + c(1, 1)));
+        } else {
+          f.R = projectToRotation(sum);
+        }
       }
     }
     // Linear least squares in the translation (when estimated) and the marker offset
@@ -194,7 +224,10 @@ ViconAlignment alignVicon(const std::vector<EstimatePose>& est,
       use_positions = secondExtent(est) >= ap.min_extent_for_positions_m;
       break;
   }
-  a.rotation_method = !ap.estimate_transform ? "given" : use_positions ? "umeyama" : "attitude";
+  a.rotation_method = !ap.estimate_transform ? "given"
+                      : ap.level_vicon       ? (use_positions ? "yaw_positions" : "yaw_attitude")
+                      : use_positions        ? "umeyama"
+                                             : "attitude";
 
   const bool by_attitude = ap.offset_from == AlignmentParams::OffsetFrom::kAttitude;
   // By attitude: the best constant rotation for the attitudes alone at each candidate offset,
