@@ -29,7 +29,8 @@ namespace ros_conventions {
 enum class ImuFrame {
   kPaperFrd,  // the MikroKopter bridge: orientation = WRB of eq. 1 (W z-down), body FRD,
               // specific force (level at rest: (0, 0, -g))
-  kRep103Flu  // REP-103: orientation of a FLU body in a z-up world, at rest (0, 0, +g)
+  kRep103Flu  // REP-103: orientation of a FLU body in a z-up world of any heading (ENU, or
+              // where an autopilot started), at rest (0, 0, +g)
 };
 
 // "paper_frd" | "rep103_flu"; false (out untouched) for anything else.
@@ -85,7 +86,11 @@ inline bool imuSampleFromMsg(const sensor_msgs::Imu& m, ImuFrame frame,
   }
   estimation::ImuSample s;
   s.stamp_s = m.header.stamp.toSec();
-  s.attitude_rad = eulerFromWorldFromBody(r);
+  // The bridge composes its orientation by eq. 1 from the FlightCtrl's angles and the compass
+  // (so eq. 1's inverse gives those angles back); an autopilot's world has an arbitrary heading,
+  // so its tilt is taken relative to the heading (yaw = that heading, in the paper's sign).
+  s.attitude_rad = frame == ImuFrame::kRep103Flu ? geometry::tiltAndHeadingFromWorldFromBody(r)
+                                                 : eulerFromWorldFromBody(r);
   s.body_rates_radps = w;
   s.specific_force_mps2 = f;
   if (!s.finite()) return false;

@@ -165,3 +165,24 @@ TEST(FrameConventions, FlightAttitudesAgreeWithTheSimpleFormula) {
     EXPECT_NEAR(a.z(), std::atan2(-m(0, 1), m(0, 0)), 1e-15);
   }
 }
+
+TEST(FrameConventions, TiltAndHeadingInvertsItsCompositionAndAgreesWithEq1AtHeadingZero) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> tilt(-0.7, 0.7), heading(-M_PI + 1e-6, M_PI - 1e-6);
+  for (int i = 0; i < 200; ++i) {
+    const double r = tilt(rng), p = tilt(rng), h = heading(rng);
+    const Eigen::Vector3d back = tiltAndHeadingFromWorldFromBody(worldFromTiltAndHeading(r, p, h));
+    EXPECT_NEAR(back.x(), r, 1e-12);
+    EXPECT_NEAR(back.y(), p, 1e-12);
+    EXPECT_NEAR(back.z(), h, 1e-12);
+    // Heading 0: eq. 1 with yaw 0, so the two decompositions agree.
+    const Eigen::Vector3d eq1 = eulerFromWorldFromBody(worldFromBody(r, p, 0.0));
+    const Eigen::Vector3d th = tiltAndHeadingFromWorldFromBody(worldFromBody(r, p, 0.0));
+    EXPECT_LT((eq1 - th).norm(), 1e-12);
+  }
+  // A 0.1 rad roll at a 90 deg heading is a roll, not a pitch (eq. 1's inverse swaps them).
+  const Eigen::Matrix3d rolled_at_90 = rotZ(M_PI / 2) * rotX(0.1);
+  EXPECT_NEAR(tiltAndHeadingFromWorldFromBody(rolled_at_90).x(), 0.1, 1e-12);
+  EXPECT_NEAR(tiltAndHeadingFromWorldFromBody(rolled_at_90).y(), 0.0, 1e-12);
+  EXPECT_GT(std::abs(eulerFromWorldFromBody(rolled_at_90).y()), 0.09);
+}

@@ -117,6 +117,50 @@ TEST(RosConventions, ImuInRep103FluGivesTheSamePaperSample) {
   EXPECT_LT((s.specific_force_mps2 - f_frd).norm(), 1e-12);
 }
 
+TEST(RosConventions, Rep103ImuTiltIsRelativeToTheHeadingAtEveryHeading) {
+  // An autopilot's IMU in ENU/FLU at headings 0, 90, 180 and -135 deg, built as a ROS user builds
+  // it (tf2's setRPY: Rz(yaw) Ry(pitch) Rx(roll) in the z-up frames). The filters need the tilt
+  // relative to the heading, in the paper's signs (roll kept, pitch and yaw flipped). A single-axis
+  // tilt is exact in any Euler order; a combined one differs from setRPY's by the order of the two
+  // tilts (second order: |roll * pitch| / 2 at most), and reproduces our own composition exactly.
+  const double headings_deg[] = {0.0, 90.0, 180.0, -135.0};
+  const double tilts[][2] = {{0.1, 0.0}, {0.0, 0.1}, {-0.08, 0.12}, {0.15, -0.05}};
+  for (double h_deg : headings_deg) {
+    const double h = h_deg * M_PI / 180.0;
+    for (const auto& t : tilts) {
+      const double roll = t[0], pitch = t[1];
+      SCOPED_TRACE("heading " + std::to_string(h_deg) + " deg, roll " + std::to_string(roll) +
+                   ", pitch " + std::to_string(pitch));
+      const Eigen::Matrix3d enu_from_flu = (Eigen::AngleAxisd(h, Eigen::Vector3d::UnitZ()) *
+                                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                               .toRotationMatrix();
+      // At rest the accelerometer reads +g along the world's up, in the body.
+      const Eigen::Vector3d f_flu = enu_from_flu.transpose() * Eigen::Vector3d(0, 0, 9.81);
+      const sensor_msgs::Imu m = imuMsg(enu_from_flu, Eigen::Vector3d::Zero(), f_flu);
+      pole_quad::estimation::ImuSample s;
+      ASSERT_TRUE(rc::imuSampleFromMsg(m, rc::ImuFrame::kRep103Flu, &s));
+      const double order_error = std::abs(roll * pitch) / 2 + 1e-12;
+      EXPECT_NEAR(s.attitude_rad.x(), roll, order_error);
+      EXPECT_NEAR(s.attitude_rad.y(), -pitch, order_error);
+      EXPECT_NEAR(std::remainder(s.attitude_rad.z() + h, 2 * M_PI), 0.0, 1e-12 + order_error);
+      // The specific force is heading-free: the same as a heading-0 vehicle with this tilt.
+      const Eigen::Vector3d f_expected =
+          geo::worldFromBody(s.attitude_rad.x(), s.attitude_rad.y(), 0.0).transpose() *
+          Eigen::Vector3d(0, 0, -9.81);
+      EXPECT_LT((s.specific_force_mps2 - f_expected).norm(), 1e-9);
+      // Composed the way the adapter decomposes, the tilt comes back exactly.
+      const Eigen::Matrix3d paper = geo::worldFromTiltAndHeading(roll, -pitch, -h);
+      const sensor_msgs::Imu exact =
+          imuMsg(rc::rotationToRep(paper), Eigen::Vector3d::Zero(),
+                 rc::vectorToRep(paper.transpose() * Eigen::Vector3d(0, 0, -9.81)));
+      ASSERT_TRUE(rc::imuSampleFromMsg(exact, rc::ImuFrame::kRep103Flu, &s));
+      EXPECT_NEAR(s.attitude_rad.x(), roll, 1e-12);
+      EXPECT_NEAR(s.attitude_rad.y(), -pitch, 1e-12);
+    }
+  }
+}
+
 TEST(RosConventions, MalformedImuIsRefusedAndLeavesTheSampleUntouched) {
   pole_quad::estimation::ImuSample s;
   s.stamp_s = 7.0;

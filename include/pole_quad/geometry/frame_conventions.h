@@ -41,5 +41,18 @@ Eigen::Matrix3d covarianceToPaper(const Eigen::Matrix3d& p);
 // stays within +-80 deg (eulerRateMatrix), far from either.
 Eigen::Vector3d eulerFromWorldFromBody(const Eigen::Matrix3d& world_from_body);
 
+// The tilt of a body relative to its own heading, for an attitude given in a world that is not
+// the pole frame (an autopilot's REP-103 IMU: its world is ENU or wherever it started, so its
+// heading is arbitrary). Eq. 1's roll and pitch are about the world's axes, which are the body's
+// only when the vehicle faces the world's x axis (the pole frame, yaw ~ 0); taken from such an
+// attitude at a 90 deg heading they would swap (a 0.1 rad roll reads as a 0.1 rad pitch). Here
+// WRB = Rz(heading) Rx(roll) Ry(pitch): the world turned by the heading is one the vehicle faces,
+// and in it eq. 1 holds with yaw 0, which is what the filters assume. Returns (roll, pitch,
+// heading); for a level heading-0 body or heading 0 the same as eulerFromWorldFromBody. Rolls
+// of +-90 deg (never flown) leave the heading undefined: 0 is returned.
+Eigen::Vector3d tiltAndHeadingFromWorldFromBody(const Eigen::Matrix3d& world_from_body);
+// Its inverse: Rz(heading) Rx(roll) Ry(pitch).
+Eigen::Matrix3d worldFromTiltAndHeading(double roll_rad, double pitch_rad, double heading_rad);
+
 }  // namespace geometry
 }  // namespace pole_quad
