@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 #include <unistd.h>
 
@@ -33,6 +34,16 @@ TEST(VehicleFrames, EveryStampedFrameIsConnectedToBaseLink) {
   tf2_ros::TransformListener listener(buffer);
   const pole_quad::params::BridgeNodeSettings bridge;
   const pole_quad::params::HorizontalEkfNodeSettings ekf;
+  // The horizontal EKF's part of the tree: the vehicle 1.2 m before the pole, 0.6 m up.
+  tf2_ros::StaticTransformBroadcaster ekf_stand_in;
+  geometry_msgs::TransformStamped pole_base;
+  pole_base.header.stamp = ros::Time::now();
+  pole_base.header.frame_id = ekf.pole_frame;
+  pole_base.child_frame_id = ekf.base_frame;
+  pole_base.transform.translation.x = -1.2;
+  pole_base.transform.translation.z = 0.6;
+  pole_base.transform.rotation.w = 1.0;
+  ekf_stand_in.sendTransform(pole_base);
   const pole_quad::camera::CameraDriverParams camera;
   for (const std::string& frame :
        {bridge.frame_id, bridge.sonar_frame_id, camera.frame_id, ekf.paper_frame}) {

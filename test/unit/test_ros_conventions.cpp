@@ -143,7 +143,8 @@ TEST(RosConventions, Rep103ImuTiltIsRelativeToTheHeadingAtEveryHeading) {
       const double order_error = std::abs(roll * pitch) / 2 + 1e-12;
       EXPECT_NEAR(s.attitude_rad.x(), roll, order_error);
       EXPECT_NEAR(s.attitude_rad.y(), -pitch, order_error);
-      EXPECT_NEAR(std::remainder(s.attitude_rad.z() + h, 2 * M_PI), 0.0, 1e-12 + order_error);
+      // The heading of the two orders differs by about roll * pitch.
+      EXPECT_NEAR(std::remainder(s.attitude_rad.z() + h, 2 * M_PI), 0.0, 1.05 * 2 * order_error);
       // The specific force is heading-free: the same as a heading-0 vehicle with this tilt.
       const Eigen::Vector3d f_expected =
           geo::worldFromBody(s.attitude_rad.x(), s.attitude_rad.y(), 0.0).transpose() *
