@@ -12,7 +12,7 @@ set(POLE_QUAD_CATKIN_DEPS
   sensor_msgs std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs)
 find_package(catkin REQUIRED COMPONENTS ${POLE_QUAD_CATKIN_DEPS})
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 find_package(VISP QUIET COMPONENTS visp_core visp_me)
 find_package(Boost REQUIRED COMPONENTS system filesystem program_options)
 find_package(Threads REQUIRED)

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <opencv2/calib3d.hpp>
 #include <random>
 
 #include "pole_quad/geometry/camera_model.h"
 #include "pole_quad/geometry/image_line.h"
+#include "pole_quad/geometry/lens_model.h"
 #include "pole_quad/geometry/plucker_line.h"
 #include "pole_quad/geometry/pole_model.h"
 #include "pole_quad/geometry/pole_projection.h"
@@ -202,4 +205,118 @@ TEST(PoleProjection, AnalyticJacobianMatchesCentralDifferences) {
       }
     }
   }
+}
+
+// The lens model against OpenCV's own plumb_bob implementation (projectPoints forward,
+// undistortPoints backward), on a PS3-Eye-like wide lens with all five coefficients.
+TEST(LensModel, MatchesOpenCvBothWaysAndRoundTripsToAMicroPixel) {
+  CameraIntrinsics c;
+  c.distortion.k1 = -0.3;
+  c.distortion.k2 = 0.08;
+  c.distortion.p1 = 0.001;
+  c.distortion.p2 = -0.0015;
+  c.distortion.k3 = 0.0;
+  const cv::Matx33d k(c.fx, 0, c.u0, 0, c.fy, c.v0, 0, 0, 1);
+  const cv::Vec<double, 5> d(c.distortion.k1, c.distortion.k2, c.distortion.p1, c.distortion.p2,
+                             c.distortion.k3);
+  double worst_forward = 0, worst_back = 0, worst_cv = 0;
+  for (int v = 0; v < c.height; v += 7) {
+    for (int u = 0; u < c.width; u += 9) {
+      // Forward: an ideal pixel through OpenCV's projection of its normalised ray.
+      const std::vector<cv::Point3d> ray{cv::Point3d((u - c.u0) / c.fx, (v - c.v0) / c.fy, 1.0)};
+      std::vector<cv::Point2d> projected;
+      cv::projectPoints(ray, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), k, d, projected);
+      const Eigen::Vector2d dp = distortPixel(c, Eigen::Vector2d(u, v));
+      worst_forward =
+          std::max(worst_forward, (dp - Eigen::Vector2d(projected[0].x, projected[0].y)).norm());
+      // Backward: the distorted pixel (u, v) with ours and with undistortPoints (P = K).
+      Eigen::Vector2d ideal;
+      ASSERT_TRUE(undistortPixel(c, Eigen::Vector2d(u, v), &ideal)) << u << "," << v;
+      worst_back = std::max(worst_back, (distortPixel(c, ideal) - Eigen::Vector2d(u, v)).norm());
+      std::vector<cv::Point2d> in{cv::Point2d(u, v)}, out;
+      cv::undistortPoints(in, out, k, d, cv::noArray(), k,
+                          cv::TermCriteria(cv::TermCriteria::COUNT, 100, 0));
+      worst_cv = std::max(worst_cv, (ideal - Eigen::Vector2d(out[0].x, out[0].y)).norm());
+    }
+  }
+  EXPECT_LT(worst_forward, 1e-9);
+  EXPECT_LT(worst_back, 1e-6);
+  EXPECT_LT(worst_cv, 1e-3);  // OpenCV's fixed-point iteration converges more slowly
+  // How much a pole edge at the image border bends: the point (5, 0) moves by pixels.
+  Eigen::Vector2d corner;
+  ASSERT_TRUE(undistortPixel(c, Eigen::Vector2d(5, 0), &corner));
+  EXPECT_GT((corner - Eigen::Vector2d(5, 0)).norm(), 10.0);
+}
+
+// k1 = -0.3 alone at 320x240, fx = 270: the far corners lie beyond the model's fold (no ideal
+// point maps there), which must be refused, not answered with the wrong root.
+TEST(LensModel, StrongBarrelCornersBeyondTheFoldAreRefusedAndEdgesAreNot) {
+  CameraIntrinsics c;
+  c.distortion.k1 = -0.3;
+  Eigen::Vector2d q(-1, -1);
+  EXPECT_FALSE(undistortPixel(c, Eigen::Vector2d(0, 0), &q));
+  EXPECT_EQ(q, Eigen::Vector2d(-1, -1));                        // unchanged
+  ASSERT_TRUE(undistortPixel(c, Eigen::Vector2d(0, 120), &q));  // the left edge's middle
+  EXPECT_NEAR(q.y(), 120.0, 1e-9);
+  EXPECT_LT(q.x(), -20.0);  // 26 px further out than it appears
+  EXPECT_NEAR(distortPixel(c, q).x(), 0.0, 1e-6);
+  // No distortion: the identity, bit for bit.
+  const CameraIntrinsics ideal;
+  ASSERT_TRUE(undistortPixel(ideal, Eigen::Vector2d(3.25, 7.5), &q));
+  EXPECT_EQ(q, Eigen::Vector2d(3.25, 7.5));
+}
+
+// The bootstrap's lines are found in the distorted image; the straight ideal line through the
+// undistorted points of a straight ideal edge is recovered from its distorted chord.
+TEST(LensModel, LineThroughDistortedCurveRecoversTheIdealLine) {
+  CameraIntrinsics c;
+  c.distortion.k1 = -0.3;
+  ImageLine truth;
+  truth.alpha = 0.05;
+  truth.beta = 40.0;  // near the left border, where the curve bends most
+  const std::vector<Eigen::Vector2d> curve = distortedLinePoints(c, truth);
+  // The chord the Hough transform sees: through the curve's points at rows 0 and 239.
+  Eigen::Vector2d top = curve.front(), bottom = curve.back();
+  for (const auto& p : curve) {
+    if (std::abs(p.y() - 0.0) < std::abs(top.y() - 0.0)) top = p;
+    if (std::abs(p.y() - 239.0) < std::abs(bottom.y() - 239.0)) bottom = p;
+  }
+  ImageLine chord;
+  ASSERT_TRUE(imageLineFromHomogeneous(
+      Eigen::Vector3d(top.x(), top.y(), 1).cross(Eigen::Vector3d(bottom.x(), bottom.y(), 1)), c.v0,
+      &chord));
+  ImageLine back;
+  ASSERT_TRUE(undistortLine(c, chord, &back));
+  // The chord is not the ideal line by many pixels; its undistortion is a seed well inside the
+  // tracker's +-12 px search (the chord's own bend from the curve stays in it).
+  std::printf("chord beta error %.2f px, undistorted %.2f px\n", chord.beta - truth.beta,
+              back.beta - truth.beta);
+  EXPECT_GT(std::abs(chord.beta - truth.beta), 10.0);
+  EXPECT_LT(std::abs(back.beta - truth.beta), 8.0);
+  EXPECT_LT(std::abs(back.alpha - truth.alpha), 0.05);
+}
+
+TEST(LensModel, CameraFromCalibrationAcceptsPlumbBobAndRefusesTheRest) {
+  const double k[9] = {300, 0, 158, 0, 301, 121, 0, 0, 1};
+  CameraIntrinsics c;
+  EXPECT_EQ(cameraFromCalibration(k, {-0.3, 0.1, 0.001, 0.002, 0.0}, "plumb_bob", 320, 240, &c),
+            "");
+  EXPECT_DOUBLE_EQ(c.fx, 300);
+  EXPECT_DOUBLE_EQ(c.fy, 301);
+  EXPECT_DOUBLE_EQ(c.u0, 158);
+  EXPECT_DOUBLE_EQ(c.v0, 121);
+  EXPECT_DOUBLE_EQ(c.distortion.k1, -0.3);
+  EXPECT_DOUBLE_EQ(c.distortion.p2, 0.002);
+  EXPECT_EQ(cameraFromCalibration(k, {}, "", 320, 240, &c), "");
+  EXPECT_FALSE(c.distortion.any());
+  // Refusals leave the camera as it was.
+  c.fx = 123;
+  EXPECT_NE(
+      cameraFromCalibration(k, {0.1, 0, 0, 0, 0, 0, 0, 0}, "rational_polynomial", 320, 240, &c),
+      "");
+  EXPECT_NE(cameraFromCalibration(k, {0.1, 0.0}, "plumb_bob", 320, 240, &c), "");
+  const double zero_f[9] = {0, 0, 158, 0, 301, 121, 0, 0, 1};
+  EXPECT_NE(cameraFromCalibration(zero_f, {}, "plumb_bob", 320, 240, &c), "");
+  EXPECT_NE(cameraFromCalibration(k, {NAN, 0, 0, 0, 0}, "plumb_bob", 320, 240, &c), "");
+  EXPECT_DOUBLE_EQ(c.fx, 123);
 }

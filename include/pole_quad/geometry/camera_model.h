@@ -7,6 +7,14 @@
 namespace pole_quad {
 namespace geometry {
 
+// Lens distortion in camera_info's plumb_bob model (Brown-Conrady: k1, k2, k3 radial, p1, p2
+// tangential, on normalised coordinates, so unchanged by scaled()). All zero: an ideal pinhole.
+// geometry/lens_model.h maps pixels between the distorted image and the ideal one.
+struct LensDistortion {
+  double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+  bool any() const { return k1 != 0.0 || k2 != 0.0 || p1 != 0.0 || p2 != 0.0 || k3 != 0.0; }
+};
+
 struct CameraIntrinsics {
   // Focal lengths [px]. 270 px at 320x240 is a horizontal field of view of 61 deg, what
   // published calibrations of the PS3 Eye's wide setting give (about 540 px at 640x480).
@@ -16,6 +24,9 @@ struct CameraIntrinsics {
   double v0 = 120.0;  // principal point row [px]
   int width = 320;    // image width [px]
   int height = 240;   // image height [px]
+  // The image a camera delivers is distorted by this; lines and the model of eq. 6 live in the
+  // ideal (undistorted) image with the same K. Set from camera_info, not from parameters.
+  LensDistortion distortion;
 
   Eigen::Matrix3d K() const;
   // Valid when focal lengths are positive and the principal point lies inside the image.

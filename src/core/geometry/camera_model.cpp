@@ -13,7 +13,9 @@ Eigen::Matrix3d CameraIntrinsics::K() const {
 
 bool CameraIntrinsics::valid() const {
   return std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0 && width > 0 && height > 0 &&
-         u0 >= 0 && u0 <= width && v0 >= 0 && v0 <= height;
+         u0 >= 0 && u0 <= width && v0 >= 0 && v0 <= height &&
+         std::isfinite(distortion.k1 + distortion.k2 + distortion.p1 + distortion.p2 +
+                       distortion.k3);
 }
 
 CameraIntrinsics CameraIntrinsics::scaled(int new_width, int new_height) const {
