@@ -42,6 +42,7 @@ class LinePredictor {
   const LinePredictorParams& params() const { return params_; }
 
   void setEstimate(const PredictorEstimate& e);
+  void setCamera(const geometry::CameraIntrinsics& camera) { camera_ = camera; }  // camera_info
   // The lines at frame_stamp_s; *lines is written only for kPredicted. Each call is counted.
   PredictionOutcome predict(double frame_stamp_s, std::array<geometry::ImageLine, 2>* lines);
   // Calls by outcome, indexed by PredictionOutcome.

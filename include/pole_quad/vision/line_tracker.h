@@ -41,6 +41,11 @@ class LineTracker {
   // found), so that frame is tracked, not bootstrapped. Throws std::invalid_argument when
   // the backend would change (build a new tracker for that); the tracker is then unchanged.
   void setParams(const VisionParams& params);
+  // A new calibration (camera_info), kept by the track as setParams does. The lens's distortion
+  // is applied to the edge samples of the ransac backend (geometry/lens_model.h); the visp
+  // backend fits in the image as delivered. Throws std::invalid_argument for an invalid camera.
+  void setCamera(const geometry::CameraIntrinsics& camera);
+  const geometry::CameraIntrinsics& camera() const { return camera_; }
   const VisionParams& params() const { return params_; }
   bool tracking() const { return tracking_; }
   const TrackerCounters& counters() const { return counters_; }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pole_quad/geometry/lens_model.h"
+
 namespace pole_quad {
 namespace vision {
 namespace {
@@ -66,6 +68,20 @@ void LineTracker::setParams(const VisionParams& params) {
   restart_backend_ = tracking_;
 }
 
+void LineTracker::setCamera(const geometry::CameraIntrinsics& camera) {
+  if (!camera.valid()) throw std::invalid_argument("LineTracker::setCamera: invalid camera");
+  const geometry::CameraIntrinsics old = camera_;
+  camera_ = camera;
+  try {
+    setParams(params_);
+  } catch (...) {
+    camera_ = old;
+    throw;
+  }
+  // The width history is in the old calibration's pixels; the lines are kept as search centres.
+  width_px_ = 0.0;
+}
+
 TrackResult LineTracker::lose(RejectReason reason) {
   TrackResult r;
   r.status = TrackStatus::kLost;
@@ -127,6 +143,8 @@ TrackResult LineTracker::update(const cv::Mat& image,
     last_bootstrap_ = bootstrap_.detect(image);
     if (!last_bootstrap_.found) return lose(RejectReason::kNotFound);
     centres = last_bootstrap_.lines;
+    // The Hough lines are the distorted image's; the track and its output are the ideal one's.
+    for (auto& l : centres) geometry::undistortLine(camera_, l, &l);
     width_px_ = 0.0;  // no width history: the bootstrap's own width prior applied
     backend_->start(image, centres, last_bootstrap_.signs);
     signs_ = last_bootstrap_.signs;

@@ -3,8 +3,31 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pole_quad/geometry/lens_model.h"
+
 namespace pole_quad {
 namespace vision {
+namespace {
+
+// The candidates of a row searched at distorted row v_searched, in the ideal image: each is
+// undistorted and slid along the search line's direction to the row's ideal row v_row, so that
+// the fit (one row, one v) sees the ideal point's horizontal offset from the line. The slide is
+// a few px at most (the lens bends a row by that much over the search window), so a search line
+// tilted 1 deg from the edge moves a sample by under 0.05 px. Samples the lens model cannot
+// invert (beyond its fold) are dropped.
+void undistortSearchRow(const geometry::CameraIntrinsics& camera, int v_searched, double v_row,
+                        double tan_a, SearchRow* row) {
+  int kept = 0;
+  for (int q = 0; q < row->count; ++q) {
+    Eigen::Vector2d p;
+    if (!geometry::undistortPixel(camera, Eigen::Vector2d(row->u[q], v_searched), &p)) continue;
+    row->u[kept++] = p.x() - tan_a * (p.y() - v_row);
+  }
+  row->count = kept;
+  row->v = v_row;
+}
+
+}  // namespace
 
 RansacLineTracker::RansacLineTracker(const TrackerParams& params,
                                      const geometry::CameraIntrinsics& camera)
@@ -28,14 +51,23 @@ int RansacLineTracker::searchEdge(const cv::Mat& image, const geometry::ImageLin
   const double v0 = camera_.v0;
   const double tan_a = std::tan(centre.alpha);
   if (n <= 0 || h < 5 || w < 5 || !std::isfinite(tan_a) || !std::isfinite(centre.beta)) return 0;
+  const bool lens = camera_.distortion.any();
   // The horizontal Sobel response is computed only on the search lines (2 x 60 x 27
   // pixels) rather than with cv::Sobel on the whole frame: that is what keeps the tracker
   // well under 100 us, and the response is identical to cv::Sobel's ksize=3 dx.
   std::vector<float> g(2 * half + 3);
   int in_image = 0;
   for (int k = 0; k < n; ++k) {
-    const int v = static_cast<int>(std::lround(2.0 + (k + 0.5) * (h - 4.0) / n));
-    const double c = centre.beta + tan_a * (v - v0);
+    const int v_ideal = static_cast<int>(std::lround(2.0 + (k + 0.5) * (h - 4.0) / n));
+    int v = v_ideal;
+    double c = centre.beta + tan_a * (v - v0);
+    if (lens) {
+      // The centre line is the ideal image's: search where the lens puts it in this image.
+      const Eigen::Vector2d d = geometry::distortPixel(camera_, Eigen::Vector2d(c, v));
+      v = static_cast<int>(std::lround(d.y()));
+      c = d.x();
+      if (v < 2 || v > h - 3) continue;
+    }
     if (!(c > -half && c < w + half)) continue;
     const int uc = static_cast<int>(std::lround(c));
     const int lo = std::max(2, uc - half), hi = std::min(w - 3, uc + half);
@@ -71,6 +103,7 @@ int RansacLineTracker::searchEdge(const cv::Mat& image, const geometry::ImageLin
       strength[pos] = gc;
       row.count = std::min(row.count + 1, kmax);
     }
+    if (lens) undistortSearchRow(camera_, v, v_ideal, tan_a, &row);
     rows->push_back(row);
   }
   return in_image;
