@@ -9,13 +9,7 @@ paper_frame: pole_ned      # the paper's W (z down): frame_id of estimation/hori
 base_frame: base_link
 publish_tf: true
 pole_diameter_m: 0.15
-camera:                    # as config/camera_ps3eye_320x240.yaml
-  fx: 270.0
-  fy: 270.0
-  u0: 160.0
-  v0: 120.0
-  width: 320
-  height: 240
+# The calibration is camera/camera_info's (as the tracker's): no intrinsics here.
 # Noise (reconfigurable). Matched to the tracker's measured accuracy (0.09 px, 0.02 deg
 # RMS on rendered frames) and the 70 Hz IMU, as tuned in the offline closed loop
 # (pole_quad_sim --scenario hover: worst state inside 3 sigma 97.6%); the paper's simulation

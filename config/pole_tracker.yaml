@@ -9,13 +9,9 @@ prediction_max_age_s: 0.05 # an EKF state older than this is not used for predic
 # median of the recent stamp intervals; before there are 5, 1/expected_rate_hz (0: none).
 expected_rate_hz: 100.0    # the camera's rate [Hz]
 fault_warn_s: 2.0          # the status stays WARN this long after a missing / late frame [s]
-camera:                    # as config/camera_ps3eye_320x240.yaml
-  fx: 270.0
-  fy: 270.0
-  u0: 160.0
-  v0: 120.0
-  width: 320
-  height: 240
+# The calibration (K, D) is camera/camera_info's (the driver's camera_info_url, or a
+# set_camera_info call): no intrinsics here. Until the first camera_info no lines are published.
+debug_image_rate_hz: 10.0  # pole_tracker/debug_image at most this often, while subscribed [Hz]
 # Tracker (reconfigurable)
 samples_per_line: 60
 search_half_length_px: 12

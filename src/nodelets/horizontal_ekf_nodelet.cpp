@@ -13,7 +13,10 @@
 // estimation/horizontal/odometry (nav_msgs/Odometry, REP-103 ~pole_frame -> ~base_frame) and
 // the same as a tf2 transform. Yaw: the filter does not estimate it; the line update uses 0
 // (the paper's assumption of a yaw held facing the pole) unless ~use_imu_yaw.
+// The calibration (fx, fy, u0, v0 of the line model) is camera/camera_info's, applied at the
+// next cycle; lines before the first valid one are not fused (an IMU-only step, counted).
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Imu.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/Marker.h>
@@ -27,6 +30,7 @@
 #include "pole_quad/HorizontalEkfConfig.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/estimation/horizontal_estimator.h"
+#include "pole_quad/geometry/lens_model.h"
 #include "ros_adapters/filter_nodelet_io.h"
 #include "ros_adapters/horizontal_ekf_params_ros.h"
 #include "ros_adapters/nodelet_setup.h"
@@ -68,6 +72,8 @@ class HorizontalEkfNodelet
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     imu_sub_ = nh.subscribe("mikrokopter/imu", 10, &HorizontalEkfNodelet::imuCallback, this, hints);
     lines_sub_ = nh.subscribe("pole/lines", 5, &HorizontalEkfNodelet::linesCallback, this, hints);
+    camera_info_sub_ =
+        nh.subscribe("camera/camera_info", 1, &HorizontalEkfNodelet::cameraInfoCallback, this);
     altitude_sub_ = nh.subscribe("estimation/altitude", 2, &HorizontalEkfNodelet::altitudeCallback,
                                  this, hints);
 
@@ -86,6 +92,23 @@ class HorizontalEkfNodelet
     const bool ok = imu_.convert(*m, &s);
     std::lock_guard<std::mutex> lock(mutex_);
     if (imu_.count(ok)) estimator_.addImu(s);
+  }
+
+  void cameraInfoCallback(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    geometry::CameraIntrinsics c;
+    const std::string error = geometry::cameraFromCalibration(
+        m->K.data(), m->D, m->distortion_model, static_cast<int>(m->width),
+        static_cast<int>(m->height), &c);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error.empty()) {
+      NODELET_ERROR_THROTTLE(5.0, "horizontal EKF: camera_info refused: %s", error.c_str());
+      return;
+    }
+    const geometry::CameraIntrinsics& p = params_.camera;
+    if (have_camera_ && p.fx == c.fx && p.fy == c.fy && p.u0 == c.u0 && p.v0 == c.v0) return;
+    params_.camera = c;
+    estimator_.setParams(params_, cycle_params_);  // applied at the next cycle
+    have_camera_ = true;
   }
 
   void altitudeCallback(const FilterState::ConstPtr& m) {
@@ -107,8 +130,9 @@ class HorizontalEkfNodelet
       z.lines[i].beta = edges[i]->beta;
       for (int k = 0; k < 4; ++k) z.covariance[i](k / 2, k % 2) = edges[i]->covariance[k];
     }
-    const est::HorizontalEstimator::FrameResult r =
-        estimator_.addFrame(z, m->status != PoleLines::STATUS_LOST);
+    const bool lines = m->status != PoleLines::STATUS_LOST;
+    if (lines && !have_camera_) ++lines_without_camera_info_;
+    const est::HorizontalEstimator::FrameResult r = estimator_.addFrame(z, lines && have_camera_);
     if (r.restarted_after_lost) {
       NODELET_WARN("horizontal EKF: vision lost for %.2f s; restarting from the next lines",
                    r.lost_for_s);
@@ -167,6 +191,7 @@ class HorizontalEkfNodelet
     st.add("cycles_with_recent_imu", n.frames_with_recent_imu);
     st.add("imu_refused", imu_.refused());
     st.add("published", n.published);
+    st.add("lines_without_camera_info", lines_without_camera_info_);
     st.add("predict", ekf.predictCounters().summary());
     st.add("lines", ekf.lineCounters().summary());
     st.add("attitude", ekf.attitudeCounters().summary());
@@ -179,7 +204,9 @@ class HorizontalEkfNodelet
       st.add("x_m", ekf.state()[0]);
       st.add("y_m", ekf.state()[1]);
     }
-    if (!estimator_.haveImu()) {
+    if (!have_camera_) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no camera_info");
+    } else if (!estimator_.haveImu()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no IMU");
     } else if (!ekf.initialized()) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for pole lines");
@@ -193,14 +220,15 @@ class HorizontalEkfNodelet
   est::HorizontalCycleParams cycle_params_;
   est::HorizontalEstimator estimator_;
   nodelets_ros::ImuInput imu_;
-  bool have_altitude_ = false;
+  bool have_altitude_ = false, have_camera_ = false;
+  uint64_t lines_without_camera_info_ = 0;
   double altitude_z_m_ = 0.0, altitude_vz_mps_ = 0.0, altitude_var_ = 1e6;
   uint64_t last_cycles_ = 0, last_imu_ = 0;
   nodelets_ros::DiagnosticsSpan span_;
 
   nodelets_ros::FilterOutput output_;
   ros::Publisher marker_pub_;
-  ros::Subscriber imu_sub_, lines_sub_, altitude_sub_;
+  ros::Subscriber imu_sub_, lines_sub_, altitude_sub_, camera_info_sub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // when ~publish_tf
   nodelets_ros::ReconfigureServer<HorizontalEkfConfig> reconfigure_;
   nodelets_ros::PeriodicDiagnostics diagnostics_;

@@ -3,9 +3,16 @@
 // when the camera publishes mono8), optionally estimation/horizontal (pole_quad/FilterState)
 // for predicted search lines; pub pole/lines (pole_quad/PoleLines) with the IMAGE'S header
 // unchanged, one message per image (status LOST included, so the EKF runs its IMU-only step).
-// Parameters: config/pole_tracker.yaml (backend ransac|visp, camera/*, tracker and bootstrap
+// Parameters: config/pole_tracker.yaml (backend ransac|visp, tracker and bootstrap
 // thresholds); cfg/PoleTracker.cfg tunes the thresholds in flight: a change is handed to
 // LineTracker::setParams before the next frame, which keeps the track (no re-bootstrap).
+// The calibration: camera/camera_info (the driver's camera_info_manager, so a calibration
+// stored with set_camera_info applies from the next frame, without a restart). K and the
+// plumb_bob D are handed to LineTracker::setCamera: edge samples are undistorted before the
+// fit, lines are the ideal image's. Until the first valid camera_info every image is answered
+// LOST (counted as frames_without_camera_info, status WARN): no silent default camera.
+// Debug image: pole_tracker/debug_image (image_transport, bgr8) draws what the tracker saw
+// (vision/debug_overlay.h) at most ~debug_image_rate_hz, only while someone subscribes.
 // Stream faults, from the image stamps (camera::StampGapCounter): "frames_missing"
 // (an interval above 1.5x the median interval, ~expected_rate_hz before there is one, adds
 // round(interval / nominal) - 1) and "images_out_of_order" (a stamp not newer than the newest
@@ -14,12 +21,14 @@
 #include <cv_bridge/cv_bridge.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/image_encodings.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -28,6 +37,8 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/PoleTrackerConfig.h"
 #include "pole_quad/camera/stamp_gap_counter.h"
+#include "pole_quad/geometry/lens_model.h"
+#include "pole_quad/vision/debug_overlay.h"
 #include "pole_quad/vision/line_predictor.h"
 #include "pole_quad/vision/line_tracker.h"
 #include "ros_adapters/nodelet_setup.h"
@@ -39,7 +50,6 @@ namespace pole_quad {
 class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::trackerConfigErrors> {
  private:
   void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
-    camera_ = nodelets_ros::load(pnh, geometry::prefixedCameraParamTable());
     pole_ = nodelets_ros::load(pnh, geometry::poleParamTable());
     predictor_ = vision::LinePredictor(nodelets_ros::load(pnh, vision::linePredictorParamTable()),
                                        camera_, pole_);
@@ -54,6 +64,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
       gap_params.expected_rate_hz = 0.0;
     }
     fault_warn_s_ = settings.fault_warn_s;
+    debug_image_rate_hz_ = settings.debug_image_rate_hz;
     gaps_ = camera::StampGapCounter(gap_params);
     try {
       tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
@@ -65,6 +76,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     }
 
     it_ = std::make_unique<image_transport::ImageTransport>(nh);
+    camera_info_sub_ =
+        nh.subscribe("camera/camera_info", 1, &PoleTrackerNodelet::cameraInfoCallback, this);
     // Lazy (as image_pipeline's nodelets): images are subscribed only while someone listens to
     // pole/lines (on the vehicle the EKF always does; a tracker left without a consumer costs
     // nothing and its camera may stop streaming).
@@ -75,6 +88,10 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
       // Held while advertising: a connection callback on another thread reads lines_pub_.
       std::lock_guard<std::mutex> lock(subscription_mutex_);
       lines_pub_ = nh.advertise<PoleLines>("pole/lines", 5, connection, connection);
+      const image_transport::SubscriberStatusCallback debug_connection =
+          [this](const image_transport::SingleSubscriberPublisher&) { updateImageSubscription(); };
+      debug_pub_ =
+          it_->advertise("pole_tracker/debug_image", 1, debug_connection, debug_connection);
     }
     state_sub_ = nh.subscribe("estimation/horizontal", 2, &PoleTrackerNodelet::stateCallback, this,
                               ros::TransportHints().tcpNoDelay());
@@ -99,8 +116,57 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
 
     diagnostics_.start(nh, pnh, getName(), "pole_tracker", "Pole tracker", this,
                        &PoleTrackerNodelet::diagnose);
-    NODELET_INFO("pole tracker: %s backend, %dx%d camera, fx %.1f", tracker_->backendName().c_str(),
-                 camera_.width, camera_.height, camera_.fx);
+    NODELET_INFO("pole tracker: %s backend; waiting for camera/camera_info",
+                 tracker_->backendName().c_str());
+  }
+
+  void cameraInfoCallback(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    geometry::CameraIntrinsics c;
+    std::string error = geometry::cameraFromCalibration(m->K.data(), m->D, m->distortion_model,
+                                                        static_cast<int>(m->width),
+                                                        static_cast<int>(m->height), &c);
+    if (error.empty() &&
+        (m->binning_x > 1 || m->binning_y > 1 || (m->roi.width != 0 && m->roi.width != m->width))) {
+      error = "binning or a region of interest (not supported)";
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error.empty()) {
+      ++camera_info_refused_;
+      NODELET_ERROR_THROTTLE(5.0, "pole tracker: camera_info refused: %s; keeping %s",
+                             error.c_str(), have_camera_ ? "the last calibration" : "no lines");
+      return;
+    }
+    if (have_camera_ && sameCalibration(c, camera_)) return;
+    pending_camera_ = c;
+    camera_pending_ = true;
+  }
+
+  static bool sameCalibration(const geometry::CameraIntrinsics& a,
+                              const geometry::CameraIntrinsics& b) {
+    const geometry::LensDistortion &p = a.distortion, &q = b.distortion;
+    return a.fx == b.fx && a.fy == b.fy && a.u0 == b.u0 && a.v0 == b.v0 && a.width == b.width &&
+           a.height == b.height && p.k1 == q.k1 && p.k2 == q.k2 && p.p1 == q.p1 && p.p2 == q.p2 &&
+           p.k3 == q.k3;
+  }
+
+  // Under mutex_: a calibration received since the last frame is this frame's.
+  void applyPendingCamera() {
+    if (!camera_pending_) return;
+    camera_pending_ = false;
+    try {
+      tracker_->setCamera(pending_camera_);
+    } catch (const std::invalid_argument& e) {
+      ++camera_info_refused_;
+      NODELET_ERROR("pole tracker: calibration refused by the tracker (%s)", e.what());
+      return;
+    }
+    camera_ = pending_camera_;
+    predictor_.setCamera(camera_);
+    have_camera_ = true;
+    ++camera_infos_applied_;
+    NODELET_INFO("pole tracker: calibration %dx%d fx %.1f fy %.1f u0 %.1f v0 %.1f, k1 %.3f k2 %.3f",
+                 camera_.width, camera_.height, camera_.fx, camera_.fy, camera_.u0, camera_.v0,
+                 camera_.distortion.k1, camera_.distortion.k2);
   }
 
   void stateCallback(const FilterState::ConstPtr& m) {
@@ -120,7 +186,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   void updateImageSubscription() {
     std::lock_guard<std::mutex> lock(subscription_mutex_);
     if (!it_) return;
-    if (lines_pub_ && lines_pub_.getNumSubscribers() > 0) {
+    if ((lines_pub_ && lines_pub_.getNumSubscribers() > 0) ||
+        (debug_pub_ && debug_pub_.getNumSubscribers() > 0)) {
       if (!image_sub_) {
         image_sub_ =
             it_->subscribe("camera/image_raw", 2, &PoleTrackerNodelet::imageCallback, this);
@@ -149,6 +216,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     if (reset_gaps_.exchange(false)) gaps_.reset();
     const camera::StampGapCounter::Step gap = gaps_.update(msg->header.stamp.toSec());
     if (gap.missing > 0 || gap.out_of_order) last_stream_fault_ = ros::WallTime::now();
+    applyPendingCamera();
     if (rebuild_) {
       rebuild_ = false;
       try {
@@ -163,8 +231,12 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
         use_prediction_ && predictor_.predict(msg->header.stamp.toSec(), &predicted) ==
                                vision::PredictionOutcome::kPredicted;
     // A failed conversion is handed to the core as an empty image: it counts it as kBadImage.
-    const vision::TrackResult r =
-        tracker_->update(cv ? cv->image : cv::Mat(), have_prediction ? &predicted : nullptr);
+    vision::TrackResult r;
+    if (have_camera_) {
+      r = tracker_->update(cv ? cv->image : cv::Mat(), have_prediction ? &predicted : nullptr);
+    } else {
+      ++frames_without_camera_info_;
+    }
     out->status = static_cast<uint8_t>(r.status);
     fillLine(r.lines[0], &out->left);
     fillLine(r.lines[1], &out->right);
@@ -177,6 +249,35 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     last_status_ = r.status;
     last_reason_ = r.reason;
     lines_pub_.publish(out);
+    publishDebugImage(msg->header, cv, r, have_prediction ? &predicted : nullptr, dt);
+  }
+
+  // Under mutex_. Rate-limited by the image stamps (replays and the simulator keep the rate).
+  void publishDebugImage(const std_msgs::Header& header, const cv_bridge::CvImageConstPtr& cv,
+                         const vision::TrackResult& r,
+                         const std::array<geometry::ImageLine, 2>* predicted, double dt) {
+    if (!(debug_image_rate_hz_ > 0.0) || debug_pub_.getNumSubscribers() == 0) return;
+    const double stamp = header.stamp.toSec();
+    // Half a 100 Hz frame of slack: 10 Hz asked of a 100 Hz camera is every 10th frame.
+    if (last_debug_stamp_s_ >= 0.0 && stamp >= last_debug_stamp_s_ &&
+        stamp - last_debug_stamp_s_ < 1.0 / debug_image_rate_hz_ - 0.005)
+      return;
+    last_debug_stamp_s_ = stamp;
+    char text[160];
+    if (!have_camera_) {
+      std::snprintf(text, sizeof(text), "LOST: no camera_info");
+    } else {
+      std::snprintf(text, sizeof(text), "%s %s %.2f ms k1 %.3f", vision::toString(r.status),
+                    r.valid() ? (r.used_prediction ? "pred" : "") : vision::toString(r.reason),
+                    1e3 * dt, camera_.distortion.k1);
+    }
+    cv_bridge::CvImage out;
+    out.header = header;
+    out.encoding = sensor_msgs::image_encodings::BGR8;
+    out.image = vision::drawTrackerOverlay(cv ? cv->image : cv::Mat(), camera_,
+                                           tracker_->params().tracker, r, predicted, text);
+    debug_pub_.publish(out.toImageMsg());
+    ++debug_images_;
   }
 
   static void fillLine(const vision::LineMeasurement& m, PoleLine* l) {
@@ -220,9 +321,20 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     st.add("frames_missing", gaps_.framesMissing());
     st.add("frame_gaps", gaps_.gaps());
     st.add("images_out_of_order", gaps_.outOfOrder());
+    // The calibration in use (camera/camera_info) and what became of the messages.
+    st.add("have_camera_info", have_camera_);
+    st.add("camera_infos_applied", camera_infos_applied_);
+    st.add("camera_info_refused", camera_info_refused_);
+    st.add("frames_without_camera_info", frames_without_camera_info_);
+    st.add("camera_fx", camera_.fx);
+    st.add("camera_u0", camera_.u0);
+    st.add("camera_k1", camera_.distortion.k1);
+    st.add("debug_images", debug_images_);
     st.add("nominal_interval_ms", 1e3 * gaps_.nominalInterval());
     if (span_.first() || frames_since_diag_ == 0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no images");
+    } else if (!have_camera_) {
+      st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no camera_info: no lines");
     } else if (last_status_ == vision::TrackStatus::kLost) {
       st.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "pole lost (%s)",
                   vision::toString(last_reason_));
@@ -243,7 +355,12 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   }
 
   std::mutex mutex_;  // guards everything below against the manager's callback threads
-  geometry::CameraIntrinsics camera_;
+  geometry::CameraIntrinsics camera_;  // the nominal camera until the first camera_info
+  geometry::CameraIntrinsics pending_camera_;
+  bool have_camera_ = false, camera_pending_ = false;
+  uint64_t camera_infos_applied_ = 0, camera_info_refused_ = 0, frames_without_camera_info_ = 0;
+  double debug_image_rate_hz_ = 10.0, last_debug_stamp_s_ = -1.0;
+  uint64_t debug_images_ = 0;
   geometry::PoleParams pole_;
   vision::VisionParams params_;
   std::unique_ptr<vision::LineTracker> tracker_;
@@ -261,7 +378,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   std::atomic<bool> reset_gaps_{false};
 
   ros::Publisher lines_pub_;
-  ros::Subscriber state_sub_;
+  ros::Subscriber state_sub_, camera_info_sub_;
+  image_transport::Publisher debug_pub_;
   std::unique_ptr<image_transport::ImageTransport> it_;
   std::mutex subscription_mutex_;  // the connection callbacks may run on two threads
   image_transport::Subscriber image_sub_;

@@ -23,20 +23,14 @@ inline void requireKeys(const ros::NodeHandle& pnh, const std::vector<std::strin
   }
 }
 
-inline void requireCameraKeys(const ros::NodeHandle& pnh, std::vector<std::string>* errors) {
-  requireKeys(pnh,
-              {"camera/fx", "camera/fy", "camera/u0", "camera/v0", "camera/width", "camera/height"},
-              "the camera calibration is required; see config/camera_ps3eye_320x240.yaml", errors);
-}
-
-// The check of a node that sees the pole through the camera (the tracker, the EKF): the
-// calibration and the pole's diameter must be given (no silent default camera), then its tables.
+// The check of a node that sees the pole through the camera (the tracker, the EKF): the pole's
+// diameter must be given, then its tables. The calibration is camera/camera_info's, not a
+// parameter: without one the node publishes no lines (no silent default camera).
 template <class... S>
 std::vector<std::string> cameraNodeConfigErrors(const ros::NodeHandle& pnh,
                                                 const std::string& diameter_why,
                                                 const params::Table<S>&... tables) {
   std::vector<std::string> e;
-  requireCameraKeys(pnh, &e);
   requireKeys(pnh, {"pole_diameter_m"}, diameter_why, &e);
   append(&e, configErrors(pnh, tables...));
   return e;

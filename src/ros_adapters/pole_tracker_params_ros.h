@@ -1,7 +1,7 @@
-// The line tracker's start-up check: the camera intrinsics, the pole, the line predictor, the
-// node's settings and vision::VisionParams (section III-C), read from config/pole_tracker.yaml
-// through their tables (geometry_param_table.h, vision_param_table.h); cfg/PoleTracker.cfg
-// carries the same names. Unset keys keep the core's defaults.
+// The line tracker's start-up check: the pole, the line predictor, the node's settings and
+// vision::VisionParams (section III-C), read from config/pole_tracker.yaml through their tables
+// (geometry_param_table.h, vision_param_table.h); cfg/PoleTracker.cfg carries the same names.
+// Unset keys keep the core's defaults. The calibration is camera/camera_info's, not a parameter.
 #pragma once
 
 #include <ros/node_handle.h>
@@ -21,8 +21,7 @@ static_assert(detail::HasCoreValidate<geometry::CameraIntrinsics>::value &&
 // on a build without ViSP is not an error here: the nodelet falls back to ransac, loudly.)
 inline std::vector<std::string> trackerConfigErrors(const ros::NodeHandle& pnh) {
   return cameraNodeConfigErrors(pnh, "the pole's diameter sets the expected width",
-                                geometry::prefixedCameraParamTable(), geometry::poleParamTable(),
-                                vision::linePredictorParamTable(),
+                                geometry::poleParamTable(), vision::linePredictorParamTable(),
                                 params::trackerNodeSettingsTable(), vision::visionParamTable());
 }
 

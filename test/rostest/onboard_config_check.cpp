@@ -103,9 +103,9 @@ TEST(OnboardConfigCheck, StandaloneShellsExitWithStatusTwoAndNameTheValue) {
       "_camera/fx:=270.0 _camera/fy:=270.0 _camera/u0:=160.0 _camera/v0:=120.0 "
       "_camera/width:=320 _camera/height:=240",
       "pole_diameter_m = 0 (");
-  // A tracker without its calibration: no silent default camera any more.
-  expectRefused("pole_tracker __name:=bad_tracker _pole_diameter_m:=0.15",
-                "/bad_tracker/camera/fx is not set");
+  // A tracker without its pole (its calibration comes from camera/camera_info; until then it
+  // publishes no lines: onboard_tracking).
+  expectRefused("pole_tracker __name:=bad_tracker", "/bad_tracker/pole_diameter_m is not set");
   // A gain beyond its reconfigure range.
   expectRefused("pole_controller __name:=bad_controller _velocity_kp:=25.0",
                 "velocity_kp = 25 (must be in [0, 20])");

@@ -1,7 +1,12 @@
 // onboard_tracking.test: PoleTrackerNodelet + HorizontalEkfNodelet + AltitudeKfNodelet on
 // rendered images, a consistent IMU stream and sonar echoes: the lines keep the image's header,
 // the filters converge to the truth, the predicted search keeps the track, a bad image is
-// answered and counted.
+// answered and counted. The test node is the camera: it publishes camera/camera_info with each
+// image from a camera_info_manager (as the driver does), whose set_camera_info service changes
+// the calibration in flight (second test); before the first camera_info the tracker publishes
+// LOST lines only. Third test: pole_tracker/debug_image at its rate while subscribed, none drawn
+// while nobody is.
+#include <camera_info_manager/camera_info_manager.h>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
@@ -9,6 +14,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/Range.h>
+#include <sensor_msgs/SetCameraInfo.h>
 #include <sensor_msgs/image_encodings.h>
 
 #include <algorithm>
@@ -23,10 +29,12 @@
 #include <std_srvs/SetBool.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <unistd.h>
 
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
+#include "pole_quad/sim/lens_distortion.h"
 #include "ros_test_helpers.h"
 
 namespace {
@@ -45,6 +53,13 @@ class Harness {
     cmd_sub_ = nh_.subscribe("/mikrokopter/attitude_thrust_command", 500, &Harness::onCommand, this,
                              ros::TransportHints().tcpNoDelay());
     image_pub_ = nh_.advertise<sensor_msgs::Image>("/camera/image_raw", 10);
+    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("/camera/camera_info", 10);
+    // A scratch URL: set_camera_info saves there, never into config/.
+    camera_nh_ = ros::NodeHandle("/camera");
+    cinfo_ = std::make_unique<camera_info_manager::CameraInfoManager>(
+        camera_nh_, "ps3eye",
+        "file:///tmp/pole_quad_onboard_tracking_" + std::to_string(::getpid()) + ".yaml");
+    cinfo_->setCameraInfo(nominalInfo());
     imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/mikrokopter/imu", 10);
     sonar_pub_ = nh_.advertise<sensor_msgs::Range>("/mikrokopter/sonar", 10);
   }
@@ -52,6 +67,7 @@ class Harness {
   bool connected(double timeout_s) {
     return ros_test::waitFor(timeout_s, [this] {
       return image_pub_.getNumSubscribers() > 0 && imu_pub_.getNumSubscribers() > 0 &&
+             info_pub_.getNumSubscribers() > 0 &&  // the manager (tracker and EKF share it)
              sonar_pub_.getNumSubscribers() > 0 && lines_sub_.getNumPublishers() > 0 &&
              state_sub_.getNumPublishers() > 0 && alt_sub_.getNumPublishers() > 0;
     });
@@ -90,11 +106,37 @@ class Harness {
     ros::WallDuration(0.2).sleep();  // let the last messages arrive
   }
 
+  // The nominal calibration of config/camera_ps3eye_320x240.yaml (the renderer's default camera).
+  static sensor_msgs::CameraInfo nominalInfo() {
+    sensor_msgs::CameraInfo c;
+    c.width = 320;
+    c.height = 240;
+    c.distortion_model = "plumb_bob";
+    c.D = {0, 0, 0, 0, 0};
+    c.K = {270, 0, 160, 0, 270, 120, 0, 0, 1};
+    c.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    c.P = {270, 0, 160, 0, 0, 270, 120, 0, 0, 0, 1, 0};
+    return c;
+  }
+
+  void publishInfo() {
+    sensor_msgs::CameraInfo info = cinfo_->getCameraInfo();
+    info.header.stamp = ros::Time::now();
+    info.header.frame_id = "camera_optical";
+    info_pub_.publish(info);
+  }
+
   ros::Time publishImage(const cv::Mat& image,
                          const std::string& encoding = sensor_msgs::image_encodings::MONO8) {
     cv_bridge::CvImage img;
     img.header.stamp = ros::Time::now();
     img.header.frame_id = "camera_optical";
+    if (with_camera_info_) {
+      // As image_transport's CameraPublisher: the manager's calibration with the image's header.
+      sensor_msgs::CameraInfo info = cinfo_->getCameraInfo();
+      info.header = img.header;
+      info_pub_.publish(info);
+    }
     img.encoding = encoding;
     img.image = image;
     std::lock_guard<std::mutex> l(mutex_);
@@ -104,6 +146,7 @@ class Harness {
   }
 
   std::mutex mutex_;
+  bool with_camera_info_ = true;
   std::set<double> image_stamps_;
   std::vector<pole_quad::PoleLines> lines_;
   std::vector<pole_quad::FilterState> states_, altitude_;
@@ -133,7 +176,9 @@ class Harness {
 
   ros::NodeHandle nh_;
   ros::Subscriber lines_sub_, state_sub_, alt_sub_, odom_sub_, diag_sub_, cmd_sub_;
-  ros::Publisher image_pub_, imu_pub_, sonar_pub_;
+  ros::Publisher image_pub_, imu_pub_, sonar_pub_, info_pub_;
+  ros::NodeHandle camera_nh_;
+  std::unique_ptr<camera_info_manager::CameraInfoManager> cinfo_;
   size_t frame_ = 0;
 };
 
@@ -162,6 +207,30 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   ASSERT_TRUE(f.pole_in_view);
   const std::array<pole_quad::geometry::ImageLine, 2> truth = f.truth;  // same pose every frame
   ASSERT_TRUE(h.connected(15.0));
+
+  // Before the first camera_info: images are answered, LOST (no silent default camera).
+  h.with_camera_info_ = false;
+  std::set<double> before_info;
+  for (int i = 0; i < 5; ++i) {
+    before_info.insert(h.publishImage(frames[i]).toSec());
+    ros::WallDuration(0.02).sleep();
+  }
+  ros::WallDuration(0.3).sleep();
+  h.with_camera_info_ = true;
+  // The calibration ahead of the stream: a camera_info and its image travel on two connections,
+  // so the first streamed image could otherwise overtake it.
+  h.publishInfo();
+  ros::WallDuration(0.2).sleep();
+  {
+    std::lock_guard<std::mutex> l(h.mutex_);
+    int answered = 0;
+    for (const auto& m : h.lines_) {
+      if (!before_info.count(m.header.stamp.toSec())) continue;
+      ++answered;
+      EXPECT_EQ(m.status, pole_quad::PoleLines::STATUS_LOST) << "lines without a calibration";
+    }
+    EXPECT_EQ(answered, 5);
+  }
 
   const double phase1_s = 2.5, phase2_s = 1.5;
   h.stream(frames, phase1_s);
@@ -192,6 +261,7 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   for (const auto& m : h.lines_) {
     EXPECT_EQ(m.header.frame_id, "camera_optical");
     EXPECT_TRUE(h.image_stamps_.count(m.header.stamp.toSec())) << "a lines stamp is no image's";
+    if (before_info.count(m.header.stamp.toSec())) continue;
     if (m.header.stamp == bad_stamp || m.header.stamp == empty_stamp) {
       ++bad_answered;
       EXPECT_EQ(m.status, pole_quad::PoleLines::STATUS_LOST);
@@ -208,7 +278,8 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   EXPECT_EQ(bad_answered, 2);
   ASSERT_FALSE(processing_s.empty());
   std::sort(processing_s.begin(), processing_s.end());
-  EXPECT_GE(valid, 0.95 * (h.lines_.size() - 1)) << "frames with the pole tracked";
+  EXPECT_GE(valid, 0.95 * (h.lines_.size() - 1 - before_info.size()))
+      << "frames with the pole tracked";
   EXPECT_LT(max_beta_err, 1.0) << "px";
   EXPECT_LT(max_alpha_err, 0.02) << "rad";
 
@@ -270,6 +341,9 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   const auto* tracker = findStatus(h.diag_, "Pole tracker");
   ASSERT_NE(tracker, nullptr);
   EXPECT_EQ(tracker->at("rejected_bad_image"), "2");
+  EXPECT_EQ(tracker->at("frames_without_camera_info"), "5");
+  EXPECT_EQ(tracker->at("camera_infos_applied"), "1");
+  EXPECT_EQ(tracker->at("debug_images"), "0") << "drawn while nobody subscribed";
   EXPECT_GT(std::stoi(tracker->at("predicted_frames")), 0);
   const auto* ekf = findStatus(h.diag_, "Horizontal EKF");
   ASSERT_NE(ekf, nullptr);
@@ -284,6 +358,128 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
       std::sqrt(last.covariance[7]), alt.state[0], kZ, h.states_.size(), h.lines_.size(), valid,
       max_beta_err, max_alpha_err, 1e3 * processing_s[processing_s.size() / 2],
       1e3 * processing_s.back(), tracker->at("predicted_frames").c_str());
+}
+
+// A new calibration through the camera's set_camera_info (what cameracalibrator.py's COMMIT
+// does): a wider lens, k1 = -0.3, fx 285, principal point moved. The test renders through that
+// lens from the call on; the tracker's lines of the frames after it must be the new camera's
+// ideal lines (the old calibration is pixels off) and the EKF's position must still be the truth
+// (with the old fx it would be 5% off).
+TEST(OnboardTracking, ACalibrationSetThroughSetCameraInfoReachesTheNextFrames) {
+  Harness h;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  ASSERT_TRUE(h.connected(15.0));
+  std::vector<cv::Mat> nominal_frames;
+  ASSERT_NO_FATAL_FAILURE(ros_test::renderHoverFrames(kX, kY, kZ, 9, 4, &nominal_frames));
+  h.stream(nominal_frames, 1.0);
+
+  pole_quad::geometry::CameraIntrinsics wide;
+  wide.fx = wide.fy = 285.0;
+  wide.u0 = 158.0;
+  wide.v0 = 121.0;
+  wide.distortion.k1 = -0.3;
+  const pole_quad::sim::LensPostProcess lens(wide);
+  pole_quad::sim::PoleRenderer renderer(lens.renderCamera(), pole_quad::geometry::PoleParams(),
+                                        pole_quad::sim::RenderParams(), 3);
+  std::mt19937 rng(4);
+  std::vector<cv::Mat> wide_frames;
+  pole_quad::sim::RenderedFrame f;
+  const auto pose = pole_quad::sim::PoleRenderer::cameraPoseFromVehicle(kX, kY, kZ, 0, 0, 0);
+  for (int i = 0; i < 6; ++i) {
+    ASSERT_TRUE(pole_quad::sim::renderThroughLens(renderer, lens, pose, rng, &f));
+    wide_frames.push_back(f.image.clone());
+  }
+  const std::array<pole_quad::geometry::ImageLine, 2> truth = f.truth;
+
+  sensor_msgs::SetCameraInfo srv;
+  srv.request.camera_info = Harness::nominalInfo();
+  srv.request.camera_info.K = {285, 0, 158, 0, 285, 121, 0, 0, 1};
+  srv.request.camera_info.P = {285, 0, 158, 0, 0, 285, 121, 0, 0, 0, 1, 0};
+  srv.request.camera_info.D = {-0.3, 0, 0, 0, 0};
+  ASSERT_TRUE(ros::service::call("/camera/set_camera_info", srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.status_message;
+  const ros::Time changed = ros::Time::now();
+  h.stream(wide_frames, 2.0);
+  ros::WallDuration(1.0).sleep();  // diagnostics
+  spinner.stop();
+
+  std::lock_guard<std::mutex> l(h.mutex_);
+  // From the second frame on (the first one's camera_info may be overtaken by its image on
+  // another connection): every frame tracked with the new lens.
+  int after = 0, tracked = 0;
+  double worst_px = 0.0;
+  for (const auto& m : h.lines_) {
+    if (m.header.stamp < changed + ros::Duration(1.5 / kImageRateHz)) continue;
+    ++after;
+    if (m.status == pole_quad::PoleLines::STATUS_LOST) continue;
+    ++tracked;
+    pole_quad::geometry::ImageLine got[2];
+    got[0].alpha = m.left.alpha;
+    got[0].beta = m.left.beta;
+    got[1].alpha = m.right.alpha;
+    got[1].beta = m.right.beta;
+    for (int i = 0; i < 2; ++i) {
+      for (double v : {0.0, 239.0}) {
+        worst_px = std::max(worst_px,
+                            std::fabs(got[i].columnAt(v, wide.v0) - truth[i].columnAt(v, wide.v0)));
+      }
+    }
+  }
+  ASSERT_GT(after, 0.8 * 2.0 * kImageRateHz);
+  EXPECT_GE(tracked, after - 3) << "frames lost after the calibration changed";
+  EXPECT_LT(worst_px, 0.3) << "px from the new camera's ideal lines";
+  ASSERT_FALSE(h.states_.empty());
+  const pole_quad::FilterState& last = h.states_.back();
+  EXPECT_NEAR(last.state[0], kX, 0.03);
+  EXPECT_NEAR(last.state[1], kY, 0.03);
+  const auto* tracker = findStatus(h.diag_, "Pole tracker");
+  ASSERT_NE(tracker, nullptr);
+  EXPECT_EQ(tracker->at("camera_infos_applied"), "2");
+  EXPECT_EQ(std::stod(tracker->at("camera_k1")), -0.3);
+  EXPECT_EQ(std::stod(tracker->at("camera_fx")), 285.0);
+  EXPECT_EQ(tracker->at("camera_info_refused"), "0");
+  std::printf(
+      "after set_camera_info (k1 -0.3, fx 285): %d of %d frames tracked, worst line "
+      "error %.3f px; EKF x %.4f m, y %.4f m (truth %.2f, %.2f)\n",
+      tracked, after, worst_px, last.state[0], last.state[1], kX, kY);
+}
+
+// The debug image: present at ~debug_image_rate_hz (10) while subscribed, bgr8 of the frame's
+// size, stamped as an image; none drawn without a subscriber (first test).
+TEST(OnboardTracking, DebugImageAtItsRateWhileSubscribed) {
+  Harness h;
+  ros::NodeHandle nh;
+  std::mutex m;
+  std::vector<sensor_msgs::Image> debug;
+  ros::Subscriber sub = nh.subscribe<sensor_msgs::Image>(
+      "/pole_tracker/debug_image", 50, [&](const sensor_msgs::Image::ConstPtr& im) {
+        std::lock_guard<std::mutex> l(m);
+        debug.push_back(*im);
+      });
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  ASSERT_TRUE(h.connected(15.0));
+  ASSERT_TRUE(ros_test::waitFor(5.0, [&] { return sub.getNumPublishers() > 0; }));
+  std::vector<cv::Mat> frames;
+  ASSERT_NO_FATAL_FAILURE(ros_test::renderHoverFrames(kX, kY, kZ, 9, 4, &frames));
+  const double duration_s = 3.0;
+  h.stream(frames, duration_s);
+  spinner.stop();
+  std::lock_guard<std::mutex> l(m);
+  std::lock_guard<std::mutex> l2(h.mutex_);
+  ASSERT_GE(debug.size(), 2u);
+  const double span_s = (debug.back().header.stamp - debug.front().header.stamp).toSec();
+  const double rate = (debug.size() - 1) / span_s;
+  EXPECT_NEAR(rate, 10.0, 1.0) << debug.size() << " debug images over " << span_s << " s";
+  for (const auto& im : debug) {
+    EXPECT_EQ(im.encoding, "bgr8");
+    EXPECT_EQ(im.width, 320u);
+    EXPECT_EQ(im.height, 240u);
+    EXPECT_TRUE(h.image_stamps_.count(im.header.stamp.toSec())) << "a debug stamp is no image's";
+  }
+  std::printf("debug image: %zu at %.2f Hz over %.2f s (asked 10 Hz, images at %.0f Hz)\n",
+              debug.size(), rate, span_s, kImageRateHz);
 }
 
 int main(int argc, char** argv) {

@@ -255,7 +255,8 @@ TEST(ParamTables, TheYamlLoaderReadsTypesAndRefusesMistypedValues) {
   for (const pq::NodeParams& n : pq::nodeParams())
     if (n.node == "pole_tracker") tracker = &n;
   ASSERT_NE(tracker, nullptr);
-  EXPECT_NE(tracker->find("camera/fx"), nullptr);
+  // The calibration is camera/camera_info's, not a parameter of the tracker.
+  EXPECT_EQ(tracker->find("camera/fx"), nullptr);
   EXPECT_NE(tracker->find("backend"), nullptr);
   pq::Value v;
   std::string error;

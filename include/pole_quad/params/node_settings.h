@@ -16,6 +16,7 @@ struct TrackerNodeSettings {
   double expected_rate_hz = 100.0;
   double fault_warn_s = 2.0;    // status stays WARN this long after a missing / late frame [s]
   bool use_prediction = false;  // centre the search on lines predicted from the EKF
+  double debug_image_rate_hz = 10.0;  // pole_tracker/debug_image at most this often; 0 = off
 };
 
 struct HorizontalEkfNodeSettings {

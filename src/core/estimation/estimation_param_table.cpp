@@ -43,7 +43,7 @@ const params::Table<HorizontalEkfParams>& horizontalEkfParamTable() {
   static const params::Table<HorizontalEkfParams> t = [] {
     params::Table<HorizontalEkfParams> t;
     using H = HorizontalEkfParams;
-    t.include(geometry::cameraIntrinsicsParamTable(), POLE_QUAD_MEMBER(H, camera), "camera/");
+    // No camera/*: the nodelet takes the calibration from camera/camera_info.
     t.include(geometry::poleParamTable(), POLE_QUAD_MEMBER(H, pole), "");
     t.add("accel_noise_density", POLE_QUAD_MEMBER(H, accel_noise_density), positive(10.0),
           "m/s^2/sqrt(Hz)", kR, "Acceleration input noise (eq. 13)");

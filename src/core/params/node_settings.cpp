@@ -20,6 +20,8 @@ const Table<TrackerNodeSettings>& trackerNodeSettingsTable() {
           "The status stays WARN this long after a missing or late frame");
     t.add("use_prediction", POLE_QUAD_MEMBER(N, use_prediction), {}, "", kR,
           "Centre the search on lines predicted from estimation/horizontal");
+    t.add("debug_image_rate_hz", POLE_QUAD_MEMBER(N, debug_image_rate_hz), closed(0.0, 1000.0),
+          "Hz", kS, "pole_tracker/debug_image at most this often, while subscribed (0: never)");
     return t;
   }();
   return t;
