@@ -140,6 +140,8 @@ sim::ClosedLoopConfig closedLoopConfig(const po::variables_map& vm) {
   c.duration_s = vm["duration"].as<double>();
   c.camera_rate_hz = vm["rate"].as<double>();
   if (vm["lines"].as<std::string>() == "perturbed") c.vision = sim::VisionMode::kPerturbedLines;
+  c.camera.distortion.k1 = vm["lens-k1"].as<double>();
+  c.tracker_ignores_distortion = vm.count("no-lens-calibration") > 0;
   c.metrics_end_s = c.duration_s;
   return c;
 }
@@ -266,7 +268,9 @@ sim::ClosedLoopConfig hoverConfig(const po::variables_map& vm) {
   if (vm["duration"].defaulted()) c.duration_s = c.metrics_end_s = 70.0;
   c.metrics_start_s = std::min(10.0, 0.5 * c.duration_s);
   c.start_position_m = Eigen::Vector3d(-1.2, 0.0, -0.6);
-  c.setpoints = {{0.0, {-1.2, 0.0, 0.6}}};
+  const double y = vm["hover-y"].as<double>();
+  c.start_position_m.y() = y;
+  c.setpoints = {{0.0, {-1.2, y, 0.6}}};
   if (vm.count("blackout")) {
     c.blackout_start_s = vm["blackout"].as<double>();
     c.blackout_end_s = c.blackout_start_s + 1.0;
@@ -367,6 +371,11 @@ int main(int argc, char** argv) {
       ("lines", po::value<std::string>()->default_value("rendered"),
        "closed loop: rendered (renderer + tracker) | perturbed (true lines + noise)")
       ("blackout", po::value<double>(), "hover: blank the camera for 1 s from this time [s]")
+      ("hover-y", po::value<double>()->default_value(0.0),
+       "hover: beside the pole by this much [m] (0.4: the pole 18 deg off the image centre)")
+      ("lens-k1", po::value<double>()->default_value(0.0),
+       "rendered: a wide lens of this radial k1 (e.g. -0.3), its calibration given to the tracker")
+      ("no-lens-calibration", "with --lens-k1: the tracker is not told the lens (a flight without D)")
       ("out", po::value<std::string>()->default_value("pole_quad_sim_out"), "output folder");
   // clang-format on
   po::variables_map vm;

@@ -141,3 +141,40 @@ TEST(LensTracking, SetCameraKeepsTheTrackAndRefusesAnInvalidCamera) {
   EXPECT_THROW(tracker.setCamera(bad), std::invalid_argument);
   EXPECT_DOUBLE_EQ(tracker.camera().fx, camera.fx);
 }
+
+// At the hover (pole in the image centre) the lens only shrinks the pole's width, by the bend
+// of its edges towards the top and bottom rows: with the calibration the width's bias is the
+// ideal lens's (the tracker's own edge bias, ~0.12 px), without it about 0.19 px narrower, a
+// 0.6% range error at 1.2 m. (The post-process resamples with cubic interpolation: bilinear
+// added 0.03 px of bias by blurring the edges.)
+TEST(LensTracking, AtTheHoverTheCalibrationKeepsTheWidthBiasOfTheIdealLens) {
+  double mean_width_error[3];
+  for (int mode = 0; mode < 3; ++mode) {  // ideal lens, k1 -0.3 with D, k1 -0.3 without D
+    geometry::CameraIntrinsics camera = wideLens();
+    if (mode == 0) camera.distortion = geometry::LensDistortion();
+    const sim::LensPostProcess lens(camera);
+    sim::PoleRenderer renderer(lens.renderCamera(), geometry::PoleParams(), sim::RenderParams(), 3);
+    geometry::CameraIntrinsics tracker_camera = camera;
+    if (mode == 2) tracker_camera.distortion = geometry::LensDistortion();
+    vision::LineTracker tracker(vision::VisionParams(), tracker_camera, 0.15);
+    std::mt19937 rng(11);
+    double sum = 0;
+    int n = 0;
+    for (int k = 0; k < 150; ++k) {
+      sim::RenderedFrame f;
+      const geometry::CameraPose pose = sim::PoleRenderer::cameraPoseFromVehicle(
+          -1.2, 0.0, -0.6, 0.01 * std::sin(0.1 * k), 0.02 * std::sin(0.07 * k), 0.0);
+      sim::renderThroughLens(renderer, lens, pose, rng, &f);
+      const vision::TrackResult r = tracker.update(f.image);
+      if (!r.valid()) continue;
+      sum += (r.lines[1].line.beta - r.lines[0].line.beta) - (f.truth[1].beta - f.truth[0].beta);
+      ++n;
+    }
+    ASSERT_GE(n, 145) << "mode " << mode;
+    mean_width_error[mode] = sum / n;
+  }
+  std::printf("hover width error: ideal lens %.3f px, k1 -0.3 with D %.3f px, without D %.3f px\n",
+              mean_width_error[0], mean_width_error[1], mean_width_error[2]);
+  EXPECT_NEAR(mean_width_error[1], mean_width_error[0], 0.03);
+  EXPECT_LT(mean_width_error[2], mean_width_error[0] - 0.12);
+}

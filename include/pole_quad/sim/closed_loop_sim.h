@@ -52,7 +52,10 @@ struct ClosedLoopConfig {
   PlantParams plant;
   ImuModelParams imu;
   SonarModelParams sonar;
+  // camera.distortion set: frames are rendered through that lens (sim/lens_distortion.h), and
+  // the tracker is given it (the camera_info's D) unless tracker_ignores_distortion.
   geometry::CameraIntrinsics camera;
+  bool tracker_ignores_distortion = false;
   geometry::PoleParams pole;
   RenderParams render = fastRenderParams();
   vision::VisionParams vision_params;

@@ -11,6 +11,7 @@
 #include "pole_quad/estimation/altitude_estimator.h"
 #include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/geometry/pole_projection.h"
+#include "pole_quad/sim/lens_distortion.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/quadrotor_plant.h"
 #include "pole_quad/sim/sensor_models.h"
@@ -89,10 +90,17 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
   SensorModels sensors(c.imu, c.sonar, c.plant.battery, c.plant.gravity_mps2, seed * 104729u + 3u);
 
   std::unique_ptr<PoleRenderer> renderer;
+  std::unique_ptr<LensPostProcess> lens;
   std::unique_ptr<vision::LineTracker> tracker;
   if (c.vision == VisionMode::kRendered) {
-    renderer.reset(new PoleRenderer(c.camera, c.pole, c.render, seed));
-    tracker.reset(new vision::LineTracker(c.vision_params, c.camera, c.pole.diameter_m));
+    geometry::CameraIntrinsics tracker_camera = c.camera;
+    if (c.camera.distortion.any()) {
+      lens.reset(new LensPostProcess(c.camera));
+      if (c.tracker_ignores_distortion) tracker_camera.distortion = geometry::LensDistortion();
+    }
+    renderer.reset(
+        new PoleRenderer(lens ? lens->renderCamera() : c.camera, c.pole, c.render, seed));
+    tracker.reset(new vision::LineTracker(c.vision_params, tracker_camera, c.pole.diameter_m));
   }
   estimation::HorizontalEkfParams ekf_params = c.ekf;
   ekf_params.camera = c.camera;
@@ -165,7 +173,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         const geometry::CameraPose pose = PoleRenderer::cameraPoseFromVehicle(
             s.position_m.x(), s.position_m.y(), s.position_m.z(), s.roll_rad, s.pitch_rad,
             s.yaw_rad);
-        renderer->render(pose, rng, &rf);
+        if (lens) {
+          renderThroughLens(*renderer, *lens, pose, rng, &rf);
+        } else {
+          renderer->render(pose, rng, &rf);
+        }
         f.image = blank ? cv::Mat::zeros(rf.image.size(), CV_8UC1) : rf.image;
       } else if (!blank) {
         geometry::PoleView view;

@@ -56,8 +56,7 @@ void LensPostProcess::apply(const cv::Mat& ideal, cv::Mat* distorted) const {
     ideal.copyTo(*distorted);
     return;
   }
-  cv::remap(ideal, *distorted, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-            cv::Scalar(0));
+  cv::remap(ideal, *distorted, map_x_, map_y_, cv::INTER_CUBIC, cv::BORDER_CONSTANT, cv::Scalar(0));
 }
 
 geometry::ImageLine LensPostProcess::toCameraLine(const geometry::ImageLine& l) const {
