@@ -30,6 +30,7 @@
 #include <mutex>
 #include <thread>
 
+#include "pole_quad/geometry/lens_model.h"
 #include "pole_quad/sim/fault_command.h"
 #include "pole_quad/sim/sil_pty_link.h"
 #include "pole_quad/sim/sil_world.h"
@@ -93,8 +94,8 @@ class SilSimulator {
     }
     wp.start_position_m = pole_quad::ros_conventions::vectorToPaper(Eigen::Vector3d(sx, sy, sh));
 
-    // The camera: the calibration the driver would publish (the tracker and EKF load the same
-    // numbers from their YAML; a mismatch is reported, not fixed).
+    // The camera: the calibration the driver would publish (the tracker and the EKF take it from
+    // camera/camera_info, as on the vehicle).
     std::string url, name;
     pnh_.param<std::string>("camera_info_url", url,
                             "package://pole_quad/config/camera_ps3eye_320x240.yaml");
@@ -111,15 +112,14 @@ class SilSimulator {
       return false;
     }
     info_ = cinfo_->getCameraInfo();
-    wp.camera.fx = info_.K[0];
-    wp.camera.fy = info_.K[4];
-    wp.camera.u0 = info_.K[2];
-    wp.camera.v0 = info_.K[5];
-    wp.camera.width = static_cast<int>(info_.width);
-    wp.camera.height = static_cast<int>(info_.height);
-    if (!wp.camera.valid()) {
-      ROS_FATAL("sil_simulator: camera calibration from '%s' is not a valid pinhole camera",
-                url.c_str());
+    // K and D: a calibration with distortion renders that lens (sim::LensPostProcess), and the
+    // same camera_info goes out with every frame.
+    const std::string camera_error = pole_quad::geometry::cameraFromCalibration(
+        info_.K.data(), info_.D, info_.distortion_model, static_cast<int>(info_.width),
+        static_cast<int>(info_.height), &wp.camera);
+    if (!camera_error.empty()) {
+      ROS_FATAL("sil_simulator: camera calibration from '%s': %s", url.c_str(),
+                camera_error.c_str());
       return false;
     }
     pnh_.param("pole_diameter_m", wp.pole.diameter_m, wp.pole.diameter_m);

@@ -17,6 +17,7 @@
 #include "pole_quad/geometry/image_line.h"
 #include "pole_quad/mikrokopter/flight_ctrl_sample.h"
 #include "pole_quad/mikrokopter/messages.h"
+#include "pole_quad/sim/lens_distortion.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/quadrotor_plant.h"
 #include "pole_quad/sim/sensor_models.h"
@@ -110,6 +111,7 @@ class SilWorld {
   SilWorldParams p_;
   QuadrotorPlant plant_;
   SensorModels sensors_;
+  LensPostProcess lens_;  // camera.distortion: frames through that lens (before renderer_)
   PoleRenderer renderer_;
   SilPilot pilot_;
   SilVicon vicon_;

@@ -25,7 +25,8 @@ SilWorld::SilWorld(const SilWorldParams& params, std::uint32_t seed)
       plant_(params.plant, seed * 7919u + 1u),
       sensors_(withoutWhiteAttitude(params.imu, params.attitude_error_correlation_s), params.sonar,
                params.plant.battery, params.plant.gravity_mps2, seed * 104729u + 3u),
-      renderer_(params.camera, params.pole, params.render, seed),
+      lens_(params.camera),
+      renderer_(lens_.renderCamera(), params.pole, params.render, seed),
       pilot_(params.pilot, params.plant),
       vicon_(params.vicon, seed * 15485863u + 5u),
       rng_(seed * 2654435761u + 7u) {
@@ -190,11 +191,11 @@ SilImage SilWorld::renderImage() {
     ++stats_.images_occluded;
     geometry::CameraPose mirrored = pose;
     mirrored.position_m.head<2>() = -pose.position_m.head<2>();
-    renderer_.render(mirrored, rng_, &f);
+    renderThroughLens(renderer_, lens_, mirrored, rng_, &f);
     out.image = f.image;
     return out;
   }
-  renderer_.render(pose, rng_, &f);
+  renderThroughLens(renderer_, lens_, pose, rng_, &f);
   out.image = f.image;
   out.truth = f.truth;
   out.pole_visible = f.pole_in_view;
