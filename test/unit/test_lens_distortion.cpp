@@ -178,3 +178,38 @@ TEST(LensTracking, AtTheHoverTheCalibrationKeepsTheWidthBiasOfTheIdealLens) {
   EXPECT_NEAR(mean_width_error[1], mean_width_error[0], 0.03);
   EXPECT_LT(mean_width_error[2], mean_width_error[0] - 0.12);
 }
+
+// The pole 18 deg off centre (88 px), where the lens bows its edges by ~5 px over the image
+// height: the Hough bootstrap, run on the remapped ideal image while lost, finds it at once (on
+// the delivered image it never did: 600 of 600 frames lost), and the track holds.
+TEST(LensTracking, BootstrapsOffCentreThroughTheLens) {
+  const geometry::CameraIntrinsics camera = wideLens();
+  const sim::LensPostProcess lens(camera);
+  sim::RenderParams rp;
+  rp.fast_background = true;  // as the closed loop renders
+  sim::PoleRenderer renderer(lens.renderCamera(), geometry::PoleParams(), rp, 1);
+  vision::LineTracker tracker(vision::VisionParams(), camera, 0.15);
+  std::mt19937 rng(11);
+  int lost = 0, first_valid = -1;
+  double worst_px = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    sim::RenderedFrame f;
+    const geometry::CameraPose pose = sim::PoleRenderer::cameraPoseFromVehicle(
+        -1.2, 0.4, -0.6, 0.03 * std::sin(0.05 * k), 0.03 * std::sin(0.037 * k), 0.0);
+    sim::renderThroughLens(renderer, lens, pose, rng, &f);
+    const vision::TrackResult r = tracker.update(f.image);
+    if (!r.valid()) {
+      ++lost;
+      continue;
+    }
+    if (first_valid < 0) first_valid = k;
+    for (int i = 0; i < 2; ++i) {
+      worst_px = std::max(worst_px, columnError(r.lines[i].line, f.truth[i], camera.v0, 240));
+    }
+  }
+  std::printf("off centre: first valid frame %d, %d of 300 lost, worst %.3f px\n", first_valid,
+              lost, worst_px);
+  EXPECT_EQ(first_valid, 0);
+  EXPECT_EQ(lost, 0);
+  EXPECT_LT(worst_px, 0.3);
+}

@@ -56,6 +56,7 @@ class LineTracker {
  private:
   RejectReason checkPair(const std::array<EdgeEstimate, 2>& edges) const;
   TrackResult lose(RejectReason reason);
+  const cv::Mat& idealImageForBootstrap(const cv::Mat& image);
 
   VisionParams params_;
   geometry::CameraIntrinsics camera_;
@@ -70,6 +71,9 @@ class LineTracker {
   TrackResult last_;
   BootstrapResult last_bootstrap_;
   TrackerCounters counters_;
+  // The lens's remap for the bootstrap (built on first use for the current camera).
+  cv::Mat lens_map_x_, lens_map_y_, ideal_image_;
+  geometry::CameraIntrinsics lens_map_camera_;
 };
 
 }  // namespace vision

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 #include "pole_quad/geometry/lens_model.h"
 
 namespace pole_quad {
@@ -66,6 +68,32 @@ void LineTracker::setParams(const VisionParams& params) {
   backend_ = std::move(backend);
   params_ = params;
   restart_backend_ = tracking_;
+}
+
+const cv::Mat& LineTracker::idealImageForBootstrap(const cv::Mat& image) {
+  if (!camera_.distortion.any()) return image;
+  if (lens_map_x_.rows != camera_.height || lens_map_x_.cols != camera_.width ||
+      !(lens_map_camera_.distortion.k1 == camera_.distortion.k1 &&
+        lens_map_camera_.distortion.k2 == camera_.distortion.k2 &&
+        lens_map_camera_.distortion.p1 == camera_.distortion.p1 &&
+        lens_map_camera_.distortion.p2 == camera_.distortion.p2 &&
+        lens_map_camera_.distortion.k3 == camera_.distortion.k3 &&
+        lens_map_camera_.fx == camera_.fx && lens_map_camera_.fy == camera_.fy &&
+        lens_map_camera_.u0 == camera_.u0 && lens_map_camera_.v0 == camera_.v0)) {
+    // Each ideal pixel samples the delivered image where the lens put it.
+    lens_map_x_.create(camera_.height, camera_.width, CV_32FC1);
+    lens_map_y_.create(camera_.height, camera_.width, CV_32FC1);
+    for (int v = 0; v < camera_.height; ++v) {
+      for (int u = 0; u < camera_.width; ++u) {
+        const Eigen::Vector2d d = geometry::distortPixel(camera_, Eigen::Vector2d(u, v));
+        lens_map_x_.at<float>(v, u) = static_cast<float>(d.x());
+        lens_map_y_.at<float>(v, u) = static_cast<float>(d.y());
+      }
+    }
+    lens_map_camera_ = camera_;
+  }
+  cv::remap(image, ideal_image_, lens_map_x_, lens_map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return ideal_image_;
 }
 
 void LineTracker::setCamera(const geometry::CameraIntrinsics& camera) {
@@ -140,11 +168,11 @@ TrackResult LineTracker::update(const cv::Mat& image,
   bool bootstrapped = false;
   if (!tracking_) {
     ++counters_.bootstrap_attempts;
-    last_bootstrap_ = bootstrap_.detect(image);
+    // The Hough transform wants straight edges: while lost (only then) it runs on the ideal
+    // image, remapped through the lens (~0.2 ms at 320x240), so its lines are the ideal ones.
+    last_bootstrap_ = bootstrap_.detect(idealImageForBootstrap(image));
     if (!last_bootstrap_.found) return lose(RejectReason::kNotFound);
     centres = last_bootstrap_.lines;
-    // The Hough lines are the distorted image's; the track and its output are the ideal one's.
-    for (auto& l : centres) geometry::undistortLine(camera_, l, &l);
     width_px_ = 0.0;  // no width history: the bootstrap's own width prior applied
     backend_->start(image, centres, last_bootstrap_.signs);
     signs_ = last_bootstrap_.signs;
