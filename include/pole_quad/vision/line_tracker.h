@@ -41,6 +41,11 @@ class LineTracker {
   // found), so that frame is tracked, not bootstrapped. Throws std::invalid_argument when
   // the backend would change (build a new tracker for that); the tracker is then unchanged.
   void setParams(const VisionParams& params);
+  // A new calibration (camera_info), kept by the track as setParams does. The lens's distortion
+  // is applied to the edge samples of the ransac backend (geometry/lens_model.h); the visp
+  // backend fits in the image as delivered. Throws std::invalid_argument for an invalid camera.
+  void setCamera(const geometry::CameraIntrinsics& camera);
+  const geometry::CameraIntrinsics& camera() const { return camera_; }
   const VisionParams& params() const { return params_; }
   bool tracking() const { return tracking_; }
   const TrackerCounters& counters() const { return counters_; }
@@ -51,6 +56,7 @@ class LineTracker {
  private:
   RejectReason checkPair(const std::array<EdgeEstimate, 2>& edges) const;
   TrackResult lose(RejectReason reason);
+  const cv::Mat& idealImageForBootstrap(const cv::Mat& image);
 
   VisionParams params_;
   geometry::CameraIntrinsics camera_;
@@ -65,6 +71,9 @@ class LineTracker {
   TrackResult last_;
   BootstrapResult last_bootstrap_;
   TrackerCounters counters_;
+  // The lens's remap for the bootstrap (built on first use for the current camera).
+  cv::Mat lens_map_x_, lens_map_y_, ideal_image_;
+  geometry::CameraIntrinsics lens_map_camera_;
 };
 
 }  // namespace vision
