@@ -56,6 +56,13 @@ struct RenderParams {
   double occluder_top_fraction = 0.0;
   double occluder_bottom_fraction = 0.0;
   double occluder_grey = 120.0;
+  // The occluder over part of one edge only (a bracket or sign on the pole, a branch in
+  // front of it): on the occluder's rows it spans the columns from the left edge plus
+  // occluder_left_offset_px to the left edge plus occluder_right_offset_px, moving with
+  // the pole; false = the band spans the whole width.
+  bool occluder_follows_left_edge = false;
+  double occluder_left_offset_px = -12.0;
+  double occluder_right_offset_px = 6.0;
 };
 
 }  // namespace sim

@@ -29,7 +29,9 @@ class LineTracker {
 
   // One frame. image must be CV_8UC1 of the camera's size (otherwise kLost/kBadImage,
   // counted, and the track is kept for the next good frame). predicted: optional search
-  // centres for this frame (left, right); when null the previous lines are used.
+  // centres for this frame (left, right); when null the constant-velocity prediction from
+  // the last two frames is used (or the previous lines, see TrackerParams). A failed search
+  // is recovered within the frame when it can be (TrackResult::recovery, counted).
   TrackResult update(const cv::Mat& image,
                      const std::array<geometry::ImageLine, 2>* predicted = nullptr);
 
@@ -51,6 +53,17 @@ class LineTracker {
  private:
   RejectReason checkPair(const std::array<EdgeEstimate, 2>& edges) const;
   TrackResult lose(RejectReason reason);
+  // One search of both edges around centres with half_px search lines, then the pair check.
+  RejectReason trackAt(const cv::Mat& image, const std::array<geometry::ImageLine, 2>& centres,
+                       int half_px, std::array<EdgeEstimate, 2>* edges);
+  // The bootstrap (counted) over cols, then one search on its lines; kNone when it holds.
+  RejectReason bootstrapAt(const cv::Mat& image, cv::Range cols, const std::array<int, 2>* signs,
+                           std::array<EdgeEstimate, 2>* edges);
+  // The first search's half length: the paper's, widened to the prediction's recent error.
+  int searchHalfLength() const;
+  TrackResult accept(const std::array<EdgeEstimate, 2>& edges,
+                     const std::array<geometry::ImageLine, 2>& centres, bool was_tracking,
+                     TrackResult result);
 
   VisionParams params_;
   geometry::CameraIntrinsics camera_;
@@ -62,6 +75,13 @@ class LineTracker {
   std::array<int, 2> signs_{{0, 0}};  // edge gradient signs of the current track
   bool restart_backend_ = false;      // setParams while tracking: re-seed at the next frame
   double width_px_ = 0.0;
+  // Constant-velocity prediction: the lines of the frame before lines_ (valid while
+  // have_velocity_, i.e. both frames were tracked in a row).
+  std::array<geometry::ImageLine, 2> prev_lines_;
+  bool have_velocity_ = false;
+  // Per edge, the running mean square of the search centre's error [px^2], as a column
+  // error half an image height from v0 (so that an angle error counts too).
+  std::array<double, 2> centre_error2_{{0.0, 0.0}};
   TrackResult last_;
   BootstrapResult last_bootstrap_;
   TrackerCounters counters_;

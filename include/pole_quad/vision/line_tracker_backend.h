@@ -32,6 +32,9 @@ class LineTrackerBackend {
   // predicted lines; a backend may ignore them, see its header).
   virtual void track(const cv::Mat& image, const std::array<geometry::ImageLine, 2>& centres,
                      std::array<EdgeEstimate, 2>* out) = 0;
+  // Half length of the search lines of the following track() calls [px] (the tracker sizes
+  // it from its prediction's uncertainty); a backend without search lines ignores it.
+  virtual void setSearchHalfLength(int /*half_px*/) {}
 };
 
 // Backend factory. kVisp without ViSP compiled in returns nullptr.

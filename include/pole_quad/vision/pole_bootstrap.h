@@ -34,7 +34,11 @@ class PoleBootstrap {
   PoleBootstrap(const BootstrapParams& params, const geometry::CameraIntrinsics& camera,
                 double pole_diameter_m);
   // Never throws; returns found = false for unusable images (empty, not CV_8UC1).
-  BootstrapResult detect(const cv::Mat& image);
+  // cols: search only these columns (the tracker's recovery in a band around the predicted
+  // pair; the width window stays the full frame's); signs: accept only a pair with these
+  // gradient signs (left, right), the track's polarity.
+  BootstrapResult detect(const cv::Mat& image, cv::Range cols = cv::Range::all(),
+                         const std::array<int, 2>* signs = nullptr);
 
  private:
   struct Peak {

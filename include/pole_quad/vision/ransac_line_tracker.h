@@ -21,6 +21,7 @@ class RansacLineTracker : public LineTrackerBackend {
              const std::array<int, 2>& signs) override;
   void track(const cv::Mat& image, const std::array<geometry::ImageLine, 2>& centres,
              std::array<EdgeEstimate, 2>* out) override;
+  void setSearchHalfLength(int half_px) override { half_ = half_px; }
 
   // One edge: search rows around `centre` for gradient maxima of `sign` (exposed for tests).
   // Returns the number of search rows inside the image.
@@ -33,6 +34,7 @@ class RansacLineTracker : public LineTrackerBackend {
   std::array<int, 2> signs_{{-1, 1}};
   std::mt19937 rng_;
   std::vector<SearchRow> rows_;
+  int half_;  // search half length [px], params_.search_half_length_px until set
 };
 
 }  // namespace vision

@@ -27,8 +27,17 @@ enum class RejectReason : std::uint8_t {
   kBackendError,  // the backend failed (e.g. ViSP threw)
 };
 
+// How a frame whose first search failed was recovered within the same frame.
+enum class Recovery : std::uint8_t {
+  kNone = 0,       // the first search held (or the frame was bootstrapped from LOST)
+  kWideSearch,     // a search at max_search_half_length_px around the same centres
+  kBandBootstrap,  // the Hough bootstrap in a band around the predicted pair
+  kFullBootstrap,  // the Hough bootstrap on the full frame
+};
+
 const char* toString(TrackStatus status);
 const char* toString(RejectReason reason);
+const char* toString(Recovery recovery);
 
 struct LineMeasurement {
   geometry::ImageLine line;
@@ -46,6 +55,11 @@ struct TrackResult {
   std::array<LineMeasurement, 2> lines;  // 0 = left edge, 1 = right edge
   double bootstrap_confidence = 0.0;     // set on kBootstrapped frames, in [0, 1]
   bool used_prediction = false;          // the search was centred on caller-given lines
+  bool used_velocity = false;            // ... on the constant-velocity prediction
+  int search_half_length_px = 0;         // of the first search (sized by the uncertainty)
+  Recovery recovery = Recovery::kNone;
+  // On a recovered frame: why its first search failed (kNone otherwise).
+  RejectReason recovered_from = RejectReason::kNone;
   bool valid() const { return status != TrackStatus::kLost; }
 };
 
@@ -61,6 +75,12 @@ struct TrackerCounters {
   std::uint64_t rejected_few_inliers = 0;
   std::uint64_t rejected_pair_geometry = 0;
   std::uint64_t rejected_backend_error = 0;
+  // Frames whose first search failed but were recovered within the frame, by kind; such a
+  // frame also counts as tracking (wide search) or bootstrapped (the two bootstraps).
+  std::uint64_t recovered_wide_search = 0;
+  std::uint64_t recovered_band_bootstrap = 0;
+  std::uint64_t recovered_full_bootstrap = 0;
+  std::uint64_t widened_searches = 0;  // first searches wider than search_half_length_px
 };
 
 }  // namespace vision

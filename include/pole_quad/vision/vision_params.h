@@ -73,6 +73,19 @@ struct TrackerParams {
   double min_width_px = 5.0;
   double max_width_change_px = 2.0;
   double max_line_angle_deg = 40.0;  // |alpha| beyond this is not the pole [deg]
+
+  // Fast image motion (beyond the paper, which searches around the previous line): without
+  // a caller's prediction each edge is predicted at constant image velocity from the last
+  // two tracked frames, and the search grows from search_half_length_px to cover
+  // search_sigma_factor times the prediction's recent error, up to
+  // max_search_half_length_px. A frame that would be lost is first searched again at
+  // max_search_half_length_px, then bootstrapped in a band of recovery_band_px either side
+  // of the predicted pair, then bootstrapped on the full frame, before it is declared lost.
+  bool constant_velocity_prediction = true;
+  double search_sigma_factor = 3.0;    // [-]
+  int max_search_half_length_px = 40;  // [px]
+  bool recover_in_frame = true;
+  int recovery_band_px = 80;  // [px]
 };
 
 // Where the tracker looks in the next frame (line_predictor.h): the horizontal EKF's estimate

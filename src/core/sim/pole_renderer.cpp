@@ -262,7 +262,7 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
     std::uint8_t* o = out->image.ptr<std::uint8_t>(v);
     const std::int16_t* noise = &noise_table_[xs.next() % kNoiseTableSize];
     const bool occluded = v >= occ_top && v < occ_bot;
-    if (occluded) {
+    if (occluded && !params_.occluder_follows_left_edge) {
       const int val = static_cast<int>(std::lround(params_.occluder_grey * gain));
       for (int u = 0; u < w; ++u) o[u] = cv::saturate_cast<std::uint8_t>(val + noise[u]);
       continue;
@@ -327,6 +327,15 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
         }
       }
       o[u] = cv::saturate_cast<std::uint8_t>(val * gain + noise[u]);
+    }
+    if (occluded) {
+      // In front of the pole, hard-edged, over the exposure's mean left-edge column.
+      const double e = 0.5 * (ea[0] + eb[0]);
+      const int a = std::max(0, static_cast<int>(std::lround(e + params_.occluder_left_offset_px)));
+      const int z =
+          std::min(w - 1, static_cast<int>(std::lround(e + params_.occluder_right_offset_px)));
+      const int val = static_cast<int>(std::lround(params_.occluder_grey * gain));
+      for (int u = a; u <= z; ++u) o[u] = cv::saturate_cast<std::uint8_t>(val + noise[u]);
     }
   }
   return true;

@@ -39,6 +39,20 @@ const char* toString(RejectReason r) {
   return "?";
 }
 
+const char* toString(Recovery r) {
+  switch (r) {
+    case Recovery::kNone:
+      return "none";
+    case Recovery::kWideSearch:
+      return "wide_search";
+    case Recovery::kBandBootstrap:
+      return "band_bootstrap";
+    case Recovery::kFullBootstrap:
+      return "full_bootstrap";
+  }
+  return "?";
+}
+
 LineTracker::LineTracker(const VisionParams& params, const geometry::CameraIntrinsics& camera,
                          double pole_diameter_m)
     : params_(params),
@@ -112,6 +126,84 @@ RejectReason LineTracker::checkPair(const std::array<EdgeEstimate, 2>& e) const 
   return RejectReason::kNone;
 }
 
+RejectReason LineTracker::trackAt(const cv::Mat& image,
+                                  const std::array<geometry::ImageLine, 2>& centres, int half_px,
+                                  std::array<EdgeEstimate, 2>* edges) {
+  backend_->setSearchHalfLength(half_px);
+  try {
+    backend_->track(image, centres, edges);
+  } catch (const std::exception&) {
+    return RejectReason::kBackendError;
+  }
+  return checkPair(*edges);
+}
+
+RejectReason LineTracker::bootstrapAt(const cv::Mat& image, cv::Range cols,
+                                      const std::array<int, 2>* signs,
+                                      std::array<EdgeEstimate, 2>* edges) {
+  ++counters_.bootstrap_attempts;
+  last_bootstrap_ = bootstrap_.detect(image, cols, signs);
+  if (!last_bootstrap_.found) return RejectReason::kNotFound;
+  backend_->start(image, last_bootstrap_.lines, last_bootstrap_.signs);
+  signs_ = last_bootstrap_.signs;
+  restart_backend_ = false;
+  return trackAt(image, last_bootstrap_.lines, params_.tracker.search_half_length_px, edges);
+}
+
+int LineTracker::searchHalfLength() const {
+  const TrackerParams& p = params_.tracker;
+  const double sigma = std::sqrt(std::max(centre_error2_[0], centre_error2_[1]));
+  const double want = std::ceil(p.search_sigma_factor * sigma);
+  const int cap = std::max(p.search_half_length_px, p.max_search_half_length_px);
+  if (!(want > p.search_half_length_px)) return p.search_half_length_px;
+  return want >= cap ? cap : static_cast<int>(want);
+}
+
+TrackResult LineTracker::accept(const std::array<EdgeEstimate, 2>& edges,
+                                const std::array<geometry::ImageLine, 2>& centres,
+                                bool was_tracking, TrackResult result) {
+  // The running error weighs the last few frames: it follows a burst of fast motion within
+  // a handful of frames and forgets it about as fast. A single error beyond the widest
+  // search is counted as that (a recovery from far away says little about the next frame).
+  constexpr double kErrorWeight = 0.3;
+  const double half_height = 0.5 * camera_.height;
+  const double cap =
+      std::max(params_.tracker.search_half_length_px, params_.tracker.max_search_half_length_px);
+  for (int i = 0; i < 2; ++i) {
+    const geometry::ImageLine& m = edges[i].measurement.line;
+    result.lines[i] = edges[i].measurement;
+    if (was_tracking) {
+      const double e =
+          std::min(cap, std::abs(m.beta - centres[i].beta) +
+                            half_height * std::abs(std::tan(m.alpha) - std::tan(centres[i].alpha)));
+      centre_error2_[i] += kErrorWeight * (e * e - centre_error2_[i]);
+    } else {
+      centre_error2_[i] = 0.0;
+    }
+    prev_lines_[i] = lines_[i];
+    lines_[i] = m;
+  }
+  have_velocity_ = was_tracking;
+  width_px_ = lines_[1].beta - lines_[0].beta;
+  tracking_ = true;
+  ++(result.status == TrackStatus::kBootstrapped ? counters_.bootstrapped : counters_.tracking);
+  switch (result.recovery) {
+    case Recovery::kWideSearch:
+      ++counters_.recovered_wide_search;
+      break;
+    case Recovery::kBandBootstrap:
+      ++counters_.recovered_band_bootstrap;
+      break;
+    case Recovery::kFullBootstrap:
+      ++counters_.recovered_full_bootstrap;
+      break;
+    case Recovery::kNone:
+      break;
+  }
+  last_ = result;
+  return result;
+}
+
 TrackResult LineTracker::update(const cv::Mat& image,
                                 const std::array<geometry::ImageLine, 2>* predicted) {
   ++counters_.frames;
@@ -120,23 +212,29 @@ TrackResult LineTracker::update(const cv::Mat& image,
     return lose(RejectReason::kBadImage);
 
   TrackResult result;
-  std::array<geometry::ImageLine, 2> centres = lines_;
-  bool bootstrapped = false;
+  std::array<EdgeEstimate, 2> edges;
+  const TrackerParams& p = params_.tracker;
   if (!tracking_) {
-    ++counters_.bootstrap_attempts;
-    last_bootstrap_ = bootstrap_.detect(image);
-    if (!last_bootstrap_.found) return lose(RejectReason::kNotFound);
-    centres = last_bootstrap_.lines;
     width_px_ = 0.0;  // no width history: the bootstrap's own width prior applied
-    backend_->start(image, centres, last_bootstrap_.signs);
-    signs_ = last_bootstrap_.signs;
-    restart_backend_ = false;
-    bootstrapped = true;
+    const RejectReason why = bootstrapAt(image, cv::Range::all(), nullptr, &edges);
+    if (why != RejectReason::kNone) return lose(why);
+    result.status = TrackStatus::kBootstrapped;
     result.bootstrap_confidence = last_bootstrap_.confidence;
-  } else if (predicted != nullptr && std::isfinite((*predicted)[0].alpha + (*predicted)[0].beta +
-                                                   (*predicted)[1].alpha + (*predicted)[1].beta)) {
+    result.search_half_length_px = p.search_half_length_px;
+    return accept(edges, last_bootstrap_.lines, false, result);
+  }
+
+  std::array<geometry::ImageLine, 2> centres = lines_;
+  if (predicted != nullptr && std::isfinite((*predicted)[0].alpha + (*predicted)[0].beta +
+                                            (*predicted)[1].alpha + (*predicted)[1].beta)) {
     centres = *predicted;
     result.used_prediction = true;
+  } else if (p.constant_velocity_prediction && have_velocity_) {
+    for (int i = 0; i < 2; ++i) {
+      centres[i].alpha = 2.0 * lines_[i].alpha - prev_lines_[i].alpha;
+      centres[i].beta = 2.0 * lines_[i].beta - prev_lines_[i].beta;
+    }
+    result.used_velocity = true;
   }
 
   if (restart_backend_) {
@@ -144,25 +242,52 @@ TrackResult LineTracker::update(const cv::Mat& image,
     backend_->start(image, lines_, signs_);
     restart_backend_ = false;
   }
-  std::array<EdgeEstimate, 2> edges;
-  try {
-    backend_->track(image, centres, &edges);
-  } catch (const std::exception&) {
-    return lose(RejectReason::kBackendError);
-  }
-  const RejectReason why = checkPair(edges);
-  if (why != RejectReason::kNone) return lose(why);
+  const int half = searchHalfLength();
+  result.search_half_length_px = half;
+  if (half > p.search_half_length_px) ++counters_.widened_searches;
+  result.status = TrackStatus::kTracking;
+  const RejectReason why = trackAt(image, centres, half, &edges);
+  if (why == RejectReason::kNone) return accept(edges, centres, true, result);
+  if (!p.recover_in_frame || why == RejectReason::kBackendError) return lose(why);
+  result.recovered_from = why;
 
-  for (int i = 0; i < 2; ++i) {
-    result.lines[i] = edges[i].measurement;
-    lines_[i] = edges[i].measurement.line;
+  // 1. The same centres, the widest search (only a backend with search lines gains by it).
+  const int wide = std::max(p.search_half_length_px, p.max_search_half_length_px);
+  if (params_.backend == TrackerBackend::kRansac && wide > half &&
+      trackAt(image, centres, wide, &edges) == RejectReason::kNone) {
+    result.recovery = Recovery::kWideSearch;
+    return accept(edges, centres, true, result);
   }
-  width_px_ = lines_[1].beta - lines_[0].beta;
-  tracking_ = true;
-  result.status = bootstrapped ? TrackStatus::kBootstrapped : TrackStatus::kTracking;
-  ++(bootstrapped ? counters_.bootstrapped : counters_.tracking);
-  last_ = result;
-  return result;
+  result.status = TrackStatus::kBootstrapped;
+  // 2. The bootstrap in a band around the predicted pair, for the track's polarity and
+  // width (the width history is kept for the pair check).
+  if (p.recovery_band_px > 0) {
+    double lo = camera_.width, hi = 0.0;
+    for (const auto& c : centres)
+      for (double v : {0.0, camera_.height - 1.0}) {
+        const double u = c.columnAt(v, camera_.v0);
+        if (std::isfinite(u)) lo = std::min(lo, u), hi = std::max(hi, u);
+      }
+    const int a = static_cast<int>(std::floor(std::max(-1.0, lo - p.recovery_band_px)));
+    const int b =
+        static_cast<int>(std::ceil(std::min(camera_.width + 1.0, hi + p.recovery_band_px)));
+    const std::array<int, 2> signs = signs_;
+    if (b > a && a < camera_.width && b > 0 &&
+        bootstrapAt(image, cv::Range(std::max(0, a), std::min(camera_.width, b + 1)), &signs,
+                    &edges) == RejectReason::kNone) {
+      result.recovery = Recovery::kBandBootstrap;
+      result.bootstrap_confidence = last_bootstrap_.confidence;
+      return accept(edges, centres, true, result);
+    }
+  }
+  // 3. The bootstrap on the full frame, as after a loss (no width history).
+  width_px_ = 0.0;
+  if (bootstrapAt(image, cv::Range::all(), nullptr, &edges) == RejectReason::kNone) {
+    result.recovery = Recovery::kFullBootstrap;
+    result.bootstrap_confidence = last_bootstrap_.confidence;
+    return accept(edges, centres, true, result);
+  }
+  return lose(why);
 }
 
 }  // namespace vision

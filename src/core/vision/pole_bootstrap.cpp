@@ -64,9 +64,18 @@ void PoleBootstrap::findPeaks(int si, std::vector<Peak>* peaks) const {
   peaks->insert(peaks->end(), found.begin(), found.end());
 }
 
-BootstrapResult PoleBootstrap::detect(const cv::Mat& image) {
+BootstrapResult PoleBootstrap::detect(const cv::Mat& full, cv::Range cols,
+                                      const std::array<int, 2>* signs) {
   BootstrapResult result;
-  if (image.empty() || image.type() != CV_8UC1 || image.rows < 16 || image.cols < 16) return result;
+  if (full.empty() || full.type() != CV_8UC1 || full.rows < 16 || full.cols < 16) return result;
+  int x0 = 0, x1 = full.cols;
+  if (cols != cv::Range::all()) {
+    x0 = std::max(0, cols.start);
+    x1 = std::min(full.cols, cols.end);
+  }
+  if (x1 - x0 < 16) return result;
+  // A column band is a view: the gradients at its inner borders still see the pixels beyond.
+  const cv::Mat image = full.colRange(x0, x1);
   const int w = image.cols, h = image.rows;
   const double v0 = camera_.v0;
   cv::Sobel(image, dx_, CV_16S, 1, 0, 3);
@@ -122,7 +131,7 @@ BootstrapResult PoleBootstrap::detect(const cv::Mat& image) {
   result.edge_peaks = static_cast<int>(peaks.size());
 
   // Width window at the principal-point row.
-  double min_w = params_.min_width_px, max_w = params_.max_width_fraction * w;
+  double min_w = params_.min_width_px, max_w = params_.max_width_fraction * full.cols;
   if (pole_diameter_m_ > 0.0 && camera_.fx > 0.0 && params_.max_range_m > 0.0 &&
       params_.min_range_m > 0.0) {
     min_w = std::max(min_w, camera_.fx * pole_diameter_m_ / params_.max_range_m);
@@ -144,6 +153,7 @@ BootstrapResult PoleBootstrap::detect(const cv::Mat& image) {
       const bool darker = L.sign < 0;
       if (params_.polarity == PolePolarity::kDarker && !darker) continue;
       if (params_.polarity == PolePolarity::kBrighter && darker) continue;
+      if (signs != nullptr && (L.sign != (*signs)[0] || R.sign != (*signs)[1])) continue;
       ++result.pairs_considered;
       if (std::abs(L.alpha - R.alpha) > params_.max_parallel_deg * kDegToRad) continue;
       const double width = R.beta - L.beta;
@@ -213,9 +223,9 @@ BootstrapResult PoleBootstrap::detect(const cv::Mat& image) {
   const Peak& L = peaks[best.left];
   const Peak& R = peaks[best.right];
   result.lines[0].alpha = L.alpha;
-  result.lines[0].beta = L.beta;
+  result.lines[0].beta = L.beta + x0;
   result.lines[1].alpha = R.alpha;
-  result.lines[1].beta = R.beta;
+  result.lines[1].beta = R.beta + x0;
   result.signs = {{L.sign, R.sign}};
   result.width_px = R.beta - L.beta;
   result.found = result.confidence >= params_.min_confidence;

@@ -8,7 +8,10 @@ namespace vision {
 
 RansacLineTracker::RansacLineTracker(const TrackerParams& params,
                                      const geometry::CameraIntrinsics& camera)
-    : params_(params), camera_(camera), rng_(params.ransac_seed) {}
+    : params_(params),
+      camera_(camera),
+      rng_(params.ransac_seed),
+      half_(params.search_half_length_px) {}
 
 void RansacLineTracker::start(const cv::Mat& /*image*/,
                               const std::array<geometry::ImageLine, 2>& /*seeds*/,
@@ -22,7 +25,7 @@ int RansacLineTracker::searchEdge(const cv::Mat& image, const geometry::ImageLin
   rows->clear();
   const int w = image.cols, h = image.rows;
   const int n = params_.samples_per_line;
-  const int half = params_.search_half_length_px;
+  const int half = std::max(1, half_);
   const int kmax = std::max(
       1, std::min(params_.max_candidates_per_sample, static_cast<int>(SearchRow::kMaxCandidates)));
   const double v0 = camera_.v0;
@@ -84,7 +87,7 @@ void RansacLineTracker::track(const cv::Mat& image,
   s.max_iterations = params_.ransac_max_iterations;
   s.confidence = params_.ransac_confidence;
   s.preference = params_.centre_preference;
-  s.preference_scale_px = std::max(1, params_.search_half_length_px);
+  s.preference_scale_px = std::max(1, half_);
   for (int i = 0; i < 2; ++i) {
     EdgeEstimate& e = (*out)[i];
     e = EdgeEstimate();
