@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "pole_quad/sim/fast_motion.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/render_motion.h"
 #include "pole_quad/vision/line_tracker.h"
@@ -110,7 +111,13 @@ TEST(LineTracker, PredictionKeepsTrackAtRatesWherePreviousLineLosesIt) {
   motion.freq_yaw_hz = 5.0;
   int lost[2] = {0, 0}, wrong[2] = {0, 0};
   for (int use_prediction = 0; use_prediction < 2; ++use_prediction) {
-    vision::LineTracker tracker(vision::VisionParams(), cam, 0.15);
+    // The paper's search: around the previous line, +-12 px, no recovery within the frame
+    // (the defaults track this motion without a prediction: FastMotion below).
+    vision::VisionParams paper;
+    paper.tracker.constant_velocity_prediction = false;
+    paper.tracker.max_search_half_length_px = paper.tracker.search_half_length_px;
+    paper.tracker.recover_in_frame = false;
+    vision::LineTracker tracker(paper, cam, 0.15);
     std::mt19937 rng(5), pred_noise_rng(6);
     std::normal_distribution<double> pred_noise(0.0, 1.0);  // a 1 px-noisy prediction
     for (int k = 0; k < 300; ++k) {
@@ -341,4 +348,154 @@ TEST(LineTracker, SetParamsKeepsTheTrackAndAppliesTheNewThresholds) {
   visp.backend = vision::TrackerBackend::kVisp;
   EXPECT_THROW(tracker.setParams(visp), std::invalid_argument);
   EXPECT_EQ(tracker.params().tracker.min_inliers, 30);
+}
+
+// The fast-motion footage (sim/fast_motion.h): no lost frame at up to 25 px and 2 deg a
+// frame, with blur, low contrast and a partly occluded edge; beta within 0.3 px and alpha
+// within 0.1 deg of the truth (RMS), every frame within 1 px and 0.5 deg.
+namespace {
+struct FastScores {
+  int lost = 0, wrong = 0;
+  double beta_rms_px = 0, alpha_rms_deg = 0, max_shift_px = 0, max_rotation_deg = 0;
+  vision::TrackerCounters counters;
+};
+
+vision::VisionParams paperSearch() {
+  vision::VisionParams p;
+  p.tracker.constant_velocity_prediction = false;
+  p.tracker.max_search_half_length_px = p.tracker.search_half_length_px;
+  p.tracker.recover_in_frame = false;
+  return p;
+}
+
+// frames of scenario s; step > 1 drops frames (the camera's burst losses) at the fast part
+// of every sweep: frame k is followed by k + step when drop(k) holds.
+FastScores runFast(sim::FastScenario s, const vision::VisionParams& vp, int frames,
+                   int drop_every = 0, int drop_count = 0) {
+  const sim::FastMotionSequence seq(s, 1);
+  vision::LineTracker tracker(vp, seq.renderer().camera(), 0.15);
+  std::mt19937 rng(7);
+  FastScores r;
+  double sa = 0, sb = 0;
+  int n = 0;
+  for (int k = 0; k < frames; ++k) {
+    if (drop_every > 0 && k > 0 && k % drop_every == 0) k += drop_count;
+    sim::RenderedFrame f;
+    if (!seq.frame(k, rng, &f)) {
+      ADD_FAILURE() << "frame " << k;
+      break;
+    }
+    double shift, rot;
+    seq.motion(k, &shift, &rot);
+    r.max_shift_px = std::max(r.max_shift_px, shift);
+    r.max_rotation_deg = std::max(r.max_rotation_deg, rot);
+    const auto res = tracker.update(f.image);
+    tally(res, f, &r.lost, &r.wrong);
+    if (!res.valid()) continue;
+    for (int i = 0; i < 2; ++i) {
+      sa += std::pow(res.lines[i].line.alpha - f.truth[i].alpha, 2);
+      sb += std::pow(res.lines[i].line.beta - f.truth[i].beta, 2);
+      ++n;
+    }
+  }
+  r.alpha_rms_deg = n ? std::sqrt(sa / n) * kRadToDeg : NAN;
+  r.beta_rms_px = n ? std::sqrt(sb / n) : NAN;
+  r.counters = tracker.counters();
+  return r;
+}
+}  // namespace
+
+TEST(FastMotion, EveryScenarioIsTrackedWithoutLossAndWithinTheAccuracy) {
+  for (int i = 0; i < sim::kFastScenarioCount; ++i) {
+    const auto s = static_cast<sim::FastScenario>(i);
+    const FastScores r = runFast(s, vision::VisionParams(), 400);
+    const char* name = sim::toString(s);
+    std::printf(
+        "%-14s shift %.1f px rot %.2f deg: lost %d wrong %d beta %.3f px alpha %.3f deg "
+        "wide %llu band %llu full %llu\n",
+        name, r.max_shift_px, r.max_rotation_deg, r.lost, r.wrong, r.beta_rms_px, r.alpha_rms_deg,
+        (unsigned long long)r.counters.recovered_wide_search,
+        (unsigned long long)r.counters.recovered_band_bootstrap,
+        (unsigned long long)r.counters.recovered_full_bootstrap);
+    EXPECT_EQ(r.lost, 0) << name;
+    EXPECT_EQ(r.wrong, 0) << name;
+    EXPECT_LE(r.beta_rms_px, 0.3) << name;
+    EXPECT_LE(r.alpha_rms_deg, 0.1) << name;
+    // The footage is as hard as it says.
+    if (s == sim::FastScenario::kRoll) {
+      EXPECT_GE(r.max_rotation_deg, 1.95);
+    } else if (s == sim::FastScenario::kStartStop) {
+      EXPECT_GE(r.max_shift_px, 20.0);
+    } else {
+      EXPECT_GE(r.max_shift_px, 24.5) << name;
+    }
+  }
+}
+
+TEST(FastMotion, ThePapersSearchLosesWhatThePredictionKeeps) {
+  // Start-stop sweeps: each start and stop jumps by 15-20 px a frame, beyond +-12 px.
+  const FastScores paper = runFast(sim::FastScenario::kStartStop, paperSearch(), 400);
+  const FastScores ours = runFast(sim::FastScenario::kStartStop, vision::VisionParams(), 400);
+  EXPECT_GE(paper.lost, 20);
+  EXPECT_EQ(paper.wrong, 0);
+  EXPECT_EQ(ours.lost, 0);
+  EXPECT_EQ(ours.wrong, 0);
+  // The starts and stops are caught by the wider search within the frame, not the bootstrap.
+  EXPECT_GE(ours.counters.recovered_wide_search, 10u);
+  EXPECT_EQ(ours.counters.bootstrap_attempts, 1u);
+  EXPECT_EQ(ours.counters.bootstrapped, 1u);
+  EXPECT_EQ(ours.counters.tracking, 399u);
+}
+
+TEST(FastMotion, DroppedFramesAreRecoveredWithinTheFrameAndCounted) {
+  // Two frames dropped every 20 on the 25 px/frame pan: jumps of up to 75 px, beyond the
+  // widest search; the bootstrap near the prediction or on the full frame finds the pole.
+  const FastScores r = runFast(sim::FastScenario::kPan, vision::VisionParams(), 300, 20, 2);
+  const auto& c = r.counters;
+  std::printf("drops: lost %d wrong %d wide %llu band %llu full %llu\n", r.lost, r.wrong,
+              (unsigned long long)c.recovered_wide_search,
+              (unsigned long long)c.recovered_band_bootstrap,
+              (unsigned long long)c.recovered_full_bootstrap);
+  EXPECT_EQ(r.lost, 0);
+  EXPECT_EQ(r.wrong, 0);
+  EXPECT_GE(c.recovered_band_bootstrap + c.recovered_full_bootstrap, 3u);
+  EXPECT_EQ(c.lost, 0u);
+  EXPECT_EQ(c.bootstrapped, 1u + c.recovered_band_bootstrap + c.recovered_full_bootstrap);
+  EXPECT_EQ(c.tracking + c.bootstrapped, c.frames);
+  // Without the recovery each of those frames is lost.
+  vision::VisionParams off;
+  off.tracker.recover_in_frame = false;
+  const FastScores none = runFast(sim::FastScenario::kPan, off, 300, 20, 2);
+  EXPECT_GE(none.lost, 3);
+  EXPECT_EQ(none.wrong, 0);
+}
+
+TEST(FastMotion, RecoveryIsReportedInTheResult) {
+  const sim::FastMotionSequence seq(sim::FastScenario::kStartStop, 1);
+  vision::LineTracker tracker(vision::VisionParams(), seq.renderer().camera(), 0.15);
+  std::mt19937 rng(3);
+  int wide = 0, widened = 0;
+  for (int k = 0; k < 120; ++k) {
+    sim::RenderedFrame f;
+    ASSERT_TRUE(seq.frame(k, rng, &f));
+    const auto r = tracker.update(f.image);
+    ASSERT_TRUE(r.valid()) << k;
+    if (k > 1) {
+      EXPECT_TRUE(r.used_velocity);
+    }
+    if (r.recovery == vision::Recovery::kWideSearch) {
+      ++wide;
+      EXPECT_EQ(r.status, vision::TrackStatus::kTracking);
+      EXPECT_NE(r.recovered_from, vision::RejectReason::kNone);
+    } else {
+      EXPECT_EQ(r.recovered_from, vision::RejectReason::kNone);
+    }
+    if (r.search_half_length_px > 12) ++widened;
+  }
+  EXPECT_EQ(static_cast<std::uint64_t>(wide), tracker.counters().recovered_wide_search);
+  EXPECT_GE(wide, 2);
+  EXPECT_EQ(static_cast<std::uint64_t>(widened), tracker.counters().widened_searches);
+  EXPECT_GE(widened, 5);  // after each start and stop the search grows, then shrinks back
+  EXPECT_LT(widened, 100);
+  EXPECT_STREQ(vision::toString(vision::Recovery::kBandBootstrap), "band_bootstrap");
 }
