@@ -3,8 +3,10 @@
 // paper's sinusoidal motion in the cluttered scene with sigma = 3 grey noise.
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <vector>
 
+#include "pole_quad/sim/fast_motion.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/render_motion.h"
 #include "pole_quad/vision/line_tracker.h"
@@ -67,6 +69,66 @@ static void BM_TrackerUpdateBothLines_Visp(benchmark::State& s) {
 }
 BENCHMARK(BM_TrackerUpdateBothLines_Visp)->Unit(benchmark::kMicrosecond);
 #endif
+
+// The fast-motion footage (sim/fast_motion.h), 400 frames a scenario at 320x240: the mean
+// over all frames, the first frame's bootstrap and every in-frame recovery included.
+namespace {
+const std::vector<cv::Mat>& fastFrames(sim::FastScenario s) {
+  static std::vector<std::vector<cv::Mat>> all(sim::kFastScenarioCount);
+  std::vector<cv::Mat>& f = all[static_cast<int>(s)];
+  if (f.empty()) {
+    const sim::FastMotionSequence seq(s, 1);
+    std::mt19937 rng(7);
+    for (int k = 0; k < 400; ++k) {
+      sim::RenderedFrame fr;
+      seq.frame(k, rng, &fr);
+      f.push_back(fr.image);
+    }
+  }
+  return f;
+}
+
+void fastMotion(benchmark::State& state, sim::FastScenario s) {
+  const auto& f = fastFrames(s);
+  auto t = std::make_unique<vision::LineTracker>(vision::VisionParams(),
+                                                 geometry::CameraIntrinsics(), 0.15);
+  size_t k = 0;
+  std::int64_t lost = 0, frames = 0;
+  double wide = 0, band = 0, full = 0;
+  for (auto _ : state) {
+    lost += !t->update(f[k]).valid();
+    ++frames;
+    if (++k == f.size()) {
+      // Restart the sequence: the next frame is a bootstrap, timed like the rest.
+      k = 0;
+      state.PauseTiming();
+      const auto c = t->counters();
+      wide += static_cast<double>(c.recovered_wide_search);
+      band += static_cast<double>(c.recovered_band_bootstrap);
+      full += static_cast<double>(c.recovered_full_bootstrap);
+      t = std::make_unique<vision::LineTracker>(vision::VisionParams(),
+                                                geometry::CameraIntrinsics(), 0.15);
+      state.ResumeTiming();
+    }
+  }
+  state.counters["lost"] = static_cast<double>(lost);
+  state.counters["frames"] = static_cast<double>(frames);
+  // Recoveries of the completed passes over the sequence.
+  state.counters["wide"] = wide;
+  state.counters["band"] = band;
+  state.counters["full"] = full;
+}
+}  // namespace
+
+BENCHMARK_CAPTURE(fastMotion, pan, sim::FastScenario::kPan)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fastMotion, roll, sim::FastScenario::kRoll)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fastMotion, blur, sim::FastScenario::kBlur)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fastMotion, low_contrast, sim::FastScenario::kLowContrast)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fastMotion, occluded_edge, sim::FastScenario::kOccludedEdge)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(fastMotion, start_stop, sim::FastScenario::kStartStop)
+    ->Unit(benchmark::kMicrosecond);
 
 static void BM_BootstrapFullFrame(benchmark::State& state) {
   vision::PoleBootstrap b(vision::BootstrapParams(), geometry::CameraIntrinsics(), 0.15);

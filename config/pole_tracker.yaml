@@ -27,6 +27,13 @@ min_inliers: 15
 max_pair_angle_deg: 6.0
 max_width_change_px: 2.0
 use_prediction: false
+# Fast image motion (start-up): constant-velocity prediction, error-sized search, and the
+# in-frame recovery before LOST (wide search, bootstrap in a band, full-frame bootstrap)
+constant_velocity_prediction: true
+search_sigma_factor: 3.0
+max_search_half_length_px: 40
+recover_in_frame: true
+recovery_band_px: 80
 # Bootstrap (canny_*, min_votes_fraction reconfigurable)
 canny_low: 25.0
 canny_high: 60.0

@@ -209,6 +209,11 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     st.add("rejected_few_inliers", c.rejected_few_inliers);
     st.add("rejected_pair_geometry", c.rejected_pair_geometry);
     st.add("rejected_backend_error", c.rejected_backend_error);
+    // Frames kept by a recovery within the frame (a wider search, then the bootstrap).
+    st.add("recovered_wide_search", c.recovered_wide_search);
+    st.add("recovered_band_bootstrap", c.recovered_band_bootstrap);
+    st.add("recovered_full_bootstrap", c.recovered_full_bootstrap);
+    st.add("widened_searches", c.widened_searches);
     st.add("predicted_frames", predicted_frames_);
     // Why frames had no prediction (only counted while ~use_prediction is on).
     for (int i = 1; i < vision::kPredictionOutcomeCount; ++i) {

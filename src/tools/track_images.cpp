@@ -2,8 +2,12 @@
 // (printf-style pattern, e.g. dir/image.%04d.pgm) or a video file, bootstrapping on the
 // first frame and after every loss, and writes one CSV row per frame:
 //   frame,status,alpha1,beta1,alpha2,beta2,inliers1,inliers2,micros
-// (line 1 the left edge, alpha in rad, beta in px of that image). --synthetic N instead
-// renders N frames of the paper's sinusoidal motion and also prints the error vs truth.
+// (line 1 the left edge, alpha in rad, beta in px of that image), and a summary: lost
+// frames (by index) and the in-frame recoveries by kind. --overlay DIR writes an overlay PNG
+// per frame, --overlay-video FILE an MJPG video of them. --synthetic N instead renders N
+// frames of the paper's sinusoidal motion and also prints the error vs truth; --render
+// SCENARIO N DIR writes N frames of a fast-motion scenario (sim/fast_motion.h) as
+// DIR/image.%04d.pgm with DIR/truth.csv, to be tracked like any sequence.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "pole_quad/sim/fast_motion.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/render_motion.h"
 #include "pole_quad/vision/line_tracker.h"
@@ -27,9 +32,11 @@ using namespace pole_quad;
 namespace {
 
 void printUsage(std::ostream& os) {
-  os << "usage: track_images --images PATTERN [--camera-info FILE.yaml] "
-        "[--backend ransac|visp] --out lines.csv [--overlay DIR]\n"
-     << "       track_images --synthetic N [--backend ransac|visp] [--out lines.csv]\n";
+  os << "usage: track_images --images PATTERN|VIDEO [--camera-info FILE.yaml] "
+        "[--backend ransac|visp] --out lines.csv [--overlay DIR] [--overlay-video FILE.avi]\n"
+     << "       track_images --synthetic N [--backend ransac|visp] [--out lines.csv]\n"
+     << "       track_images --render pan|roll|blur|low_contrast|occluded_edge|start_stop N "
+        "DIR\n";
 }
 
 // A usage error: the reason and the usage on stderr, exit status 2.
@@ -98,8 +105,7 @@ void writeRow(std::ostream& out, int frame, const vision::TrackResult& r, double
   out << buf;
 }
 
-void drawOverlay(const cv::Mat& grey, const vision::TrackResult& r, double v0,
-                 const std::string& path) {
+cv::Mat overlayImage(const cv::Mat& grey, const vision::TrackResult& r, double v0) {
   cv::Mat colour;
   cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
   if (r.valid())
@@ -109,16 +115,55 @@ void drawOverlay(const cv::Mat& grey, const vision::TrackResult& r, double v0,
                cv::Point2d(m.line.columnAt(bottom, v0), bottom), cv::Scalar(0, 255, 0), 1,
                cv::LINE_AA);
     }
-  cv::putText(colour, vision::toString(r.status), cv::Point(4, 14), cv::FONT_HERSHEY_PLAIN, 1.0,
-              r.valid() ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255));
-  cv::imwrite(path, colour);
+  std::string label = vision::toString(r.status);
+  if (r.recovery != vision::Recovery::kNone)
+    label += std::string(" ") + vision::toString(r.recovery);
+  cv::putText(colour, label, cv::Point(4, 14), cv::FONT_HERSHEY_PLAIN, 1.0,
+              r.valid() ? (r.recovery == vision::Recovery::kNone ? cv::Scalar(0, 255, 0)
+                                                                 : cv::Scalar(0, 200, 255))
+                        : cv::Scalar(0, 0, 255));
+  return colour;
+}
+
+// --render: a fast-motion scenario as an image sequence with its truth.
+int renderScenario(const std::string& name, int frames, const std::string& dir) {
+  sim::FastScenario s;
+  if (!sim::fastScenarioFromName(name, &s)) return usage(("unknown scenario " + name).c_str());
+  if (frames <= 0) return usage("--render needs a frame count > 0");
+  std::ofstream truth(dir + "/truth.csv");
+  if (!truth) {
+    std::cerr << "error: cannot write " << dir << "/truth.csv (does the directory exist?)\n";
+    return 1;
+  }
+  truth << "frame,alpha1,beta1,alpha2,beta2\n";
+  const sim::FastMotionSequence seq(s, 1);
+  std::mt19937 rng(7);
+  for (int k = 0; k < frames; ++k) {
+    sim::RenderedFrame f;
+    if (!seq.frame(k, rng, &f)) {
+      std::cerr << "error: frame " << k << " could not be rendered\n";
+      return 1;
+    }
+    const std::string path = formatPattern(dir + "/image.%04d.pgm", k);
+    if (!cv::imwrite(path, f.image)) {
+      std::cerr << "error: cannot write " << path << "\n";
+      return 1;
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "%d,%.6f,%.4f,%.6f,%.4f\n", k, f.truth[0].alpha,
+                  f.truth[0].beta, f.truth[1].alpha, f.truth[1].beta);
+    truth << buf;
+  }
+  std::printf("rendered %d frames of %s to %s\n", frames, name.c_str(), dir.c_str());
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string images, camera_info, backend = "ransac", out_path, overlay;
-  int synthetic = 0;
+  std::string images, camera_info, backend = "ransac", out_path, overlay, overlay_video;
+  std::string render_name, render_dir;
+  int synthetic = 0, render_frames = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* what) -> std::string {
@@ -138,13 +183,20 @@ int main(int argc, char** argv) {
       out_path = next("--out");
     else if (a == "--overlay")
       overlay = next("--overlay");
-    else if (a == "--synthetic")
+    else if (a == "--overlay-video")
+      overlay_video = next("--overlay-video");
+    else if (a == "--render") {
+      render_name = next("--render");
+      render_frames = std::atoi(next("--render").c_str());
+      render_dir = next("--render");
+    } else if (a == "--synthetic")
       synthetic = std::atoi(next("--synthetic").c_str());
     else if (a == "-h" || a == "--help")
       return printUsage(std::cout), 0;
     else
       return usage(("unknown argument " + a).c_str());
   }
+  if (!render_name.empty()) return renderScenario(render_name, render_frames, render_dir);
   vision::VisionParams vp;
   if (backend == "ransac")
     vp.backend = vision::TrackerBackend::kRansac;
@@ -230,6 +282,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::unique_ptr<vision::LineTracker> tracker;
+    cv::VideoWriter video_out;
+    std::vector<int> lost_frames;
     int frame = 0;
     for (;; ++frame) {
       cv::Mat img;
@@ -267,10 +321,27 @@ int main(int argc, char** argv) {
       const double us =
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       writeRow(csv_file, frame, r, us);
-      if (!overlay.empty()) {
-        char name[64];
-        std::snprintf(name, sizeof(name), "/overlay.%05d.png", frame);
-        drawOverlay(img, r, cam.v0, overlay + name);
+      if (!r.valid()) lost_frames.push_back(frame);
+      if (!overlay.empty() || !overlay_video.empty()) {
+        const cv::Mat colour = overlayImage(img, r, cam.v0);
+        if (!overlay.empty()) {
+          char name[64];
+          std::snprintf(name, sizeof(name), "/overlay.%05d.png", frame);
+          cv::imwrite(overlay + name, colour);
+        }
+        if (!overlay_video.empty()) {
+          if (!video_out.isOpened()) {
+            const double fps = video.isOpened() && video.get(cv::CAP_PROP_FPS) > 0
+                                   ? video.get(cv::CAP_PROP_FPS)
+                                   : 100.0;
+            if (!video_out.open(overlay_video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                                colour.size())) {
+              std::cerr << "error: cannot write the overlay video " << overlay_video << "\n";
+              return 1;
+            }
+          }
+          video_out.write(colour);
+        }
       }
     }
     if (frame == 0) {
@@ -285,6 +356,14 @@ int main(int argc, char** argv) {
         (unsigned long long)c.lost, (unsigned long long)c.rejected_bad_image,
         (unsigned long long)c.rejected_not_found, (unsigned long long)c.rejected_few_inliers,
         (unsigned long long)c.rejected_pair_geometry);
+    std::printf(
+        "recovered wide_search=%llu band_bootstrap=%llu full_bootstrap=%llu "
+        "widened_searches=%llu\n",
+        (unsigned long long)c.recovered_wide_search, (unsigned long long)c.recovered_band_bootstrap,
+        (unsigned long long)c.recovered_full_bootstrap, (unsigned long long)c.widened_searches);
+    std::printf("lost_frames=");
+    for (size_t i = 0; i < lost_frames.size(); ++i) std::printf(i ? ",%d" : "%d", lost_frames[i]);
+    std::printf("%s\n", lost_frames.empty() ? "none" : "");
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

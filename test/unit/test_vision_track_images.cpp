@@ -1,9 +1,12 @@
 // The track_images tool on a small rendered sequence in test/data/vision/seq (8 frames,
 // truth.csv beside them): CSV rows per frame close to the truth; a colour image and a
-// missing pattern give a clear error (non-zero exit), never a crash.
+// missing pattern give a clear error (non-zero exit), never a crash. And on a fast-motion
+// sequence it renders itself (--render): no lost frame, the recoveries in the summary, an
+// overlay video.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -77,3 +80,53 @@ TEST(TrackImagesTool, VispBackendWithCameraInfo) {
   for (const auto& r : rows) EXPECT_NE(r[1], "LOST");
 }
 #endif
+
+namespace {
+// Runs cmd, returns its stdout (empty on failure to start) and its exit status.
+std::string run(const std::string& cmd, int* status) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) {
+    *status = -1;
+    return out;
+  }
+  char buf[512];
+  while (std::fgets(buf, sizeof(buf), p)) out += buf;
+  *status = pclose(p);
+  return out;
+}
+}  // namespace
+
+TEST(TrackImagesTool, FastMotionSequenceWithoutLossRecoveriesAndOverlayVideo) {
+  const std::string dir = "/tmp/pole_quad_test_track_images_fast";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  int status = 0;
+  run(kTool + " --render start_stop 80 " + dir, &status);
+  ASSERT_EQ(status, 0);
+  const std::string csv = dir + "/lines.csv", video = dir + "/overlay.avi";
+  const std::string out =
+      run(kTool + " --images " + dir + "/image.%04d.pgm --out " + csv + " --overlay-video " + video,
+          &status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("lost=0 "), std::string::npos) << out;
+  EXPECT_NE(out.find("lost_frames=none"), std::string::npos) << out;
+  // The starts and stops of the sweeps (15 px a frame from rest) are wide-search recoveries.
+  const auto at = out.find("wide_search=");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_GE(std::atoi(out.c_str() + at + 12), 3) << out;
+  const auto rows = readCsv(csv);
+  const auto truth = readCsv(dir + "/truth.csv");
+  ASSERT_EQ(rows.size(), 80u);
+  ASSERT_EQ(truth.size(), 80u);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    ASSERT_EQ(rows[k].size(), 9u);
+    EXPECT_NE(rows[k][1], "LOST") << k;
+    EXPECT_NEAR(std::stod(rows[k][3]), std::stod(truth[k][2]), 0.5) << k;
+    EXPECT_NEAR(std::stod(rows[k][5]), std::stod(truth[k][4]), 0.5) << k;
+  }
+  std::ifstream v(video, std::ios::binary | std::ios::ate);
+  EXPECT_GT(static_cast<long>(v.tellg()), 10000L) << "overlay video missing or empty";
+  // An unknown scenario is a usage error.
+  run(kTool + " --render nosuch 3 " + dir + " 2>/dev/null", &status);
+  EXPECT_NE(status, 0);
+}

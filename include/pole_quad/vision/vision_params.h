@@ -80,7 +80,8 @@ struct TrackerParams {
   // search_sigma_factor times the prediction's recent error, up to
   // max_search_half_length_px. A frame that would be lost is first searched again at
   // max_search_half_length_px, then bootstrapped in a band of recovery_band_px either side
-  // of the predicted pair, then bootstrapped on the full frame, before it is declared lost.
+  // of the predicted pair, then bootstrapped on the full frame, before it is declared lost;
+  // both bootstraps must find the track's polarity and width (max_width_change_px).
   bool constant_velocity_prediction = true;
   double search_sigma_factor = 3.0;    // [-]
   int max_search_half_length_px = 40;  // [px]

@@ -261,6 +261,7 @@ TrackResult LineTracker::update(const cv::Mat& image,
   result.status = TrackStatus::kBootstrapped;
   // 2. The bootstrap in a band around the predicted pair, for the track's polarity and
   // width (the width history is kept for the pair check).
+  const std::array<int, 2> signs = signs_;
   if (p.recovery_band_px > 0) {
     double lo = camera_.width, hi = 0.0;
     for (const auto& c : centres)
@@ -271,7 +272,6 @@ TrackResult LineTracker::update(const cv::Mat& image,
     const int a = static_cast<int>(std::floor(std::max(-1.0, lo - p.recovery_band_px)));
     const int b =
         static_cast<int>(std::ceil(std::min(camera_.width + 1.0, hi + p.recovery_band_px)));
-    const std::array<int, 2> signs = signs_;
     if (b > a && a < camera_.width && b > 0 &&
         bootstrapAt(image, cv::Range(std::max(0, a), std::min(camera_.width, b + 1)), &signs,
                     &edges) == RejectReason::kNone) {
@@ -280,9 +280,10 @@ TrackResult LineTracker::update(const cv::Mat& image,
       return accept(edges, centres, true, result);
     }
   }
-  // 3. The bootstrap on the full frame, as after a loss (no width history).
-  width_px_ = 0.0;
-  if (bootstrapAt(image, cv::Range::all(), nullptr, &edges) == RejectReason::kNone) {
+  // 3. The bootstrap on the full frame, still for the track's polarity and width: a pair
+  // that only the bootstrap's own priors accept (a neighbouring pole taken with ours) waits
+  // for the next frame's unconstrained bootstrap, as after any loss.
+  if (bootstrapAt(image, cv::Range::all(), &signs, &edges) == RejectReason::kNone) {
     result.recovery = Recovery::kFullBootstrap;
     result.bootstrap_confidence = last_bootstrap_.confidence;
     return accept(edges, centres, true, result);

@@ -40,6 +40,17 @@ const params::Table<VisionParams>& visionParamTable() {
           closed(0.1, 50.0), "px", kR, "Largest change of the pole width per frame");
     t.add("max_line_angle_deg", POLE_QUAD_MEMBER(V, tracker.max_line_angle_deg), closed(1.0, 89.0),
           "deg", kS, "An edge beyond this |alpha| is not the pole");
+    t.add("constant_velocity_prediction", POLE_QUAD_MEMBER(V, tracker.constant_velocity_prediction),
+          {}, "", kS, "Without a filter prediction, predict each edge at constant image velocity");
+    t.add("search_sigma_factor", POLE_QUAD_MEMBER(V, tracker.search_sigma_factor),
+          closed(0.0, 10.0), "-", kS,
+          "The search covers this many RMS errors of the recent search centres");
+    t.add("max_search_half_length_px", POLE_QUAD_MEMBER(V, tracker.max_search_half_length_px),
+          closed(2, 120), "px", kS, "Widest search (sized by the error, and the first recovery)");
+    t.add("recover_in_frame", POLE_QUAD_MEMBER(V, tracker.recover_in_frame), {}, "", kS,
+          "Before LOST: a wide search, the bootstrap near the prediction, on the full frame");
+    t.add("recovery_band_px", POLE_QUAD_MEMBER(V, tracker.recovery_band_px), closed(0, 320), "px",
+          kS, "Recovery bootstrap band either side of the predicted pair (0: skipped)");
     t.add("canny_low", POLE_QUAD_MEMBER(V, bootstrap.canny_low), closed(1.0, 1000.0), "-", kR,
           "Bootstrap Canny low threshold (at most canny_high)");
     t.add("canny_high", POLE_QUAD_MEMBER(V, bootstrap.canny_high), closed(1.0, 1000.0), "-", kR,
