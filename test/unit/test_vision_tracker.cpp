@@ -368,10 +368,10 @@ vision::VisionParams paperSearch() {
   return p;
 }
 
-// frames of scenario s; step > 1 drops frames (the camera's burst losses) at the fast part
-// of every sweep: frame k is followed by k + step when drop(k) holds.
+// frames of scenario s; with drop_every > 0, drop_count frames are dropped (the camera's
+// burst losses) after every frame k = drop_offset (mod drop_every).
 FastScores runFast(sim::FastScenario s, const vision::VisionParams& vp, int frames,
-                   int drop_every = 0, int drop_count = 0) {
+                   int drop_every = 0, int drop_count = 0, int drop_offset = 0) {
   const sim::FastMotionSequence seq(s, 1);
   vision::LineTracker tracker(vp, seq.renderer().camera(), 0.15);
   std::mt19937 rng(7);
@@ -379,7 +379,7 @@ FastScores runFast(sim::FastScenario s, const vision::VisionParams& vp, int fram
   double sa = 0, sb = 0;
   int n = 0;
   for (int k = 0; k < frames; ++k) {
-    if (drop_every > 0 && k > 0 && k % drop_every == 0) k += drop_count;
+    if (drop_every > 0 && k > drop_offset && (k - drop_offset) % drop_every == 1) k += drop_count;
     sim::RenderedFrame f;
     if (!seq.frame(k, rng, &f)) {
       ADD_FAILURE() << "frame " << k;
@@ -448,9 +448,10 @@ TEST(FastMotion, ThePapersSearchLosesWhatThePredictionKeeps) {
 }
 
 TEST(FastMotion, DroppedFramesAreRecoveredWithinTheFrameAndCounted) {
-  // Two frames dropped every 20 on the 25 px/frame pan: jumps of up to 75 px, beyond the
-  // widest search; the bootstrap near the prediction or on the full frame finds the pole.
-  const FastScores r = runFast(sim::FastScenario::kPan, vision::VisionParams(), 300, 20, 2);
+  // Two frames dropped at the pan's fastest, 25 px a frame (its zero crossings, every 10.2
+  // frames from frame 5): jumps of 75 px, beyond the widest search; the bootstrap near the
+  // prediction or on the full frame finds the pole.
+  const FastScores r = runFast(sim::FastScenario::kPan, vision::VisionParams(), 300, 51, 2, 5);
   const auto& c = r.counters;
   std::printf("drops: lost %d wrong %d wide %llu band %llu full %llu\n", r.lost, r.wrong,
               (unsigned long long)c.recovered_wide_search,
@@ -465,7 +466,7 @@ TEST(FastMotion, DroppedFramesAreRecoveredWithinTheFrameAndCounted) {
   // Without the recovery each of those frames is lost.
   vision::VisionParams off;
   off.tracker.recover_in_frame = false;
-  const FastScores none = runFast(sim::FastScenario::kPan, off, 300, 20, 2);
+  const FastScores none = runFast(sim::FastScenario::kPan, off, 300, 51, 2, 5);
   EXPECT_GE(none.lost, 3);
   EXPECT_EQ(none.wrong, 0);
 }

@@ -52,6 +52,8 @@ class LineTracker {
 
  private:
   RejectReason checkPair(const std::array<EdgeEstimate, 2>& edges) const;
+  // The angle between two columns at v0 as pixels at the principal point.
+  double angularWidth(double left_px, double right_px) const;
   TrackResult lose(RejectReason reason);
   // One search of both edges around centres with half_px search lines, then the pair check.
   RejectReason trackAt(const cv::Mat& image, const std::array<geometry::ImageLine, 2>& centres,
@@ -75,6 +77,7 @@ class LineTracker {
   std::array<int, 2> signs_{{0, 0}};  // edge gradient signs of the current track
   bool restart_backend_ = false;      // setParams while tracking: re-seed at the next frame
   double width_px_ = 0.0;
+  bool compare_angular_width_ = false;  // during the bootstrap recoveries, see checkPair
   // Constant-velocity prediction: the lines of the frame before lines_ (valid while
   // have_velocity_, i.e. both frames were tracked in a row).
   std::array<geometry::ImageLine, 2> prev_lines_;

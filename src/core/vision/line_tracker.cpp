@@ -108,6 +108,11 @@ TrackResult LineTracker::lose(RejectReason reason) {
   return r;
 }
 
+double LineTracker::angularWidth(double left_px, double right_px) const {
+  return camera_.fx * (std::atan((right_px - camera_.u0) / camera_.fx) -
+                       std::atan((left_px - camera_.u0) / camera_.fx));
+}
+
 RejectReason LineTracker::checkPair(const std::array<EdgeEstimate, 2>& e) const {
   for (const auto& x : e)
     if (!x.ok) return RejectReason::kFewInliers;
@@ -121,8 +126,16 @@ RejectReason LineTracker::checkPair(const std::array<EdgeEstimate, 2>& e) const 
     return RejectReason::kPairGeometry;
   const double width = r.beta - l.beta;
   if (width < p.min_width_px) return RejectReason::kPairGeometry;
-  if (width_px_ > 0.0 && std::abs(width - width_px_) > p.max_width_change_px)
-    return RejectReason::kPairGeometry;
+  if (width_px_ > 0.0) {
+    // After a jump (a recovery by the bootstrap) the pole may sit elsewhere in the image,
+    // where the same pole spans more pixels: compare the angle it subtends instead (in
+    // pixels at the principal point), which a rotation of the camera leaves unchanged.
+    const double change =
+        compare_angular_width_
+            ? std::abs(angularWidth(l.beta, r.beta) - angularWidth(lines_[0].beta, lines_[1].beta))
+            : std::abs(width - width_px_);
+    if (change > p.max_width_change_px) return RejectReason::kPairGeometry;
+  }
   return RejectReason::kNone;
 }
 
@@ -183,7 +196,10 @@ TrackResult LineTracker::accept(const std::array<EdgeEstimate, 2>& edges,
     prev_lines_[i] = lines_[i];
     lines_[i] = m;
   }
-  have_velocity_ = was_tracking;
+  // A bootstrap recovery follows a jump (dropped frames, a jolt): the difference to the
+  // previous lines is no velocity; the next frame searches around these lines, as wide as
+  // the error just seen.
+  have_velocity_ = was_tracking && result.status != TrackStatus::kBootstrapped;
   width_px_ = lines_[1].beta - lines_[0].beta;
   tracking_ = true;
   ++(result.status == TrackStatus::kBootstrapped ? counters_.bootstrapped : counters_.tracking);
@@ -262,6 +278,7 @@ TrackResult LineTracker::update(const cv::Mat& image,
   // 2. The bootstrap in a band around the predicted pair, for the track's polarity and
   // width (the width history is kept for the pair check).
   const std::array<int, 2> signs = signs_;
+  compare_angular_width_ = true;
   if (p.recovery_band_px > 0) {
     double lo = camera_.width, hi = 0.0;
     for (const auto& c : centres)
@@ -275,6 +292,7 @@ TrackResult LineTracker::update(const cv::Mat& image,
     if (b > a && a < camera_.width && b > 0 &&
         bootstrapAt(image, cv::Range(std::max(0, a), std::min(camera_.width, b + 1)), &signs,
                     &edges) == RejectReason::kNone) {
+      compare_angular_width_ = false;
       result.recovery = Recovery::kBandBootstrap;
       result.bootstrap_confidence = last_bootstrap_.confidence;
       return accept(edges, centres, true, result);
@@ -284,10 +302,12 @@ TrackResult LineTracker::update(const cv::Mat& image,
   // that only the bootstrap's own priors accept (a neighbouring pole taken with ours) waits
   // for the next frame's unconstrained bootstrap, as after any loss.
   if (bootstrapAt(image, cv::Range::all(), &signs, &edges) == RejectReason::kNone) {
+    compare_angular_width_ = false;
     result.recovery = Recovery::kFullBootstrap;
     result.bootstrap_confidence = last_bootstrap_.confidence;
     return accept(edges, centres, true, result);
   }
+  compare_angular_width_ = false;
   return lose(why);
 }
 
