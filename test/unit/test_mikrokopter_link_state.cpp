@@ -1,6 +1,6 @@
 // Link state machine: nothing is commanded before an explicit enable, frames are paced by
-// their wire time, the debug subscription is renewed, and the watchdog sends Config = 0
-// 50 ms after the last fresh command.
+// their wire time, the debug subscription is renewed, the watchdog sends Config = 0 50 ms
+// after the last fresh command, and every hand-back is latched until the next enable.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -129,10 +129,23 @@ TEST(MikroKopterLinkState, WatchdogSendsConfigZero50msAfterTheLastCommand) {
   const double first_release = releases.empty() ? -1 : releases.front().t;
   EXPECT_NEAR(first_release - t_last, 0.050, 0.0025);
   EXPECT_EQ(releases.size(), 3u);  // release_repeats
-  EXPECT_EQ(l.controlState(), ControlState::kWatchdog);
+  EXPECT_EQ(l.controlState(), ControlState::kHandedBack);
+  EXPECT_EQ(l.lastHandBackReason(), HandBackReason::kWatchdog);
   EXPECT_EQ(l.counters().watchdog_trips, 1u);
-  // A new command re-arms it.
+  // Poll time from the last command frame to the first Config = 0 (what diagnostics report).
+  EXPECT_NEAR(l.lastHandBackGapS(), 0.050, 0.0025);
+  // Latched: a new command does not retake control (a stock FlightCtrl would take any frame
+  // as a new grant); it is refused and counted, and nothing but Config = 0 goes out.
   l.onCommand(validCommand(1), t + 0.5);
+  EXPECT_EQ(l.controlState(), ControlState::kHandedBack);
+  EXPECT_EQ(l.counters().commands_refused_latched, 1u);
+  std::vector<Commanded> after;
+  ASSERT_NO_FATAL_FAILURE(externControls(run(l, t + 0.5, t + 0.6), &after));
+  EXPECT_TRUE(after.empty());
+  // Only the operator's enable re-arms it.
+  l.setExternalControlEnabled(true, t + 0.6);
+  EXPECT_EQ(l.controlState(), ControlState::kEnabledIdle);
+  l.onCommand(validCommand(1), t + 0.6);
   EXPECT_EQ(l.controlState(), ControlState::kActive);
 }
 
@@ -150,8 +163,10 @@ TEST(MikroKopterLinkState, InvalidCommandAndDisableHandBackAtOnce) {
   l.onCommand(invalid, 0.51);
   run(l, 0.51, 0.52);
   EXPECT_EQ(l.counters().releases_sent, r0 + 1);
-  EXPECT_EQ(l.controlState(), ControlState::kEnabledIdle);
+  EXPECT_EQ(l.controlState(), ControlState::kHandedBack);  // the controller's release: latched
+  EXPECT_EQ(l.lastHandBackReason(), HandBackReason::kReleased);
   EXPECT_EQ(l.counters().watchdog_trips, 0u);
+  l.setExternalControlEnabled(true, 0.55);
   l.onCommand(validCommand(5), 0.6);
   l.setExternalControlEnabled(false, 0.6);
   const auto s = run(l, 0.6, 0.61);
@@ -159,6 +174,108 @@ TEST(MikroKopterLinkState, InvalidCommandAndDisableHandBackAtOnce) {
   ExternControl e;
   ASSERT_TRUE(ExternControl::unpack(s[0].f.payload, e));
   EXPECT_FALSE(e.valid());  // the pending valid command was dropped, the release sent
+}
+
+// Each way of handing back, then 20 valid commands at 100 Hz: none goes out until enabled.
+struct HandBackCase {
+  const char* what;
+  HandBackReason reason;
+};
+class MikroKopterLinkLatch : public ::testing::TestWithParam<HandBackCase> {};
+
+TEST_P(MikroKopterLinkLatch, NoCommandRetakesControlUntilEnabledAgain) {
+  const HandBackCase& c = GetParam();
+  LinkState l;
+  l.onPortOpened(0.0);
+  l.setExternalControlEnabled(true, 0.0);
+  run(l, 0.0, 0.5);
+  for (int i = 0; i < 10; ++i) {  // active at 100 Hz
+    l.onCommand(validCommand(3), 0.5 + 0.01 * i);
+    run(l, 0.5 + 0.01 * i, 0.51 + 0.01 * i);
+  }
+  ASSERT_EQ(l.controlState(), ControlState::kActive);
+  const uint64_t sent0 = l.counters().commands_sent;
+  double t = 0.6;
+  switch (c.reason) {
+    case HandBackReason::kReleased: {  // the controller's valid = false
+      ExternControl r = validCommand(3);
+      r.config = 0;
+      l.onCommand(r, t);
+      break;
+    }
+    case HandBackReason::kWatchdog:  // commands stop for more than 50 ms
+      t = 0.7;
+      break;
+    case HandBackReason::kPortLost:  // the device goes away and comes back
+      l.onPortClosed(t);
+      l.onPortOpened(t + 0.05);
+      break;
+    case HandBackReason::kBattery:  // the failsafe (BatteryMonitor) asks for it
+      EXPECT_TRUE(l.handBack(HandBackReason::kBattery, t));
+      break;
+    default:
+      FAIL();
+  }
+  std::vector<Commanded> frames;
+  ASSERT_NO_FATAL_FAILURE(externControls(run(l, 0.6, t + 0.01), &frames));
+  EXPECT_EQ(l.controlState(), ControlState::kHandedBack) << c.what;
+  EXPECT_EQ(l.lastHandBackReason(), c.reason) << c.what;
+  EXPECT_EQ(l.counters().hand_backs, 1u) << c.what;
+  EXPECT_EQ(l.counters().hand_backs_by[static_cast<int>(c.reason)], 1u) << c.what;
+  EXPECT_FALSE(l.externalControlEnabled());
+  // 20 fresh valid commands: all refused, counted; only Config = 0 frames on the wire.
+  for (int i = 0; i < 20; ++i) {
+    l.onCommand(validCommand(4), t + 0.01 + 0.01 * i);
+    ASSERT_NO_FATAL_FAILURE(
+        externControls(run(l, t + 0.01 + 0.01 * i, t + 0.02 + 0.01 * i), &frames));
+  }
+  for (const auto& f : frames) EXPECT_FALSE(f.e.valid()) << c.what << " at " << f.t;
+  EXPECT_EQ(l.counters().commands_sent, sent0) << c.what;
+  EXPECT_EQ(l.counters().commands_refused_latched, 20u) << c.what;
+  EXPECT_FALSE(l.handBack(HandBackReason::kBattery, t + 0.3));  // already handed back: no-op
+  EXPECT_EQ(l.counters().hand_backs, 1u);
+  // The operator's enable: the next valid command is forwarded.
+  l.setExternalControlEnabled(true, t + 0.3);
+  EXPECT_EQ(l.counters().enables, 2u);
+  l.onCommand(validCommand(4), t + 0.3);
+  frames.clear();
+  ASSERT_NO_FATAL_FAILURE(externControls(run(l, t + 0.3, t + 0.31), &frames));
+  ASSERT_EQ(frames.size(), 1u) << c.what;
+  EXPECT_TRUE(frames[0].e.valid());
+  EXPECT_EQ(frames[0].e.nick, 4);
+  EXPECT_EQ(l.controlState(), ControlState::kActive);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryHandBack, MikroKopterLinkLatch,
+    ::testing::Values(HandBackCase{"controller release", HandBackReason::kReleased},
+                      HandBackCase{"watchdog", HandBackReason::kWatchdog},
+                      HandBackCase{"port lost", HandBackReason::kPortLost},
+                      HandBackCase{"battery failsafe", HandBackReason::kBattery}),
+    [](const ::testing::TestParamInfo<HandBackCase>& i) {
+      return std::string(handBackReasonName(i.param.reason));
+    });
+
+TEST(MikroKopterLinkState, InvalidCommandBeforeAnyValidOneKeepsTheEnable) {
+  // Enabled but nothing commanded yet (the controller still idle): nothing to hand back.
+  LinkState l;
+  l.onPortOpened(0.0);
+  l.setExternalControlEnabled(true, 0.0);
+  run(l, 0.0, 0.5);
+  ExternControl invalid = validCommand(2);
+  invalid.config = 0;
+  l.onCommand(invalid, 0.5);
+  EXPECT_EQ(l.controlState(), ControlState::kEnabledIdle);
+  EXPECT_EQ(l.counters().hand_backs, 0u);
+  // A low battery latches an idle enable too: the next valid command must not take control.
+  EXPECT_TRUE(l.handBack(HandBackReason::kBattery, 0.5));
+  EXPECT_EQ(l.controlState(), ControlState::kHandedBack);
+  EXPECT_EQ(l.counters().hand_backs_by[static_cast<int>(HandBackReason::kBattery)], 1u);
+  // Disabled: handBack has nothing to do.
+  LinkState d;
+  EXPECT_FALSE(d.handBack(HandBackReason::kBattery, 0.0));
+  EXPECT_EQ(d.controlState(), ControlState::kDisabled);
+  EXPECT_EQ(d.counters().hand_backs, 0u);
 }
 
 TEST(MikroKopterLinkState, StaleAndReconnect) {

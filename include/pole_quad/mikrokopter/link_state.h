@@ -2,6 +2,9 @@
 // send when (paced for the FlightCtrl's single receive buffer, debug subscription renewed,
 // version/labels queried), external control only after an explicit enable, and the 50 ms
 // watchdog that hands the vehicle back to the RC pilot (Config = 0) when commands stop.
+// Every hand-back (the controller's release, an invalid command, the watchdog, the port lost,
+// a low battery) is latched: commands are refused until the operator enables again, because a
+// stock FlightCtrl takes ANY ExternControl frame as a fresh grant of control.
 #pragma once
 
 #include <cstdint>
@@ -21,10 +24,20 @@ enum class ControlState {
   kDisabled,     // external control not enabled: no command is ever sent
   kEnabledIdle,  // enabled, waiting for a valid command
   kActive,       // fresh valid commands are being forwarded
-  kWatchdog,     // commands stopped for watchdog_timeout_s: Config = 0 sent
+  kHandedBack,   // Config = 0 sent; latched: commands refused until enabled again
+};
+// Why the last hand-back happened (kNone: none since the last enable).
+enum class HandBackReason {
+  kNone,
+  kReleased,  // the controller sent valid = false (or a non-finite command)
+  kWatchdog,  // no fresh command for watchdog_timeout_s
+  kPortLost,  // the serial port closed while commands were forwarded
+  kBattery,   // the battery failsafe (BatteryMonitor)
 };
 const char* portStateName(PortState s);
 const char* controlStateName(ControlState s);
+const char* handBackReasonName(HandBackReason r);
+constexpr int kHandBackReasonCount = 5;
 
 struct LinkCounters {
   uint64_t frames_sent = 0;
@@ -36,8 +49,12 @@ struct LinkCounters {
   uint64_t version_requests_sent = 0;
   uint64_t label_requests_sent = 0;
   uint64_t watchdog_trips = 0;
-  uint64_t confirms_received = 0;  // 'B' frames
-  uint64_t connections = 0;        // port openings
+  uint64_t hand_backs = 0;                            // latched hand-backs, all reasons
+  uint64_t hand_backs_by[kHandBackReasonCount] = {};  // indexed by HandBackReason
+  uint64_t commands_refused_latched = 0;              // arrived while handed back (latched)
+  uint64_t enables = 0;                               // accepted enables
+  uint64_t confirms_received = 0;                     // 'B' frames
+  uint64_t connections = 0;                           // port openings
 };
 
 class LinkState {
@@ -53,10 +70,15 @@ class LinkState {
   // Every valid frame from the FlightCtrl (keeps the link alive; stores V, A, counts B).
   void onFrameReceived(const Frame& frame, double t_s);
 
+  // true: the operator's enable, the only way out of kDisabled and kHandedBack (pre-flight
+  // checks are the caller's: preflightCheck in bridge_safety.h). false: always accepted.
   void setExternalControlEnabled(bool enabled, double t_s);
   // A command already converted to ExternControl (externControlFromCommand). A valid one is
-  // forwarded and re-arms the watchdog; an invalid one hands back to the RC pilot at once.
+  // forwarded and re-arms the watchdog; an invalid one while active hands back (latched).
   void onCommand(const ExternControl& command, double t_s);
+  // Hands back now (latched) when enabled or active; no effect when disabled or already
+  // handed back. Returns whether it handed back.
+  bool handBack(HandBackReason reason, double t_s);
 
   // Runs the watchdog and returns the next frame to write now, or an empty string when nothing
   // is due or the previous frame is still on the wire. Call it often (every 1-2 ms).
@@ -64,7 +86,14 @@ class LinkState {
 
   PortState portState(double t_s) const;
   ControlState controlState() const { return control_; }
-  bool externalControlEnabled() const { return control_ != ControlState::kDisabled; }
+  // Enabled and not handed back: a valid command would be forwarded.
+  bool externalControlEnabled() const {
+    return control_ == ControlState::kEnabledIdle || control_ == ControlState::kActive;
+  }
+  HandBackReason lastHandBackReason() const { return last_reason_; }
+  // From the last command frame sent to the first Config = 0 frame of the hand-back that
+  // followed it, both at poll() time [s]; -1 before the first such hand-back.
+  double lastHandBackGapS() const { return last_hand_back_gap_s_; }
   const LinkCounters& counters() const { return counters_; }
   // Time of the last watchdog trip [s], NaN-free: -1 when it never fired.
   double lastWatchdogTripS() const { return last_trip_t_; }
@@ -74,6 +103,7 @@ class LinkState {
 
  private:
   void startRelease(double t_s);
+  void latch(HandBackReason reason, double t_s);
   std::string encode(char command, const std::vector<uint8_t>& payload) const;
 
   LinkParams params_;
@@ -90,6 +120,11 @@ class LinkState {
   double opened_t_ = 0.0;
   double last_rx_t_ = -1.0;
   double last_trip_t_ = -1.0;
+  HandBackReason last_reason_ = HandBackReason::kNone;
+  double last_command_sent_t_ = -1.0;
+  bool command_sent_since_latch_ = false;
+  bool gap_pending_ = false;  // the next release frame ends a command stream
+  double last_hand_back_gap_s_ = -1.0;
   std::optional<VersionInfo> version_;
   std::map<int, std::string> labels_;
   LinkCounters counters_;

@@ -18,9 +18,18 @@ const char* portStateName(PortState s) {
 
 const char* controlStateName(ControlState s) {
   static constexpr std::array kNames = {"disabled (RC pilot)", "enabled, no command", "active",
-                                        "watchdog: handed back to RC pilot"};
-  static_assert(kNames.size() == util::enumCount(ControlState::kWatchdog), "a name per enumerator");
+                                        "handed back to RC pilot (latched until enabled)"};
+  static_assert(kNames.size() == util::enumCount(ControlState::kHandedBack),
+                "a name per enumerator");
   return util::enumName(s, kNames);
+}
+
+const char* handBackReasonName(HandBackReason r) {
+  static constexpr std::array kNames = {"none", "released", "watchdog", "port_lost", "battery"};
+  static_assert(kNames.size() == util::enumCount(HandBackReason::kBattery),
+                "a name per enumerator");
+  static_assert(kNames.size() == kHandBackReasonCount, "the counters' size");
+  return util::enumName(r, kNames);
 }
 
 LinkState::LinkState(const LinkParams& params) : params_(params) {}
@@ -39,19 +48,18 @@ void LinkState::onPortOpened(double t) {
   next_label_ = params_.query_labels ? 0 : 32;
   pending_command_.reset();
   ++counters_.connections;
-  // Whatever the FlightCtrl last heard from us is stale now: start from a hand-back.
-  if (control_ != ControlState::kDisabled) {
-    control_ = ControlState::kEnabledIdle;
-    startRelease(t);
-  }
+  // Whatever the FlightCtrl last heard from us is stale now: start from a hand-back (a port
+  // lost while active has already latched; enabled but idle stays enabled).
+  if (control_ != ControlState::kDisabled) startRelease(t);
 }
 
-void LinkState::onPortClosed(double) {
+void LinkState::onPortClosed(double t) {
   open_ = false;
   pending_command_.reset();
+  // Without a port nothing can be sent; the FlightCtrl's own 5 s timeout returns it to RC and
+  // the Config = 0 frames go out on reconnection. Latched: the stream was broken mid-flight.
+  if (control_ == ControlState::kActive) latch(HandBackReason::kPortLost, t);
   release_remaining_ = 0;
-  // Without a port nothing can be sent; the FlightCtrl's own 5 s timeout returns it to RC.
-  if (control_ == ControlState::kActive) control_ = ControlState::kEnabledIdle;
 }
 
 void LinkState::onFrameReceived(const Frame& f, double t) {
@@ -75,13 +83,35 @@ void LinkState::startRelease(double t) {
   next_release_t_ = t;
 }
 
+void LinkState::latch(HandBackReason reason, double t) {
+  control_ = ControlState::kHandedBack;
+  pending_command_.reset();
+  last_reason_ = reason;
+  ++counters_.hand_backs;
+  ++counters_.hand_backs_by[static_cast<int>(reason)];
+  gap_pending_ = command_sent_since_latch_;
+  command_sent_since_latch_ = false;
+  startRelease(t);
+}
+
+bool LinkState::handBack(HandBackReason reason, double t) {
+  if (!externalControlEnabled()) return false;
+  latch(reason, t);
+  return true;
+}
+
 void LinkState::setExternalControlEnabled(bool enabled, double t) {
   if (enabled) {
-    if (control_ == ControlState::kDisabled) control_ = ControlState::kEnabledIdle;
+    if (control_ == ControlState::kDisabled || control_ == ControlState::kHandedBack) {
+      control_ = ControlState::kEnabledIdle;
+      ++counters_.enables;
+    }
     return;
   }
   if (control_ != ControlState::kDisabled) {
     pending_command_.reset();
+    gap_pending_ = command_sent_since_latch_;
+    command_sent_since_latch_ = false;
     startRelease(t);
   }
   control_ = ControlState::kDisabled;
@@ -92,10 +122,15 @@ void LinkState::onCommand(const ExternControl& c, double t) {
     ++counters_.commands_ignored;
     return;
   }
+  if (control_ == ControlState::kHandedBack) {
+    // The stock FlightCtrl would take this frame as a new grant: only an enable lifts it.
+    ++counters_.commands_refused_latched;
+    return;
+  }
   if (!c.valid()) {
     pending_command_.reset();
-    if (control_ == ControlState::kActive) startRelease(t);
-    control_ = ControlState::kEnabledIdle;
+    // Enabled but not yet commanding: nothing to hand back, the enable stands.
+    if (control_ == ControlState::kActive) latch(HandBackReason::kReleased, t);
     return;
   }
   if (pending_command_) ++counters_.commands_replaced;
@@ -107,11 +142,9 @@ void LinkState::onCommand(const ExternControl& c, double t) {
 
 std::string LinkState::poll(double t) {
   if (control_ == ControlState::kActive && t - last_command_t_ > params_.watchdog_timeout_s) {
-    control_ = ControlState::kWatchdog;
-    pending_command_.reset();
     ++counters_.watchdog_trips;
     last_trip_t_ = t;
-    startRelease(t);
+    latch(HandBackReason::kWatchdog, t);
   }
   if (!open_ || t < wire_free_t_) return std::string();
 
@@ -121,10 +154,16 @@ std::string LinkState::poll(double t) {
     --release_remaining_;
     next_release_t_ = t + params_.release_repeat_s;
     ++counters_.releases_sent;
+    if (gap_pending_) {
+      last_hand_back_gap_s_ = t - last_command_sent_t_;
+      gap_pending_ = false;
+    }
   } else if (pending_command_) {
     f = encode(cmd::kExternControl, pending_command_->pack());
     pending_command_.reset();
     ++counters_.commands_sent;
+    last_command_sent_t_ = t;
+    command_sent_since_latch_ = true;
   } else if (t >= next_debug_request_t_) {
     const double units = std::round(params_.debug_interval_s / 0.01);
     const uint8_t interval = static_cast<uint8_t>(std::clamp(units, 1.0, 255.0));
