@@ -50,6 +50,16 @@ max_plausible_angle_rad: 1.4  # [rad] (80 deg)
 max_plausible_acc_mps2: 39.24 # [m/s^2] (4 g)
 battery_period_s: 0.1         # [s] BatteryState at most this often
 
+# Safety of the enable service and in flight (3-cell LiPo: 12.6 V charged, 11.1 V nominal).
+# Every hand-back (controller release, watchdog, port lost, battery) is latched until the
+# enable service is called again; that call runs the pre-flight checks (port, link streaming,
+# battery, RC switch where analog/rc_switch reports it) and names the one that failed.
+preflight_min_battery_v: 11.1 # [V] enable refused below (3.7 V/cell); 0: no check
+battery_warn_v: 10.5          # [V] diagnostics WARN below (3.5 V/cell)
+battery_hand_back_v: 10.2     # [V] latched hand-back to the pilot below (3.4 V/cell)
+battery_hold_s: 1.0           # [s] a level counts after the voltage stays beyond it this long
+require_rc_switch: true       # refuse the enable while the reported RC switch is off
+
 # Analog index map of the debug frame (FlightCtrl 0.8x defaults); index -1 = not available.
 # Scales convert raw counts to SI: [rad], [m/s^2], [rad/s], [m], [V].
 analog:
@@ -65,3 +75,4 @@ analog:
   voltage:    {index: 9, scale: 0.1}             # 0.1 V
   gyro_nick:  {index: -1, scale: 0.00174532925}  # not in FC 0.8x: rates from angle differences
   gyro_roll:  {index: -1, scale: 0.00174532925}
+  rc_switch:  {index: -1, scale: 1.0}            # the pilot's external-control switch, where reported

@@ -18,7 +18,8 @@ namespace mikrokopter_ros {
 static_assert(nodelets_ros::detail::HasCoreValidate<mikrokopter::LinkParams>::value &&
               nodelets_ros::detail::HasCoreValidate<mikrokopter::CommandScaling>::value &&
               nodelets_ros::detail::HasCoreValidate<mikrokopter::SampleConditionerParams>::value &&
-              nodelets_ros::detail::HasCoreValidate<mikrokopter::AnalogMap>::value);
+              nodelets_ros::detail::HasCoreValidate<mikrokopter::AnalogMap>::value &&
+              nodelets_ros::detail::HasCoreValidate<mikrokopter::BridgeSafetyParams>::value);
 
 inline mikrokopter::AnalogMap loadAnalogMap(const ros::NodeHandle& nh) {
   return nodelets_ros::load(nh, mikrokopter::analogMapParamTable());
@@ -38,7 +39,7 @@ inline std::vector<std::string> bridgeConfigErrors(const ros::NodeHandle& nh) {
   return nodelets_ros::configErrors(
       nh, mikrokopter::linkParamTable(), mikrokopter::commandScalingParamTable(),
       mikrokopter::sampleConditionerParamTable(), mikrokopter::analogMapParamTable(),
-      params::bridgeNodeSettingsTable());
+      params::bridgeNodeSettingsTable(), mikrokopter::bridgeSafetyParamTable());
 }
 
 }  // namespace mikrokopter_ros

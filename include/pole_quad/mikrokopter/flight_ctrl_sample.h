@@ -24,6 +24,8 @@ struct FlightCtrlSample {
   bool has_voltage = false;
   double gas = 0.0;
   bool has_gas = false;
+  double rc_switch = 0.0;  // > 0.5: the pilot's external-control switch is on
+  bool has_rc_switch = false;
 };
 
 // Raw debug frame -> SI. acc nick is taken as body x, acc roll as body y.

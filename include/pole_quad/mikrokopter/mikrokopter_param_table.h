@@ -13,6 +13,7 @@ const params::Table<AnalogMap>& analogMapParamTable();  // analog/<value>/{index
 const params::Table<CommandScaling>& commandScalingParamTable();
 const params::Table<LinkParams>& linkParamTable();
 const params::Table<SampleConditionerParams>& sampleConditionerParamTable();
+const params::Table<BridgeSafetyParams>& bridgeSafetyParamTable();
 
 // The rates a Linux serial port accepts (termios B-constants); Boost.Asio refuses others.
 bool isStandardBaud(int baud);
@@ -23,6 +24,8 @@ std::vector<std::string> validate(const LinkParams& p);
 std::vector<std::string> validate(const CommandScaling& s);
 std::vector<std::string> validate(const AnalogMap& m);
 std::vector<std::string> validate(const SampleConditionerParams& p);
+// Also: battery_hand_back_v below battery_warn_v below preflight_min_battery_v.
+std::vector<std::string> validate(const BridgeSafetyParams& p);
 
 }  // namespace mikrokopter
 }  // namespace pole_quad

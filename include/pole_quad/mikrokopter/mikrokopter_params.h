@@ -47,6 +47,9 @@ struct AnalogMap {
   // bridge differentiates successive angles instead.
   AnalogChannel gyro_nick{-1, kDeciDegToRad};
   AnalogChannel gyro_roll{-1, kDeciDegToRad};
+  // The pilot's external-control switch (> 0.5 after scaling: on). A stock FC 0.8x does not
+  // put it in the debug frame (-1); where a firmware does, the bridge's enable requires it on.
+  AnalogChannel rc_switch{-1, 1.0};
 };
 
 // Attitude/thrust command (pole_quad/AttitudeThrustCommand) -> ExternControl. The FlightCtrl
@@ -90,6 +93,20 @@ struct SampleConditionerParams {
       1.4;  // |nick|, |roll| beyond this: the sample is refused (80 deg) [rad]
   double max_plausible_acc_mps2 =
       39.24;  // any axis beyond this: the sample is refused (4 g) [m/s^2]
+};
+
+// What the bridge checks before it takes control and while it has it (bridge_safety.h).
+// Voltages for a 3-cell LiPo: 12.6 V charged, 11.1 V nominal (3.7 V/cell).
+struct BridgeSafetyParams {
+  double preflight_min_battery_v = 11.1;  // [V] enable refused below (3.7 V/cell); 0: no check
+  double battery_warn_v = 10.5;           // [V] warning below (3.5 V/cell under load)
+  double battery_hand_back_v = 10.2;      // [V] latched hand-back below (3.4 V/cell)
+  // A level counts only when the voltage stays beyond it this long: one sagging or noisy
+  // sample (the FC reads 0.1 V steps) does not hand back.
+  double battery_hold_s = 1.0;  // [s]
+  // Where the FlightCtrl reports the pilot's external-control switch (analog/rc_switch):
+  // enable refused while it is off.
+  bool require_rc_switch = true;  // [-]
 };
 
 struct MikroKopterParams {

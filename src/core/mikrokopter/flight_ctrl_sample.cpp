@@ -38,6 +38,7 @@ FlightCtrlSample sampleFromDebug(const DebugOut& d, const AnalogMap& m) {
   s.has_altitude = read(d, m.altitude, s.altitude_m);
   s.has_voltage = read(d, m.voltage, s.voltage_v);
   s.has_gas = read(d, m.gas, s.gas);
+  s.has_rc_switch = read(d, m.rc_switch, s.rc_switch);
   return s;
 }
 
@@ -55,6 +56,7 @@ DebugOut debugFromSample(const FlightCtrlSample& s, const AnalogMap& m) {
   write(d, m.altitude, s.altitude_m);
   write(d, m.voltage, s.voltage_v);
   write(d, m.gas, s.gas);
+  write(d, m.rc_switch, s.rc_switch);
   return d;
 }
 

@@ -37,6 +37,8 @@ const params::Table<AnalogMap>& analogMapParamTable() {
     channel(&t, "voltage", POLE_QUAD_MEMBER(M, voltage), "the battery voltage", "V");
     channel(&t, "gyro_nick", POLE_QUAD_MEMBER(M, gyro_nick), "the nick rate", "rad/s");
     channel(&t, "gyro_roll", POLE_QUAD_MEMBER(M, gyro_roll), "the roll rate", "rad/s");
+    channel(&t, "rc_switch", POLE_QUAD_MEMBER(M, rc_switch),
+            "the pilot's external-control switch (> 0.5 on)", "-");
     return t;
   }();
   return t;
@@ -100,6 +102,39 @@ const params::Table<LinkParams>& linkParamTable() {
     return t;
   }();
   return t;
+}
+
+const params::Table<BridgeSafetyParams>& bridgeSafetyParamTable() {
+  static const params::Table<BridgeSafetyParams> t = [] {
+    params::Table<BridgeSafetyParams> t;
+    using B = BridgeSafetyParams;
+    t.add("preflight_min_battery_v", POLE_QUAD_MEMBER(B, preflight_min_battery_v),
+          closed(0.0, 60.0), "V", kS,
+          "Enabling external control is refused below this battery voltage (0: no check)");
+    t.add("battery_warn_v", POLE_QUAD_MEMBER(B, battery_warn_v), closed(0.0, 60.0), "V", kS,
+          "Battery warning (diagnostics WARN, logged) below this voltage");
+    t.add("battery_hand_back_v", POLE_QUAD_MEMBER(B, battery_hand_back_v), closed(0.0, 60.0), "V",
+          kS, "Latched hand-back to the RC pilot below this voltage (0: never)");
+    t.add("battery_hold_s", POLE_QUAD_MEMBER(B, battery_hold_s), closed(0.0, 10.0), "s", kS,
+          "A battery level counts when the voltage stays beyond it this long");
+    t.add("require_rc_switch", POLE_QUAD_MEMBER(B, require_rc_switch), {}, "", kS,
+          "Refuse the enable while the reported RC switch (analog/rc_switch) is off");
+    return t;
+  }();
+  return t;
+}
+
+std::vector<std::string> validate(const BridgeSafetyParams& p) {
+  std::vector<std::string> e = params::validate(bridgeSafetyParamTable(), p);
+  if (p.battery_hand_back_v > 0.0 && !(p.battery_hand_back_v < p.battery_warn_v)) {
+    e.push_back("battery_hand_back_v = " + params::formatNumber(p.battery_hand_back_v) +
+                " (must be below battery_warn_v = " + params::formatNumber(p.battery_warn_v) + ")");
+  }
+  if (p.preflight_min_battery_v > 0.0 && !(p.preflight_min_battery_v > p.battery_warn_v)) {
+    e.push_back("preflight_min_battery_v = " + params::formatNumber(p.preflight_min_battery_v) +
+                " (must exceed battery_warn_v = " + params::formatNumber(p.battery_warn_v) + ")");
+  }
+  return e;
 }
 
 const params::Table<SampleConditionerParams>& sampleConditionerParamTable() {

@@ -66,7 +66,8 @@ const std::vector<NodeParams>& nodeParams() {
        {&bridgeNodeSettingsTable().entries(), &mikrokopter::linkParamTable().entries(),
         &mikrokopter::commandScalingParamTable().entries(),
         &mikrokopter::sampleConditionerParamTable().entries(),
-        &mikrokopter::analogMapParamTable().entries()}},
+        &mikrokopter::analogMapParamTable().entries(),
+        &mikrokopter::bridgeSafetyParamTable().entries()}},
   };
   return nodes;
 }
