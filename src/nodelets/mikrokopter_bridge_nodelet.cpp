@@ -13,7 +13,17 @@
 // Median, p99 and max over the last ~latency_window frames are in the diagnostics. A command
 // is written as soon as it arrives (posted to the io thread), not at the next tick.
 // Service ~enable_external_control (std_srvs/SetBool): external control is off
-// at start-up and only this service turns it on.
+// at start-up and only this service turns it on, after the pre-flight checks (port open, link
+// streaming, battery, RC switch where reported: mk::preflightCheck); a refusal is
+// success = false with a message naming the failed check. Every hand-back (the controller's
+// release, the watchdog, the port lost, the battery failsafe) is latched in the core's
+// LinkState until this service enables again. dynamic_reconfigure of the command scaling is
+// refused while external control is enabled, and a value failing a check always
+// (mk::decideScalingChange): the server answers with the values in use.
+//
+// The bridge runs in its own process (launch/mikrokopter_bridge.launch, its own manager), so
+// that a dead estimation/control manager only stops the commands, and the 50 ms watchdog
+// hands back, instead of taking the bridge's release with it.
 //
 // Stamps: the reception time minus the frame's wire time (bytes x 10 / baud), i.e. the time
 // the FlightCtrl started sending it. ros::Time::now() at reception is the right clock for this
@@ -43,6 +53,7 @@
 #include "pole_quad/MikroKopterBridgeConfig.h"
 #include "pole_quad/control/latency_window.h"
 #include "pole_quad/geometry/rotations.h"
+#include "pole_quad/mikrokopter/bridge_safety.h"
 #include "pole_quad/mikrokopter/command_conversion.h"
 #include "pole_quad/mikrokopter/flight_ctrl_sample.h"
 #include "pole_quad/mikrokopter/link_state.h"
@@ -66,7 +77,7 @@ class MikroKopterBridgeNodelet
     if (io_thread_.joinable()) io_thread_.join();
     // Unloaded while external control was on: hand back now rather than leaving the FlightCtrl
     // on the last command until its own 5 s timeout.
-    if (port_ && port_->is_open() && link_.externalControlEnabled()) {
+    if (port_ && port_->is_open() && link_.controlState() != mk::ControlState::kDisabled) {
       boost::system::error_code ec;
       boost::asio::write(
           *port_,
@@ -97,6 +108,8 @@ class MikroKopterBridgeNodelet
     params_.command = mikrokopter_ros::loadCommandScaling(pnh);
     params_.link = mikrokopter_ros::loadLinkParams(pnh);
     link_.setParams(params_.link);
+    safety_ = nodelets_ros::load(pnh, mk::bridgeSafetyParamTable());
+    battery_.setParams(safety_);
 
     mk::StreamDecoderParams dp;
     dp.accepted_commands = mk::kCommandsFromFlightCtrl;
@@ -316,6 +329,7 @@ class MikroKopterBridgeNodelet
       // Implausible samples are dropped whole (counted by reason); rates derived where the
       // firmware has no gyro; the sonar decimated (sample_conditioner.h).
       c = conditioner_.condition(s, r.stamp.toSec());
+      if (c.accepted()) watchSafety(s, r.stamp.toSec());
     }
     if (!c.accepted()) return;
     publishImu(c, r.stamp);
@@ -323,6 +337,25 @@ class MikroKopterBridgeNodelet
     if (s.has_voltage && (r.stamp - last_battery_stamp_).toSec() >= settings_.battery_period_s) {
       publishBattery(s, r.stamp);
       last_battery_stamp_ = r.stamp;
+    }
+  }
+
+  // Under mutex_: the battery failsafe and the RC switch, from each accepted sample.
+  void watchSafety(const mk::FlightCtrlSample& s, double t) {
+    has_rc_switch_ = s.has_rc_switch;
+    rc_switch_on_ = s.rc_switch > 0.5;
+    if (!s.has_voltage) return;
+    has_voltage_ = true;
+    voltage_v_ = s.voltage_v;
+    const mk::BatteryLevel before = battery_.level();
+    if (battery_.update(s.voltage_v, t) && link_.handBack(mk::HandBackReason::kBattery, now())) {
+      NODELET_ERROR(
+          "MikroKopter bridge: battery %.2f V below battery_hand_back_v %.2f V for %.1f s:"
+          " handed back to the RC pilot (latched until enabled again)",
+          s.voltage_v, safety_.battery_hand_back_v, safety_.battery_hold_s);
+    } else if (battery_.level() == mk::BatteryLevel::kWarn && before != mk::BatteryLevel::kWarn) {
+      NODELET_WARN("MikroKopter bridge: battery low, %.2f V below battery_warn_v %.2f V",
+                   s.voltage_v, safety_.battery_warn_v);
     }
   }
 
@@ -420,26 +453,66 @@ class MikroKopterBridgeNodelet
 
   bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
-    link_.setExternalControlEnabled(req.data, now());
+    const double t = now();
+    if (req.data) {
+      mk::PreflightInputs in;
+      in.port = link_.portState(t);
+      in.has_voltage = has_voltage_;
+      in.voltage_v = voltage_v_;
+      in.battery_critical = battery_.critical();
+      in.has_rc_switch = has_rc_switch_;
+      in.rc_switch_on = rc_switch_on_;
+      const mk::PreflightResult r = mk::preflightCheck(in, safety_);
+      if (!r.ok) {
+        ++enable_refusals_;
+        last_enable_refusal_ = r.message;
+        res.success = false;
+        res.message = "external control NOT enabled: " + r.message;
+        NODELET_WARN("MikroKopter bridge: %s", res.message.c_str());
+        return true;
+      }
+      battery_.reset();
+    }
+    link_.setExternalControlEnabled(req.data, t);
     res.success = true;
     res.message = std::string("external control ") + (req.data ? "enabled" : "disabled") +
-                  "; port " + mk::portStateName(link_.portState(now()));
+                  "; port " + mk::portStateName(link_.portState(t));
     NODELET_INFO("MikroKopter bridge: %s", res.message.c_str());
     return true;
   }
 
   void reconfigure(MikroKopterBridgeConfig& cfg, uint32_t) {
     std::lock_guard<std::mutex> lock(mutex_);
-    mk::CommandScaling& s = params_.command;
+    mk::CommandScaling s;
     s.nick_units_per_rad = cfg.nick_units_per_rad;
     s.roll_units_per_rad = cfg.roll_units_per_rad;
     s.yaw_units_per_radps = cfg.yaw_units_per_radps;
-    s.nick_sign = cfg.nick_sign >= 0 ? 1.0 : -1.0;
-    s.roll_sign = cfg.roll_sign >= 0 ? 1.0 : -1.0;
-    s.yaw_sign = cfg.yaw_sign >= 0 ? 1.0 : -1.0;
+    s.nick_sign = cfg.nick_sign;
+    s.roll_sign = cfg.roll_sign;
+    s.yaw_sign = cfg.yaw_sign;
     s.gas_min = cfg.gas_min;
     s.gas_max = cfg.gas_max;
     s.max_angle_units = cfg.max_angle_units;
+    const mk::ScalingDecision d =
+        mk::decideScalingChange(params_.command, s, link_.externalControlEnabled());
+    if (d.allowed) {
+      params_.command = s;
+      return;
+    }
+    ++scaling_refusals_;
+    last_scaling_refusal_ = d.reason;
+    NODELET_WARN("MikroKopter bridge: command scaling change refused, %s", d.reason.c_str());
+    // The server answers with (and publishes) cfg: the values still in use.
+    const mk::CommandScaling& c = params_.command;
+    cfg.nick_units_per_rad = c.nick_units_per_rad;
+    cfg.roll_units_per_rad = c.roll_units_per_rad;
+    cfg.yaw_units_per_radps = c.yaw_units_per_radps;
+    cfg.nick_sign = c.nick_sign;
+    cfg.roll_sign = c.roll_sign;
+    cfg.yaw_sign = c.yaw_sign;
+    cfg.gas_min = c.gas_min;
+    cfg.gas_max = c.gas_max;
+    cfg.max_angle_units = c.max_angle_units;
   }
 
   void diagnoseLink(diagnostic_updater::DiagnosticStatusWrapper& st) {
@@ -513,11 +586,41 @@ class MikroKopterBridgeNodelet
     std::lock_guard<std::mutex> lock(mutex_);
     const mk::ControlState cs = link_.controlState();
     using diagnostic_msgs::DiagnosticStatus;
-    const uint8_t level =
-        cs == mk::ControlState::kWatchdog ? DiagnosticStatus::WARN : DiagnosticStatus::OK;
-    st.summary(level, mk::controlStateName(cs));
+    const mk::BatteryLevel bl = battery_.level();
+    const uint8_t level = bl == mk::BatteryLevel::kCritical ? DiagnosticStatus::ERROR
+                          : cs == mk::ControlState::kHandedBack || bl == mk::BatteryLevel::kWarn
+                              ? DiagnosticStatus::WARN
+                              : DiagnosticStatus::OK;
+    std::string summary = mk::controlStateName(cs);
+    if (cs == mk::ControlState::kHandedBack) {
+      summary += std::string(": ") + mk::handBackReasonName(link_.lastHandBackReason());
+    }
+    if (bl == mk::BatteryLevel::kWarn || bl == mk::BatteryLevel::kCritical) {
+      summary += std::string("; battery ") + mk::batteryLevelName(bl);
+    }
+    st.summary(level, summary);
     const mk::LinkCounters& c = link_.counters();
     st.add("external_control_enabled", link_.externalControlEnabled());
+    st.add("hand_backs", c.hand_backs);
+    for (int i = 1; i < mk::kHandBackReasonCount; ++i) {
+      st.add(
+          std::string("hand_backs_") + mk::handBackReasonName(static_cast<mk::HandBackReason>(i)),
+          c.hand_backs_by[i]);
+    }
+    st.add("last_hand_back_reason", mk::handBackReasonName(link_.lastHandBackReason()));
+    // Last command frame -> first Config = 0 frame of the hand-back after it (poll time).
+    st.addf("last_hand_back_gap_ms", "%.1f", 1e3 * link_.lastHandBackGapS());
+    st.add("commands_refused_latched", c.commands_refused_latched);
+    st.add("enables", c.enables);
+    st.add("enable_refusals", enable_refusals_);
+    if (!last_enable_refusal_.empty()) st.add("last_enable_refusal", last_enable_refusal_);
+    st.add("scaling_refusals", scaling_refusals_);
+    if (!last_scaling_refusal_.empty()) st.add("last_scaling_refusal", last_scaling_refusal_);
+    st.addf("battery_v", "%.2f", has_voltage_ ? voltage_v_ : -1.0);
+    st.add("battery_level", mk::batteryLevelName(bl));
+    st.add("battery_warnings", battery_.counters().warnings);
+    st.add("battery_hand_backs", battery_.counters().criticals);
+    st.add("rc_switch", has_rc_switch_ ? (rc_switch_on_ ? "on" : "off") : "not reported");
     st.add("watchdog_timeout_s", params_.link.watchdog_timeout_s);
     st.add("watchdog_trips", c.watchdog_trips);
     st.add("commands_sent", c.commands_sent);
@@ -538,6 +641,7 @@ class MikroKopterBridgeNodelet
   // Configuration (written in start() and, for the scaling, under mutex_).
   params::BridgeNodeSettings settings_;
   mk::MikroKopterParams params_;
+  mk::BridgeSafetyParams safety_;
   Clock::time_point t0_;
 
   // Shared between the io thread and ROS callbacks, under mutex_.
@@ -545,6 +649,11 @@ class MikroKopterBridgeNodelet
   mk::StreamDecoder decoder_;
   mk::LinkState link_;
   mk::SampleConditioner conditioner_;
+  mk::BatteryMonitor battery_;
+  bool has_voltage_ = false, has_rc_switch_ = false, rc_switch_on_ = false;
+  double voltage_v_ = 0.0;
+  uint64_t enable_refusals_ = 0, scaling_refusals_ = 0;
+  std::string last_enable_refusal_, last_scaling_refusal_;
   std::vector<Received> received_;
   ros::Time chunk_rx_;
   std::string last_error_;

@@ -1,6 +1,7 @@
 // Bridge against the simulated FlightCtrl over a real pseudo-terminal (mikrokopter_bridge.test).
-// The tests run in order and share one harness: rate, enable, commands, watchdog, faults,
-// hang, disconnect.
+// The tests run in order and share one harness: rate, enable, commands, watchdog, the latch
+// after it, faults, hang, disconnect (and an enable refused by the pre-flight check), scaling
+// reconfigured while handed back, refused while enabled, NaN.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -278,6 +279,36 @@ TEST(MikroKopterBridge, WatchdogShowsInDiagnostics) {
   EXPECT_EQ(s.level, diagnostic_msgs::DiagnosticStatus::WARN);
   EXPECT_NE(s.message.find("watchdog"), std::string::npos) << s.message;
   EXPECT_EQ(h->counter(s, "watchdog_trips"), 1);
+  EXPECT_EQ(h->counter(s, "hand_backs_watchdog"), 1);
+  EXPECT_EQ(s.values.count("last_hand_back_reason") ? s.values.at("last_hand_back_reason") : "",
+            "watchdog");
+  // The bridge's own figure: last command frame -> first Config = 0 at the bridge's poll.
+  const double gap_ms = s.values.count("last_hand_back_gap_ms")
+                            ? std::stod(s.values.at("last_hand_back_gap_ms"))
+                            : -1.0;
+  EXPECT_GE(gap_ms, 48.0);
+  EXPECT_LE(gap_ms, 80.0);
+}
+
+TEST(MikroKopterBridge, AfterTheWatchdogCommandsStayRefusedUntilEnabledAgain) {
+  // A stock FlightCtrl takes any ExternControl frame as a new grant: the bridge must not send
+  // one after its hand-back, however fresh the commands.
+  const std::size_t n0 = h->extCount();
+  h->commandAt100Hz(30, 0.1, 0.0);
+  ros::WallDuration(0.1).sleep();
+  {
+    std::lock_guard<std::mutex> l(h->mu_);
+    for (std::size_t i = n0; i < h->ext_.size(); ++i) {
+      EXPECT_EQ(h->ext_[i].data[4], 0) << "a Config = 1 frame after the latched hand-back";
+    }
+  }
+  const Status s = h->freshStatus("MikroKopter external control", ros::Time::now());
+  EXPECT_EQ(s.level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_NE(s.message.find("latched"), std::string::npos) << s.message;
+  EXPECT_EQ(h->counter(s, "commands_refused_latched"), 30);
+  EXPECT_EQ(
+      s.values.count("external_control_enabled") ? s.values.at("external_control_enabled") : "",
+      "False");
 }
 
 TEST(MikroKopterBridge, InjectedFaultsAreCountedExactlyAndValidFramesStillDecode) {
@@ -321,6 +352,13 @@ TEST(MikroKopterBridge, RecoversAfterTheSimulatorClosesAndReopensItsEnd) {
   const Status closed = h->linkAfterFault("disconnect 1.0", 0.3);
   EXPECT_EQ(closed.message, "port closed");
   EXPECT_EQ(closed.level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  // The enable's pre-flight check refuses with the port closed, and says which check failed.
+  std_srvs::SetBool srv;
+  srv.request.data = true;
+  ASSERT_TRUE(h->enable_.call(srv));
+  EXPECT_FALSE(srv.response.success);
+  EXPECT_NE(srv.response.message.find("pre-flight check 'port' failed"), std::string::npos)
+      << srv.response.message;
   const std::size_t n = h->imuCount();
   ros::WallDuration(0.5).sleep();
   EXPECT_LE(h->imuCount(), n + 1) << "IMU kept flowing while the device was gone";
@@ -334,9 +372,24 @@ TEST(MikroKopterBridge, RecoversAfterTheSimulatorClosesAndReopensItsEnd) {
   EXPECT_EQ(h->counter(after, "connections") - h->counter(before, "connections"), 1);
 }
 
+double configValue(const dynamic_reconfigure::Config& c, const std::string& name) {
+  for (const auto& d : c.doubles) {
+    if (d.name == name) return d.value;
+  }
+  return std::nan("");
+}
+
 TEST(MikroKopterBridge, ReconfiguredScalingAppliesToTheNextCommands) {
-  ASSERT_TRUE(
-      ros_test::setParameter("/mikrokopter/mikrokopter_bridge", "nick_units_per_rad", 100.0));
+  // Still handed back (latched) since the watchdog: not enabled, so the change is allowed.
+  dynamic_reconfigure::Config answer;
+  ASSERT_TRUE(ros_test::setParameter("/mikrokopter/mikrokopter_bridge", "nick_units_per_rad", 100.0,
+                                     &answer));
+  EXPECT_DOUBLE_EQ(configValue(answer, "nick_units_per_rad"), 100.0);
+  std_srvs::SetBool srv;
+  srv.request.data = true;
+  ASSERT_TRUE(h->enable_.call(srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
+  ros::WallDuration(0.4).sleep();  // the enable's hand-back frames after the reconnection
   const std::size_t n0 = h->extCount();
   h->commandAt100Hz(30, 0.1, 0.0);
   ros::WallDuration(0.05).sleep();
@@ -348,6 +401,40 @@ TEST(MikroKopterBridge, ReconfiguredScalingAppliesToTheNextCommands) {
     EXPECT_EQ(h->ext_[i].data[0], 10);  // 0.1 rad * 100 units/rad
   }
   EXPECT_GE(valid, 25);
+}
+
+TEST(MikroKopterBridge, ScalingChangesAreRefusedWhileEnabledAndTheOldValuesAnswered) {
+  // Enabled (previous test): a new gain, a sign flip and gas_min above gas_max are refused;
+  // the server answers with the values in use and the commands keep their scaling.
+  const Status before = h->freshStatus("MikroKopter external control", ros::Time::now());
+  dynamic_reconfigure::Config answer;
+  ASSERT_TRUE(ros_test::setParameter("/mikrokopter/mikrokopter_bridge", "nick_units_per_rad", 200.0,
+                                     &answer));
+  EXPECT_DOUBLE_EQ(configValue(answer, "nick_units_per_rad"), 100.0);
+  ASSERT_TRUE(
+      ros_test::setParameter("/mikrokopter/mikrokopter_bridge", "nick_sign", -1.0, &answer));
+  EXPECT_DOUBLE_EQ(configValue(answer, "nick_sign"), 1.0);
+  ASSERT_TRUE(ros_test::setParameter("/mikrokopter/mikrokopter_bridge", "gas_min", 250.0, &answer));
+  EXPECT_DOUBLE_EQ(configValue(answer, "gas_min"), 0.0);
+  const std::size_t n0 = h->extCount();
+  h->commandAt100Hz(30, 0.1, 0.0);
+  ros::WallDuration(0.05).sleep();
+  {
+    std::lock_guard<std::mutex> l(h->mu_);
+    int valid = 0;
+    for (std::size_t i = n0; i < h->ext_.size(); ++i) {
+      if (h->ext_[i].data[4] != 1) continue;
+      ++valid;
+      EXPECT_EQ(h->ext_[i].data[0], 10);   // unchanged: 0.1 rad * 100 units/rad
+      EXPECT_EQ(h->ext_[i].data[3], 128);  // unchanged gas 0..255
+    }
+    EXPECT_GE(valid, 25);
+  }
+  const Status s = h->freshStatus("MikroKopter external control", ros::Time::now());
+  EXPECT_EQ(h->counter(s, "scaling_refusals") - h->counter(before, "scaling_refusals"), 3);
+  const std::string why =
+      s.values.count("last_scaling_refusal") ? s.values.at("last_scaling_refusal") : "";
+  EXPECT_NE(why.find("gas_min"), std::string::npos) << why;
 }
 
 TEST(MikroKopterBridge, NaNCommandHandsBackAtOnceAndIsCounted) {
