@@ -1,4 +1,5 @@
-<!-- The demo mission of `make demo`: the software-in-the-loop flight of sim.launch,
+<!-- The demo mission of `make demo`: the software-in-the-loop flight of sim.launch (the
+     bridge in its own manager, as on the vehicle),
      the recorder of record.launch, and the mission node flying config/missions/demo.yaml:
      RC hover about 2 m from the pole, enable, servo in to the 1.2 m stand-off, hold,
      side-step 0.3 m, climb 0.4 m, hold, hand back. The launch ends with the mission

@@ -1,7 +1,11 @@
-<!-- The vehicle's MikroKopter link: pole_quad/MikroKopterBridgeNodelet in a nodelet manager
-     (its own, or the onboard stack's). Publishes mikrokopter/imu, mikrokopter/sonar,
+<!-- The vehicle's MikroKopter link: pole_quad/MikroKopterBridgeNodelet in its own nodelet
+     manager (launch/onboard.launch starts it so: a crash of the estimation/control manager
+     must not take the bridge's watchdog with it; start_manager:=false loads it into an
+     existing manager, for tests only). Publishes mikrokopter/imu, mikrokopter/sonar,
      mikrokopter/battery, takes mikrokopter/attitude_thrust_command. External control stays
      off until: rosservice call /mikrokopter/mikrokopter_bridge/enable_external_control true
+     (refused, with the failed check named, unless the link streams and the battery is above
+     preflight_min_battery_v). After any hand-back it is off again until that call.
      The manager and the loader respawn (respawn_delay s) if they die; a respawned bridge
      starts with external control off. -->
 <launch>

@@ -1,5 +1,10 @@
-<!-- The onboard stack in one nodelet manager (images and lines passed by shared pointer):
-     pole tracker, horizontal EKF, altitude KF, pole controller and the MikroKopter bridge.
+<!-- The onboard stack in two processes: one nodelet manager (images and lines passed by shared
+     pointer) with the pole tracker, horizontal EKF, altitude KF and pole controller, and the
+     MikroKopter bridge in its own manager (launch/mikrokopter_bridge.launch,
+     mikrokopter/mikrokopter_manager). Apart, a crash of the estimation/control manager only
+     stops the commands: the bridge's 50 ms watchdog sends Config = 0 and latches, where one
+     process would take the bridge down too and leave the FlightCtrl on the last command until
+     its own ~5 s timeout. The commands cross processes over TCP (tcpNoDelay), ~0.1 ms.
      Topics, relative to the namespace this file is launched in:
        camera/image_raw -> [pole_tracker] -> pole/lines -> [horizontal_ekf] -> estimation/horizontal
        mikrokopter/{imu,sonar} -> [altitude_kf] -> estimation/altitude
@@ -11,17 +16,16 @@
      Two switches, both off at start:
        rosservice call pole_controller/enable true
        rosservice call mikrokopter/mikrokopter_bridge/enable_external_control true
-     Launched inside a group namespace, pass manager_path:=/<ns>/onboard_manager (the bridge's
-     launch file lives one namespace deeper and needs the absolute name).
-     Respawn: the manager and every loader have respawn="true" (arg
+     Respawn: both managers and every loader have respawn="true" (arg
      respawn_delay, default 1 s). A dead manager breaks each loader's bond, the loaders exit and are
-     respawned, and load their nodelets into the respawned manager; the controller and the
-     bridge then start as at boot: idle, external control off, until enabled again. A nodelet
+     respawned, and load their nodelets into the respawned manager; the controller then starts
+     as at boot, idle. The bridge, still running, has handed back (latched) when the commands
+     stopped, and stays so until its enable service is called again. A nodelet
      with a wrong value does not respawn-loop: it logs FATAL and loads without advertising
      (the load succeeds, the loader stays). -->
 <launch>
   <arg name="manager" default="onboard_manager"/>
-  <arg name="manager_path" default="/$(arg manager)"/>
+  <arg name="bridge_manager" default="mikrokopter_manager"/>
   <arg name="start_bridge" default="true"/>
   <arg name="serial_device" default="/dev/ttyUSB0"/>
   <arg name="baud" default="57600"/>
@@ -66,8 +70,8 @@
   </node>
 
   <include if="$(arg start_bridge)" file="$(find pole_quad)/launch/mikrokopter_bridge.launch">
-    <arg name="manager" value="$(arg manager_path)"/>
-    <arg name="start_manager" value="false"/>
+    <arg name="manager" value="$(arg bridge_manager)"/>
+    <arg name="start_manager" value="true"/>
     <arg name="device" value="$(arg serial_device)"/>
     <arg name="baud" value="$(arg baud)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>

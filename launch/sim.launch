@@ -1,7 +1,8 @@
 <!-- The software-in-the-loop flight: sil_simulator (camera images from the simulated state,
      the simulated FlightCtrl on a pseudo-terminal linked at $(arg link_path), Vicon-style truth
      on /vicon/pole_quad/pole_quad, exact truth on sim/ground_truth) and the onboard stack of
-     launch/onboard.launch UNCHANGED, its bridge opening the PTY as its serial device.
+     launch/onboard.launch UNCHANGED (two managers: onboard_manager, and the bridge's
+     mikrokopter/mikrokopter_manager), its bridge opening the PTY as its serial device.
      The vehicle starts in RC hover (a simulated pilot) at (start_x, start_y, start_height) in
      the pole frame. To fly:
        rostopic pub -1 /control/setpoint geometry_msgs/PointStamped \

@@ -1,6 +1,7 @@
 <!-- The vehicle: the camera driver, the onboard stack (launch/onboard.launch: tracker,
-     horizontal EKF, altitude KF, controller) and the MikroKopter bridge on the real serial
-     device, all in one nodelet manager so that images reach the tracker without a copy.
+     horizontal EKF, altitude KF, controller) in one nodelet manager so that images reach the
+     tracker without a copy, and the MikroKopter bridge on the real serial device in its own
+     manager (a crash of the first then only stops the commands: the bridge hands back).
 
        ROS_IP=127.0.0.1 roslaunch pole_quad vehicle.launch camera_device:=/dev/v4l/by-id/... \
            serial_device:=/dev/serial/by-id/... baud:=57600
