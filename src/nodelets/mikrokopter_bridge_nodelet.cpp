@@ -454,6 +454,13 @@ class MikroKopterBridgeNodelet
   bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
     const double t = now();
+    if (req.data && link_.externalControlEnabled()) {
+      // Nothing to change (and a pack sagging under load must not read as a refusal).
+      res.success = true;
+      res.message = std::string("external control already enabled (") +
+                    mk::controlStateName(link_.controlState()) + ")";
+      return true;
+    }
     if (req.data) {
       mk::PreflightInputs in;
       in.port = link_.portState(t);

@@ -404,9 +404,14 @@ TEST(MikroKopterBridge, ReconfiguredScalingAppliesToTheNextCommands) {
 }
 
 TEST(MikroKopterBridge, ScalingChangesAreRefusedWhileEnabledAndTheOldValuesAnswered) {
-  // Enabled (previous test): a new gain, a sign flip and gas_min above gas_max are refused;
-  // the server answers with the values in use and the commands keep their scaling.
+  // The previous test's commands stopped: its watchdog has handed back (latched). Enabled
+  // again (no command yet), a new gain, a sign flip and a new gas_min are refused; the server
+  // answers with the values in use and the commands keep their scaling.
   const Status before = h->freshStatus("MikroKopter external control", ros::Time::now());
+  std_srvs::SetBool srv;
+  srv.request.data = true;
+  ASSERT_TRUE(h->enable_.call(srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
   dynamic_reconfigure::Config answer;
   ASSERT_TRUE(ros_test::setParameter("/mikrokopter/mikrokopter_bridge", "nick_units_per_rad", 200.0,
                                      &answer));
@@ -438,7 +443,11 @@ TEST(MikroKopterBridge, ScalingChangesAreRefusedWhileEnabledAndTheOldValuesAnswe
 }
 
 TEST(MikroKopterBridge, NaNCommandHandsBackAtOnceAndIsCounted) {
-  // Commands are active (previous test, within the 50 ms window if sent right away).
+  // The previous test's watchdog hand-back is latched: enable, then command.
+  std_srvs::SetBool srv;
+  srv.request.data = true;
+  ASSERT_TRUE(h->enable_.call(srv));
+  ASSERT_TRUE(srv.response.success) << srv.response.message;
   h->command(0.1, 0.0, 0.5, true);
   ros::WallDuration(0.01).sleep();
   const ros::Time t_nan = ros::Time::now();
@@ -452,6 +461,8 @@ TEST(MikroKopterBridge, NaNCommandHandsBackAtOnceAndIsCounted) {
   }
   const Status s = h->freshStatus("MikroKopter external control", ros::Time::now());
   EXPECT_EQ(h->counter(s, "non_finite_commands"), 1);
+  EXPECT_EQ(s.values.count("last_hand_back_reason") ? s.values.at("last_hand_back_reason") : "",
+            "released");  // a NaN hands back as the controller's release does
 }
 
 int main(int argc, char** argv) {

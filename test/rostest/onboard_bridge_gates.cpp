@@ -222,6 +222,19 @@ void streamFor(FakeFlightCtrl& fc, double s, ros::Publisher* commands = nullptr)
   }
 }
 
+// As freshControlDiag, streaming frames and commands meanwhile (a pause in the commands would
+// trip the bridge's watchdog).
+std::map<std::string, std::string> freshControlDiagCommanding(FakeFlightCtrl& fc,
+                                                              ros::Publisher* commands) {
+  const ros::WallTime asked = ros::WallTime::now();
+  for (int i = 0; i < 60; ++i) {
+    streamFor(fc, 0.05, commands);
+    std::lock_guard<std::mutex> l(diag_mutex);
+    if (control_diag_rx > asked) return control_diag;
+  }
+  return {};
+}
+
 int configOnes(const FakeFlightCtrl& fc, std::size_t from) {
   int n = 0;
   for (std::size_t i = from; i < fc.extern_control.size(); ++i) n += fc.extern_control[i].e.valid();
@@ -278,7 +291,7 @@ TEST(OnboardBridgeGates, PreflightChecksAndBatteryFailsafe) {
   n0 = fc.extern_control.size();
   streamFor(fc, 1.3, &commands);
   EXPECT_GE(configOnes(fc, n0), 100);
-  d = freshControlDiag();
+  d = freshControlDiagCommanding(fc, &commands);
   EXPECT_EQ(d["battery_warnings"], "1");
   EXPECT_EQ(d["battery_level"], "low (warning)");
   EXPECT_EQ(d["_level"], "1");  // WARN
