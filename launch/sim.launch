@@ -21,6 +21,12 @@
   <arg name="camera_rate" default="100.0"/>
   <arg name="seed" default="1"/>
   <arg name="tracker_backend" default="ransac"/>
+  <!-- The bridge's command watchdog in the SIL. Every trip is latched (the vehicle stays with
+       the pilot until enabled again), and this host also renders the camera and runs the test
+       load: a 50 ms scheduling stall here ended whole SIL flights (sil_hover, load ~10 on 2
+       cores). 0.15 s still hands back within 0.3 s of the last command when the
+       estimation/control manager dies. The vehicle keeps config/mikrokopter.yaml's 0.05 s. -->
+  <arg name="bridge_watchdog_timeout_s" default="0.15"/>
 
   <node pkg="pole_quad" type="sil_simulator" name="sil_simulator" output="screen" required="true">
     <rosparam file="$(find pole_quad)/config/mikrokopter.yaml" command="load"/>
@@ -37,6 +43,8 @@
     <arg name="serial_device" value="$(arg link_path)"/>
     <arg name="tracker_backend" value="$(arg tracker_backend)"/>
   </include>
+  <param name="/mikrokopter/mikrokopter_bridge/watchdog_timeout_s"
+         value="$(arg bridge_watchdog_timeout_s)"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find pole_quad)/rviz/pole_quad.rviz"/>

@@ -235,6 +235,7 @@ class MikroKopterBridgeNodelet
     {
       std::lock_guard<std::mutex> lock(mutex_);
       link_.onPortClosed(now());
+      logHandBacks();
       last_error_ = why;
       ++disconnects_;
     }
@@ -274,14 +275,26 @@ class MikroKopterBridgeNodelet
     });
   }
 
+  // Under mutex_: one log line per latched hand-back, whoever caused it.
+  void logHandBacks() {
+    const mk::LinkCounters& c = link_.counters();
+    if (c.hand_backs == logged_hand_backs_) return;
+    logged_hand_backs_ = c.hand_backs;
+    NODELET_WARN("MikroKopter bridge: handed back to the RC pilot (%s); latched until %s",
+                 mk::handBackReasonName(link_.lastHandBackReason()),
+                 enable_srv_.getService().c_str());
+  }
+
   void tick() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!port_ || writing_) {
       link_.poll(now());  // the watchdog runs even while nothing can be written
+      logHandBacks();
       return;
     }
     const uint64_t commands_before = link_.counters().commands_sent;
     tx_buf_ = link_.poll(now());
+    logHandBacks();
     if (tx_buf_.empty()) return;
     // A frame carrying the pending command: remember whose stamp it carries (each command is
     // written at most once, so one sample per command frame).
@@ -349,6 +362,7 @@ class MikroKopterBridgeNodelet
     voltage_v_ = s.voltage_v;
     const mk::BatteryLevel before = battery_.level();
     if (battery_.update(s.voltage_v, t) && link_.handBack(mk::HandBackReason::kBattery, now())) {
+      logged_hand_backs_ = link_.counters().hand_backs;  // logged here, with the voltage
       NODELET_ERROR(
           "MikroKopter bridge: battery %.2f V below battery_hand_back_v %.2f V for %.1f s:"
           " handed back to the RC pilot (latched until enabled again)",
@@ -439,6 +453,7 @@ class MikroKopterBridgeNodelet
       const mk::ExternControl e = mk::externControlFromCommand(c, params_.command);
       if (c.valid && !e.valid()) ++non_finite_commands_;
       link_.onCommand(e, now());
+      logHandBacks();
       // The stamp of the command now pending (a zero stamp: no latency sample for it).
       pending_stamp_ = e.valid() ? msg->header.stamp : ros::Time();
       if (!msg->header.stamp.isZero()) {
@@ -659,7 +674,7 @@ class MikroKopterBridgeNodelet
   mk::BatteryMonitor battery_;
   bool has_voltage_ = false, has_rc_switch_ = false, rc_switch_on_ = false;
   double voltage_v_ = 0.0;
-  uint64_t enable_refusals_ = 0, scaling_refusals_ = 0;
+  uint64_t enable_refusals_ = 0, scaling_refusals_ = 0, logged_hand_backs_ = 0;
   std::string last_enable_refusal_, last_scaling_refusal_;
   std::vector<Received> received_;
   ros::Time chunk_rx_;
