@@ -10,8 +10,8 @@
        mikrokopter/{imu,sonar} -> [altitude_kf] -> estimation/altitude
        estimation/*, mikrokopter/battery, control/setpoint -> [pole_controller]
          -> mikrokopter/attitude_thrust_command -> [mikrokopter/mikrokopter_bridge]
-     plus estimation/{horizontal,altitude}/odometry and tf pole -> base_link (REP-103), and
-     control/mode. The camera is not started here (launch/camera.launch with
+     plus estimation/{horizontal,altitude}/odometry and tf pole -> base_link (REP-103), the
+     vehicle's fixed frames from config/vehicle_frames.yaml (vehicle_frames), and control/mode. The camera is not started here (launch/camera.launch with
      manager:=$(arg manager) start_manager:=false puts it in this manager).
      Two switches, both off at start:
        rosservice call pole_controller/enable true
@@ -75,6 +75,11 @@
     <arg name="device" value="$(arg serial_device)"/>
     <arg name="baud" value="$(arg baud)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+  </include>
+  <!-- camera, IMU, sonar and the paper's z-down frames as static tf (docs/frames.md) -->
+  <arg name="frames_file" default="$(find pole_quad)/config/vehicle_frames.yaml"/>
+  <include file="$(find pole_quad)/launch/frames.launch">
+    <arg name="frames_file" value="$(arg frames_file)"/>
   </include>
   <rosparam if="$(eval vehicle_config != '')" file="$(arg vehicle_config)" command="load"/>
 </launch>
