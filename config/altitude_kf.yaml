@@ -16,5 +16,6 @@ sonar_min_range_m: 0.15
 sonar_max_range_m: 2.0
 max_tilt_rad: 0.5
 max_predict_dt_s: 0.5
+horizon_s: 0.04
 initial_velocity_sigma_mps: 0.1
 gravity_mps2: 9.81

@@ -3,7 +3,8 @@
 imu_frame: paper_frd       # paper_frd (the MikroKopter bridge) | rep103_flu
 use_imu_yaw: false         # false: yaw 0 in the line update (the paper: yaw held facing the pole)
 reinit_after_lost_s: 1.0   # vision lost this long: restart from the next lines [s]
-imu_delay_s: 0.0           # > 0: a frame uses the newest IMU sample this old (replay-exact) [s]
+horizon_s: 0.04            # inputs wait this long to be fused in stamp order (delayed core) [s]
+imu_delay_s: 0.0           # > 0: the output predictor leaves out IMU samples younger than this [s]
 pole_frame: pole           # REP-103 z-up pole frame of the odometry and tf
 paper_frame: pole_ned      # the paper's W (z down): frame_id of estimation/horizontal
 base_frame: base_link

@@ -1,6 +1,7 @@
 <!-- Records what replay_flight and evaluate_flight need to replay and judge a flight:
      camera images and camera_info, IMU, sonar, battery, tracker lines, filter
-     states, commands, set-points, controller mode, Vicon, diagnostics, tf, and the
+     states (published and the delayed cores', which a replay reproduces bit for bit),
+     commands, set-points, controller mode, Vicon, diagnostics, tf, and the
      simulator's exact truth when it exists. Include it from sim.launch (record:=true) or
      vehicle.launch, or launch it beside a running stack:
        roslaunch pole_quad record.launch prefix:=/data/flight
@@ -30,7 +31,8 @@
   <arg name="image_topics" value="$(eval {'raw': 'camera/image_raw', 'compressed': 'camera/image_raw/compressed', 'none': ''}[images])"/>
   <arg name="compression_flag" value="$(eval {'none': '', 'lz4': '--lz4', 'bz2': '--bz2'}[compression])"/>
   <arg name="topics" value="mikrokopter/imu mikrokopter/sonar mikrokopter/battery
-    pole/lines estimation/horizontal estimation/altitude control/setpoint control/mode
+    pole/lines estimation/horizontal estimation/altitude estimation/horizontal_delayed
+    estimation/altitude_delayed control/setpoint control/mode
     mikrokopter/attitude_thrust_command control/desired_velocity sim/ground_truth $(arg vicon_topic)"/>
   <arg name="context" value="$(eval '' if minimal else 'camera/camera_info /diagnostics /tf /tf_static')"/>
 

@@ -1,15 +1,17 @@
 // Altitude KF nodelet: a thin adapter over estimation::AltitudeEstimator (section IV-B,
 // eq. 21-22), the cycle that the replay and the offline simulator run too. Each IMU sample
 // predicts (its z specific force rotated by the IMU's roll and pitch); each sonar echo
-// corrects, in stamp order; the filter starts at the first acceptable echo.
+// corrects, in stamp order (a delayed core ~horizon_s behind, and an output predictor that
+// brings it to the newest input); the filter starts at the first acceptable echo.
 //
 // Topics (node namespace): sub mikrokopter/imu (sensor_msgs/Imu, converted in
 // ros_conventions.h; ~imu_frame as the horizontal EKF's), mikrokopter/sonar (sensor_msgs/Range,
 // raw range along body z; the core applies the calibration); pub estimation/altitude
 // (pole_quad/FilterState [z_m, vz_mps] in the paper's W, z down, stamp = the latest IMU or
-// sonar stamp fused; updates/rejections count sonar echoes) and estimation/altitude/odometry
-// (nav_msgs/Odometry in REP-103: height as +z of ~pole_frame, x and y unknown). Time policy as
-// the core's (time_policy.h): an echo stamped before the filter's time is refused as stale.
+// sonar stamp fused; updates/rejections count sonar echoes), estimation/altitude/odometry
+// (nav_msgs/Odometry in REP-103: height as +z of ~pole_frame, x and y unknown) and
+// estimation/altitude_delayed (the delayed core's states). An input stamped more than
+// ~horizon_s before the newest is refused (counted).
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/Range.h>
@@ -37,8 +39,9 @@ class AltitudeKfNodelet
     estimator_ = est::AltitudeEstimator(params_);
     const std::string imu_frame_error = imu_.readFrame(pnh);
     if (!imu_frame_error.empty()) NODELET_ERROR("altitude KF: %s", imu_frame_error.c_str());
-    output_.advertise(nh, "estimation/altitude",
-                      nodelets_ros::load(pnh, params::altitudeKfNodeSettingsTable()));
+    const auto settings = nodelets_ros::load(pnh, params::altitudeKfNodeSettingsTable());
+    output_.advertise(nh, "estimation/altitude", settings);
+    delayed_output_.advertise(nh, "estimation/altitude_delayed", settings.paper_frame);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
     imu_sub_ = nh.subscribe("mikrokopter/imu", 10, &AltitudeKfNodelet::imuCallback, this, hints);
     sonar_sub_ =
@@ -60,6 +63,7 @@ class AltitudeKfNodelet
     if (!imu_.count(ok)) return;
     const bool was_initialized = estimator_.filter().initialized();
     publishAll(estimator_.addImu(s), m->header.stamp);
+    publishDelayed();
     if (was_initialized && !estimator_.filter().initialized()) {
       NODELET_WARN("altitude KF: a gap too long to predict over; restarting from the next echo");
     }
@@ -69,6 +73,15 @@ class AltitudeKfNodelet
     std::lock_guard<std::mutex> lock(mutex_);
     ++sonar_received_;
     publishAll(estimator_.addSonar(m->header.stamp.toSec(), m->range), m->header.stamp);
+    publishDelayed();
+  }
+
+  void publishDelayed() {
+    const est::OutcomeCounters& sonar = estimator_.delayedFilter().sonarCounters();
+    for (const est::AltitudeEstimator::Update& u : estimator_.takeDelayed()) {
+      delayed_output_.publish(u.stamp_s, {"z_m", "vz_mps"}, u.x, u.P,
+                              sonar.count(est::Outcome::kAccepted), sonar.rejected());
+    }
   }
 
   // msg_stamp: the input's own stamp, published unchanged for updates at that instant (a
@@ -114,6 +127,10 @@ class AltitudeKfNodelet
     // Echoes that came before the IMU sample of their stamp and waited for it (stamp order).
     st.add("sonar_held_for_imu", n.echoes_held);
     st.add("sonar_dropped_no_imu", n.echoes_dropped);
+    // Inputs later than ~horizon_s behind the newest stamp: refused, not fused out of order.
+    st.add("inputs_too_late", n.too_late);
+    st.add("non_finite_stamps", n.non_finite_stamps);
+    st.add("inputs_waiting", estimator_.pending());
     st.add("published", n.published);
     st.add("predict", kf.predictCounters().summary());
     // IMU samples the core's gate refused (estimation/imu_gate.h): spikes and absurd values.
@@ -141,6 +158,7 @@ class AltitudeKfNodelet
   nodelets_ros::DiagnosticsSpan span_;
 
   nodelets_ros::FilterOutput output_;
+  nodelets_ros::DelayedStateOutput delayed_output_;
   ros::Subscriber imu_sub_, sonar_sub_;
   nodelets_ros::ReconfigureServer<AltitudeKfConfig> reconfigure_;
   nodelets_ros::PeriodicDiagnostics diagnostics_;

@@ -1,15 +1,17 @@
 // Horizontal EKF nodelet: a thin adapter over estimation::HorizontalEstimator (section IV-A),
-// the cycle that the replay and the offline simulator run too. At each pole/lines message (one
-// per camera frame) it predicts to the image's stamp with the latest IMU sample and fuses the
-// two edges (none when the tracker lost the pole: an IMU-only step) and the IMU attitude; it
-// starts from the lines and restarts from them after vision has been lost for
-// ~reinit_after_lost_s or a gap too long to predict over.
+// the cycle that the replay and the offline simulator run too. Its delayed core fuses every IMU
+// sample (prediction, attitude) and every pole/lines message (the two edges, none when the
+// tracker lost the pole) at its own stamp, ~horizon_s behind; at each pole/lines message the
+// output predictor brings that estimate to the image's stamp for the controller. It starts
+// from the lines and restarts from them after vision has been lost for ~reinit_after_lost_s or
+// a gap too long to predict over.
 //
 // Topics (node namespace): sub pole/lines (pole_quad/PoleLines), mikrokopter/imu
 // (sensor_msgs/Imu, the bridge's paper-frame FRD convention unless ~imu_frame says rep103_flu;
 // converted in ros_conventions.h only), estimation/altitude (FilterState, for the z of the
 // odometry/tf only); pub estimation/horizontal (pole_quad/FilterState in the paper's W,
-// frame ~paper_frame, stamp = the image stamp fused; updates/rejections count LINE updates),
+// frame ~paper_frame, stamp = the image stamp fused; updates/rejections count LINE updates;
+// the output predictor), estimation/horizontal_delayed (the same from the delayed core),
 // estimation/horizontal/odometry (nav_msgs/Odometry, REP-103 ~pole_frame -> ~base_frame) and
 // the same as a tf2 transform. Yaw: the filter does not estimate it; the line update uses 0
 // (the paper's assumption of a yaw held facing the pole) unless ~use_imu_yaw.
@@ -22,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "pole_quad/FilterState.h"
 #include "pole_quad/HorizontalEkfConfig.h"
@@ -49,6 +52,7 @@ class HorizontalEkfNodelet
     if (settings.publish_tf) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
     output_.advertise(nh, "estimation/horizontal", settings);
+    delayed_output_.advertise(nh, "estimation/horizontal_delayed", settings.paper_frame);
     // The pole for rviz (rviz/pole_quad.rviz): a latched cylinder of the configured diameter
     // standing on the origin of ~pole_frame, published once.
     const double marker_height_m = settings.pole_marker_height_m;
@@ -85,7 +89,16 @@ class HorizontalEkfNodelet
     est::ImuSample s;
     const bool ok = imu_.convert(*m, &s);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (imu_.count(ok)) estimator_.addImu(s);
+    if (!imu_.count(ok)) return;
+    estimator_.addImu(s);
+    publishDelayed();
+  }
+
+  void publishDelayed() {
+    for (const est::HorizontalEstimator::DelayedFrame& d : estimator_.takeDelayed()) {
+      static const std::vector<std::string> names = delayedStateNames();
+      delayed_output_.publish(d.stamp_s, names, d.x, d.P, d.line_updates, d.line_rejections);
+    }
   }
 
   void altitudeCallback(const FilterState::ConstPtr& m) {
@@ -118,6 +131,7 @@ class HorizontalEkfNodelet
                    estimator_.filter().state()[0], estimator_.filter().state()[1]);
     }
     if (r.publish()) publish(m->header.stamp);
+    publishDelayed();
   }
 
   void publish(const ros::Time& stamp) {
@@ -165,6 +179,11 @@ class HorizontalEkfNodelet
     st.add("cycles_without_imu", n.frames_without_imu);
     // Frames whose IMU sample was younger than ~imu_delay_s (none older kept, or a slow link).
     st.add("cycles_with_recent_imu", n.frames_with_recent_imu);
+    // Inputs later than ~horizon_s behind the newest stamp: refused, not fused out of order.
+    st.add("frames_too_late", n.frames_too_late);
+    st.add("imu_too_late", n.imu_too_late);
+    st.add("non_finite_stamps", n.non_finite_stamps);
+    st.add("inputs_waiting", estimator_.pending());
     st.add("imu_refused", imu_.refused());
     st.add("published", n.published);
     st.add("predict", ekf.predictCounters().summary());
@@ -188,6 +207,14 @@ class HorizontalEkfNodelet
     }
   }
 
+  // The delayed states' names: those of estimation/horizontal, then any state appended.
+  static std::vector<std::string> delayedStateNames() {
+    std::vector<std::string> n = {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"};
+    for (int i = static_cast<int>(n.size()); i < est::HorizontalEkf::kStateSize; ++i) {
+      n.push_back("state_" + std::to_string(i));
+    }
+    return n;
+  }
   std::mutex mutex_;  // guards the filter and the state below against the callback threads
   est::HorizontalEkfParams params_;
   est::HorizontalCycleParams cycle_params_;
@@ -199,6 +226,7 @@ class HorizontalEkfNodelet
   nodelets_ros::DiagnosticsSpan span_;
 
   nodelets_ros::FilterOutput output_;
+  nodelets_ros::DelayedStateOutput delayed_output_;
   ros::Publisher marker_pub_;
   ros::Subscriber imu_sub_, lines_sub_, altitude_sub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // when ~publish_tf

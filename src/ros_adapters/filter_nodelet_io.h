@@ -84,5 +84,30 @@ class FilterOutput {
   ros::Publisher state_pub_, odom_pub_;
 };
 
+// The delayed core's states (FilterState on `topic`, frame ~paper_frame), stamped with the input
+// each was fused at: what a replay reproduces bit for bit (horizontal_estimator.h). Not for the
+// controller: they are a horizon old.
+class DelayedStateOutput {
+ public:
+  void advertise(ros::NodeHandle& nh, const std::string& topic, const std::string& paper_frame) {
+    paper_frame_ = paper_frame;
+    pub_ = nh.advertise<FilterState>(topic, 10);
+  }
+  template <int N>
+  void publish(double stamp_s, const std::vector<std::string>& names,
+               const Eigen::Matrix<double, N, 1>& x, const Eigen::Matrix<double, N, N>& P,
+               std::uint64_t updates, std::uint64_t rejections) {
+    const FilterStatePtr s = makeFilterState(ros::Time(stamp_s), paper_frame_, names, x, P,
+                                             estimation::OutcomeCounters());
+    s->updates = static_cast<uint32_t>(updates);
+    s->rejections = static_cast<uint32_t>(rejections);
+    pub_.publish(s);
+  }
+
+ private:
+  std::string paper_frame_ = "pole_ned";
+  ros::Publisher pub_;
+};
+
 }  // namespace nodelets_ros
 }  // namespace pole_quad

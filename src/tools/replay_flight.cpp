@@ -5,11 +5,14 @@
 // new bag: every recorded message except images (unless --keep-images), the recorded
 // estimation/{horizontal,altitude} (and pole/lines when re-tracking) renamed under
 // recorded/, and the replayed ones under their own names, so that evaluate_flight judges the
-// replay. Results are bit-identical run to run.
+// replay; the same for the delayed cores' estimation/{horizontal,altitude}_delayed, which a
+// replay of the recorded lines reproduces bit for bit (the cores depend on the stamps alone).
+// Results are bit-identical run to run.
 //   replay_flight BAG --out NEW_BAG|DIR [--retrack] [--config DIR] [--imu-frame F]
 //                 [--keep-images] [--no-check] [--start-from-recorded]
-// --start-from-recorded: each filter continues from its first recorded estimate instead of
-// starting from the bag's first lines, so that the replay can reproduce the onboard estimates.
+// --start-from-recorded: each filter continues from its first recorded estimate (of the delayed
+// core when the bag has it) instead of starting from the bag's first lines, for a bag whose
+// recording began mid-flight.
 // --config: the directory of pole_tracker.yaml, horizontal_ekf.yaml, altitude_kf.yaml
 // (default: the package's config/). Exit: 0 done; 1 bad usage, unreadable bag or config,
 // unwritable output; 2 replayed, but the bag lacked what the replay needs (named).
@@ -160,13 +163,28 @@ int main(int argc, char** argv) {
 
   // Outputs are written at the record time of the message that produced them.
   ros::Time now;
+  constexpr int kH = pole_quad::estimation::HorizontalEkf::kStateSize;
+  std::vector<std::string> horizontal_names = {"x_m",    "y_m",      "vx_mps",
+                                               "vy_mps", "roll_rad", "pitch_rad"};
+  for (int i = static_cast<int>(horizontal_names.size()); i < kH; ++i) {
+    horizontal_names.push_back("state_" + std::to_string(i));
+  }
+  horizontal_names.resize(kH);
+
   replayer->on_horizontal = [&](const ev::ReplayHorizontal& h) {
     bag_out.write("/estimation/horizontal", now,
-                  filterState<6>(h.t, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"},
-                                 h.x, h.P, h.updates, h.rejections));
+                  filterState<kH>(h.t, horizontal_names, h.x, h.P, h.updates, h.rejections));
   };
   replayer->on_altitude = [&](const ev::ReplayAltitude& a) {
     bag_out.write("/estimation/altitude", now,
+                  filterState<2>(a.t, {"z_m", "vz_mps"}, a.x, a.P, a.updates, a.rejections));
+  };
+  replayer->on_horizontal_delayed = [&](const ev::ReplayHorizontal& h) {
+    bag_out.write("/estimation/horizontal_delayed", now,
+                  filterState<kH>(h.t, horizontal_names, h.x, h.P, h.updates, h.rejections));
+  };
+  replayer->on_altitude_delayed = [&](const ev::ReplayAltitude& a) {
+    bag_out.write("/estimation/altitude_delayed", now,
                   filterState<2>(a.t, {"z_m", "vz_mps"}, a.x, a.P, a.updates, a.rejections));
   };
   std_msgs::Header image_header;
@@ -179,9 +197,10 @@ int main(int argc, char** argv) {
     bag_out.write("/pole/lines", now, m);
   };
 
-  const std::set<std::string> replaced = {"estimation/horizontal", "estimation/altitude",
-                                          "estimation/horizontal/odometry",
-                                          "estimation/altitude/odometry"};
+  const std::set<std::string> replaced = {
+      "estimation/horizontal",          "estimation/altitude",
+      "estimation/horizontal/odometry", "estimation/altitude/odometry",
+      "estimation/horizontal_delayed",  "estimation/altitude_delayed"};
   std::uint64_t imu_refused = 0, images_refused = 0, copied = 0;
   bool joined_horizontal = false, joined_altitude = false;
   std::set<std::string> seen;
@@ -191,6 +210,17 @@ int main(int argc, char** argv) {
   try {
     rosbag::View view(in);
     bag_span_s = (view.getEndTime() - view.getBeginTime()).toSec();
+    // Join from the delayed cores' states when the bag has them (what the replay reproduces);
+    // older bags: from the published estimates.
+    std::set<std::string> topics;
+    for (const rosbag::ConnectionInfo* c : view.getConnections())
+      topics.insert(bareTopic(c->topic));
+    const std::string join_horizontal = topics.count("estimation/horizontal_delayed")
+                                            ? "estimation/horizontal_delayed"
+                                            : "estimation/horizontal";
+    const std::string join_altitude = topics.count("estimation/altitude_delayed")
+                                          ? "estimation/altitude_delayed"
+                                          : "estimation/altitude";
     for (const rosbag::MessageInstance& mi : view) {
       const std::string topic = bareTopic(mi.getTopic());
       seen.insert(topic);
@@ -233,20 +263,19 @@ int main(int argc, char** argv) {
         replayer->lines(z, m->status != pole_quad::PoleLines::STATUS_LOST);
         continue;
       }
-      if (start_from_recorded &&
-          (topic == "estimation/horizontal" || topic == "estimation/altitude")) {
+      if (start_from_recorded && (topic == join_horizontal || topic == join_altitude)) {
         // The onboard estimates of each filter until the replay has an IMU sample to go on
         // with: the replay joins the flight there.
         const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
-        const bool horizontal = topic == "estimation/horizontal";
+        const bool horizontal = topic == join_horizontal;
         bool& joined = horizontal ? joined_horizontal : joined_altitude;
-        const std::size_t n = horizontal ? 6 : 2;
+        const std::size_t n = horizontal ? kH : 2;
         if (m && !joined && m->state.size() == n && m->covariance.size() == n * n) {
           const double t = m->header.stamp.toSec();
           if (horizontal) {
             replayer->startHorizontalFrom(
-                t, Eigen::Map<const Eigen::Matrix<double, 6, 1>>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(
+                t, Eigen::Map<const Eigen::Matrix<double, kH, 1>>(m->state.data()),
+                Eigen::Map<const Eigen::Matrix<double, kH, kH, Eigen::RowMajor>>(
                     m->covariance.data()));
           } else {
             replayer->startAltitudeFrom(
@@ -269,6 +298,7 @@ int main(int argc, char** argv) {
       }
       ++copied;
     }
+    replayer->finish();
   } catch (const std::exception& e) {
     std::cerr << "replay_flight: reading " << in_path << ": " << e.what() << "\n";
     return 1;

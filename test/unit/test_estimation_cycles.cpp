@@ -3,7 +3,9 @@
 // uses, and that the result depends on the inputs' stamps, not on which topic arrived first.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <deque>
 #include <vector>
 
 #include "pole_quad/estimation/altitude_estimator.h"
@@ -16,6 +18,7 @@ using estimation::AltitudeEstimator;
 using estimation::HorizontalEstimator;
 using estimation_test::linesAt;
 using Frame = estimation::HorizontalEstimator::FrameOutcome;
+using estimation::HorizontalEkf;
 
 namespace {
 
@@ -55,10 +58,10 @@ auto startAtZero(HorizontalEstimator* h) {
 
 TEST(HorizontalEstimator, WaitsForImuThenForLinesThenStartsFromThem) {
   HorizontalEstimator h(trackerNoise());
-  // A frame before any IMU sample: nothing to predict with; counted, not started.
+  // A frame stamped before any IMU sample: nothing to predict with; counted, not started.
   EXPECT_EQ(h.addFrame(linesAt(0.00, -1.2, 0.1), true).outcome, Frame::kNoImu);
   EXPECT_EQ(h.counters().frames_without_imu, 1u);
-  h.addImu(hoverImu(0.0));
+  h.addImu(hoverImu(0.01));
   // The tracker has not found the pole: still waiting, nothing published.
   const auto waiting = h.addFrame(linesAt(0.03, -1.2, 0.1), false);
   EXPECT_EQ(waiting.outcome, Frame::kWaitingForLines);
@@ -127,20 +130,46 @@ TEST(HorizontalEstimator, AGapTooLongToPredictOverRestartsFromTheNextLines) {
   EXPECT_EQ(h.addFrame(linesAt(0.81, -1.2, 0.0), true).outcome, Frame::kInitialized);
 }
 
-TEST(HorizontalEstimator, AStaleFrameIsRefusedAndChangesNothing) {
+TEST(HorizontalEstimator, ALateFrameIsFusedWhereItBelongsAndOneOlderThanTheHorizonIsRefused) {
   HorizontalEstimator h(trackerNoise(), noImuDelay());
+  ASSERT_DOUBLE_EQ(h.cycleParams().horizon_s, 0.04);
   startAtZero(&h);
   h.addImu(hoverImu(0.02));
   ASSERT_EQ(h.addFrame(linesAt(0.02, -1.2, 0.0), true).outcome, Frame::kStepped);
   const auto x = h.filter().state();
-  // A frame stamped before the state (reordered transport): refused, state unchanged.
-  const auto r = h.addFrame(linesAt(0.01, -1.3, 0.0), true);
+  // Stamped before the frame of 0.02 but arriving after it (reordered transport), within the
+  // horizon: fused at 0.01, and the output brought again to 0.02 (published already).
+  const auto late = h.addFrame(linesAt(0.01, -1.21, 0.0), true);
+  EXPECT_EQ(late.outcome, Frame::kStepped);
+  EXPECT_TRUE(late.late);
+  EXPECT_FALSE(late.publish());
+  EXPECT_TRUE(late.linesFused());
+  EXPECT_DOUBLE_EQ(h.filter().time(), 0.02);
+  EXPECT_GT((h.filter().state() - x).norm(), 1e-6);  // the lines of 0.01 moved it
+  EXPECT_EQ(h.counters().frames_too_late, 0u);
+  // The delayed core fuses the three in stamp order.
+  for (int k = 3; k <= 10; ++k) {
+    h.addImu(hoverImu(0.01 * k));
+    h.addFrame(linesAt(0.01 * k, -1.2, 0.0), true);
+  }
+  const auto delayed = h.takeDelayed();
+  ASSERT_GE(delayed.size(), 3u);
+  EXPECT_DOUBLE_EQ(delayed[0].stamp_s, 0.00);
+  EXPECT_DOUBLE_EQ(delayed[1].stamp_s, 0.01);
+  EXPECT_DOUBLE_EQ(delayed[2].stamp_s, 0.02);
+  // The delayed core is at 0.06 (0.10 - horizon): a frame of 0.03 is older than what it
+  // fused; refused, counted, state unchanged.
+  ASSERT_DOUBLE_EQ(h.delayedFilter().time(), 0.06);
+  const auto x10 = h.filter().state();
+  const auto r = h.addFrame(linesAt(0.03, -1.3, 0.0), true);
   EXPECT_EQ(r.outcome, Frame::kRefused);
   EXPECT_FALSE(r.publish());
-  EXPECT_EQ(h.filter().state(), x);
+  EXPECT_EQ(h.filter().state(), x10);
+  EXPECT_EQ(h.counters().frames_too_late, 1u);
   // A non-finite stamp: refused as well, never a NaN in the state.
   EXPECT_EQ(h.addFrame(linesAt(std::nan(""), -1.3, 0.0), true).outcome, Frame::kRefused);
   EXPECT_TRUE(h.filter().state().allFinite());
+  EXPECT_EQ(h.counters().non_finite_stamps, 1u);
 }
 
 TEST(HorizontalEstimator, NewParametersApplyAtTheNextFrame) {
@@ -306,7 +335,10 @@ TEST(AltitudeEstimator, EchoesHeldForAnImuThatStoppedAreBoundedAndCounted) {
   // The IMU stops; echoes keep coming, newer than its last sample.
   for (int k = 1; k <= 20; ++k) EXPECT_TRUE(a.addSonar(0.05 * k, 0.6).empty());
   EXPECT_EQ(a.counters().echoes_held, 20u);
-  EXPECT_EQ(a.counters().echoes_dropped, 20u - AltitudeEstimator::kMaxHeldEchoes);
+  // Bounded by the horizon: each echo that waited a whole horizon (0.04 s) with no sample of
+  // its time is dropped; only the newest (1.0 s) still waits.
+  EXPECT_EQ(a.counters().echoes_dropped, 19u);
+  EXPECT_EQ(a.pending(), 1u);
 }
 
 TEST(AltitudeEstimator, AGapTooLongToPredictOverRestartsAtTheNextEcho) {
@@ -335,4 +367,105 @@ TEST(AltitudeEstimator, NonFiniteInputsNeverReachTheState) {
   EXPECT_TRUE(a.filter().state().allFinite());
   EXPECT_TRUE(a.filter().covariance().allFinite());
   EXPECT_GE(a.filter().sonarCounters().count(estimation::Outcome::kNonFinite), 1u);
+}
+
+namespace {
+struct Arrival {
+  double at_s;  // arrival time
+  bool frame;
+  double stamp_s;
+};
+// Inputs of 1.6 s of a swaying hover (61 Hz IMU, 100 Hz frames, 16 Hz echoes), each arriving
+// after its own transport delay: the IMU 16-24 ms, frames 0.5-9 ms (so consecutive frames
+// swap), a sonar echo with its IMU sample's stamp and delay plus up to 3 ms.
+std::vector<Arrival> arrivals(unsigned seed, bool with_sonar) {
+  std::vector<Arrival> a;
+  unsigned r = seed;
+  auto uniform = [&r]() {
+    r = r * 1103515245u + 12345u;
+    return ((r >> 8) & 0xffff) / 65535.0;
+  };
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.0164 * k, d = 0.016 + 0.008 * uniform();
+    a.push_back({t + d, false, t});
+    if (with_sonar && k % 4 == 0) a.push_back({t + d + 0.003 * (uniform() - 0.5), true, t});
+  }
+  if (!with_sonar) {
+    for (int k = 3; k < 160; ++k)
+      a.push_back({0.01 * k + 0.0005 + 0.0085 * uniform(), true, 0.01 * k});
+  }
+  std::stable_sort(a.begin(), a.end(),
+                   [](const Arrival& x, const Arrival& y) { return x.at_s < y.at_s; });
+  return a;
+}
+}  // namespace
+
+// What makes a replay reproduce the flight: the delayed core's states depend on the stamps
+// alone. Two very different arrival orders of the same inputs, every one within the horizon,
+// give the same delayed states to the last bit; the outputs (which serve the controller with
+// what has arrived) differ, so the comparison can fail.
+TEST(HorizontalEstimator, TheDelayedCoreDoesNotDependOnTheArrivalOrder) {
+  std::vector<std::deque<HorizontalEstimator::DelayedFrame>> delayed;
+  std::vector<std::vector<HorizontalEkf::State>> outputs;
+  for (unsigned seed : {1u, 2u}) {
+    HorizontalEstimator h(trackerNoise(), noImuDelay());
+    std::deque<HorizontalEstimator::DelayedFrame> d;
+    std::vector<HorizontalEkf::State> out;
+    for (const Arrival& a : arrivals(seed, false)) {
+      const double x = -1.2 + 0.05 * std::sin(a.stamp_s), y = 0.03 * std::sin(2.0 * a.stamp_s);
+      if (a.frame) {
+        if (h.addFrame(linesAt(a.stamp_s, x, y), true).publish()) out.push_back(h.filter().state());
+      } else {
+        h.addImu(hoverImu(a.stamp_s, 0.01 * std::sin(a.stamp_s)));
+      }
+      for (const auto& f : h.takeDelayed()) d.push_back(f);
+    }
+    h.flush();
+    for (const auto& f : h.takeDelayed()) d.push_back(f);
+    EXPECT_EQ(h.counters().frames_too_late + h.counters().imu_too_late, 0u);
+    delayed.push_back(d);
+    outputs.push_back(out);
+  }
+  ASSERT_EQ(delayed[0].size(), 157u);
+  ASSERT_EQ(delayed[1].size(), delayed[0].size());
+  for (std::size_t i = 0; i < delayed[0].size(); ++i) {
+    ASSERT_EQ(delayed[0][i].stamp_s, delayed[1][i].stamp_s) << i;
+    ASSERT_EQ(delayed[0][i].x, delayed[1][i].x) << "frame " << i;
+    ASSERT_EQ(delayed[0][i].P, delayed[1][i].P) << "frame " << i;
+  }
+  bool outputs_differ = outputs[0].size() != outputs[1].size();
+  for (std::size_t i = 0; !outputs_differ && i < outputs[0].size(); ++i) {
+    outputs_differ = !(outputs[0][i] == outputs[1][i]);
+  }
+  EXPECT_TRUE(outputs_differ);
+}
+
+TEST(AltitudeEstimator, TheDelayedCoreDoesNotDependOnTheArrivalOrder) {
+  std::vector<std::deque<AltitudeEstimator::Update>> delayed;
+  for (unsigned seed : {1u, 2u}) {
+    AltitudeEstimator alt;
+    std::deque<AltitudeEstimator::Update> d;
+    for (const Arrival& a : arrivals(seed, true)) {
+      if (a.frame) {
+        alt.addSonar(a.stamp_s, 0.60 + 0.01 * std::sin(3.0 * a.stamp_s));
+      } else {
+        estimation::ImuSample s = hoverImu(a.stamp_s);
+        s.specific_force_mps2.z() += 0.09 * std::sin(3.0 * a.stamp_s);
+        alt.addImu(s);
+      }
+      for (const auto& u : alt.takeDelayed()) d.push_back(u);
+    }
+    alt.flush();
+    for (const auto& u : alt.takeDelayed()) d.push_back(u);
+    EXPECT_EQ(alt.counters().too_late, 0u);
+    delayed.push_back(d);
+  }
+  // Every prediction after the first echo (k 1..99) and every echo (k = 0, 4, ..., 96).
+  ASSERT_EQ(delayed[0].size(), 99u + 25u);
+  ASSERT_EQ(delayed[1].size(), delayed[0].size());
+  for (std::size_t i = 0; i < delayed[0].size(); ++i) {
+    ASSERT_EQ(delayed[0][i].stamp_s, delayed[1][i].stamp_s) << i;
+    ASSERT_EQ(delayed[0][i].x, delayed[1][i].x) << i;
+    ASSERT_EQ(delayed[0][i].P, delayed[1][i].P) << i;
+  }
 }

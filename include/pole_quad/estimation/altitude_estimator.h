@@ -2,9 +2,13 @@
 // offline simulator: the KF (altitude_kf.h) and the decisions around it — each IMU sample
 // predicts, each sonar echo corrects with the tilt of the IMU sample of its time, the filter
 // starts at the first acceptable echo and restarts after a gap too long to predict over.
-// Inputs are put in stamp order: an echo stamped after the last IMU sample waits for the IMU
-// sample of its own stamp (the bridge publishes both from one FlightCtrl frame, on two topics
-// that may arrive in either order), so the result does not depend on which arrived first.
+//
+// As the horizontal cycle (horizontal_estimator.h): a delayed core fuses IMU samples and echoes
+// in stamp order once they have waited horizon_s (stamp_ordered_horizon.h; an echo after the
+// IMU sample of its own stamp, which the bridge publishes from one FlightCtrl frame on another
+// topic), a pure function of the stamped inputs that a replay reproduces bit for bit
+// (takeDelayed()); the output predictor, a copy of it taken through the inputs still waiting,
+// serves the controller at every input (filter(), the updates addImu and addSonar return).
 #pragma once
 
 #include <cstdint>
@@ -13,6 +17,7 @@
 #include "pole_quad/estimation/altitude_kf.h"
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/estimation/imu_sample.h"
+#include "pole_quad/estimation/stamp_ordered_horizon.h"
 
 namespace pole_quad {
 namespace estimation {
@@ -22,9 +27,13 @@ class AltitudeEstimator {
   struct Counters {
     std::uint64_t imu_samples = 0, echoes = 0;
     std::uint64_t echoes_without_imu = 0;  // before any IMU sample: no tilt to correct with
-    std::uint64_t echoes_held = 0;         // waited for the IMU sample of their stamp
-    std::uint64_t echoes_dropped = 0;      // held too many: the IMU stopped (oldest dropped)
+    std::uint64_t echoes_held = 0;         // arrived before the IMU sample of their stamp: waited
+    // Reached the delayed core with no IMU sample received at or after them: the IMU stopped.
+    std::uint64_t echoes_dropped = 0;
     std::uint64_t initialisations = 0, restarts_after_gap = 0, published = 0;
+    // Stamped before what the delayed core had already fused (later than horizon_s), or not
+    // finite: refused.
+    std::uint64_t too_late = 0, non_finite_stamps = 0;
   };
 
   // Every time the state moved: the stamp to publish it with [s] and the state then.
@@ -40,38 +49,64 @@ class AltitudeEstimator {
   // Takes effect at the next input, without a jump in the state.
   void setParams(const AltitudeKfParams& params);
 
-  // Each returns the updates it made, oldest first (none, one, or more when held echoes are
-  // fused behind an IMU sample).
+  // Each returns the output predictor's updates for the inputs it brought in, oldest first
+  // (none, one, or more when waiting echoes follow their IMU sample).
   std::deque<Update> addImu(const ImuSample& s);
   // A raw sonar range along body z [m] (the KF applies the calibration).
   std::deque<Update> addSonar(double stamp_s, double raw_range_m);
-  // Continue from a given estimate at time t (a replay joining a recorded flight).
+  // Releases every waiting input to the delayed core (the end of a replay).
+  void flush();
+  // The delayed core's updates since the last call, oldest first:
+  // estimation/altitude_delayed.
+  std::deque<Update> takeDelayed();
+  // Continue from a given delayed-core estimate at time t (a replay joining a recorded flight).
   void startFrom(double t, const AltitudeKf::State& x, const AltitudeKf::Covariance& P);
 
-  const AltitudeKf& filter() const { return kf_; }
+  // The output predictor's filter.
+  const AltitudeKf& filter() const { return output_.kf; }
+  const AltitudeKf& delayedFilter() const { return delayed_.kf; }
   const AltitudeKfParams& params() const { return params_; }
   bool haveImu() const { return have_imu_; }
+  // The newest sample received.
   const ImuSample& latestImu() const { return latest_imu_; }
+  // The output predictor's view, with the arrivals counted as received.
   const Counters& counters() const { return counters_; }
-
-  // Echoes held at most; beyond, the IMU has stopped and the oldest is dropped (counted).
-  static constexpr std::size_t kMaxHeldEchoes = 8;
+  std::size_t pending() const { return horizon_.pending().size(); }
 
  private:
-  struct Echo {
-    double stamp_s;
-    double raw_range_m;
+  struct Input {
+    bool echo = false;
+    ImuSample imu;
+    double raw_range_m = 0.0;
   };
+  using Horizon = StampOrderedHorizon<Input>;
+  static constexpr int kImuStream = 0, kSonarStream = 1;
+  struct Core {
+    AltitudeKf kf;
+    ImuSample imu;  // the last sample in stamp order
+    bool have_imu = false;
+    Counters counters;
+  };
+  // Returns whether the state moved; *init when this started the filter.
+  bool process(Core* c, const Horizon::Entry& e, bool* init) const;
   void applyPendingParams();
-  void fuseEcho(const Echo& e, std::deque<Update>* out);
-  void emit(double stamp_s, bool initialized, std::deque<Update>* out);
+  bool deliverDelayed(const Horizon::Entry& e);
+  std::deque<Update> afterInput(std::uint64_t seq);
+  static Update snapshot(const Core& c, double stamp_s, bool init);
+  void syncCounters();
 
   AltitudeKfParams params_;
   bool params_pending_ = false;
-  AltitudeKf kf_;
+  Horizon horizon_;
+  Core delayed_, output_;
+  std::deque<Update> delayed_updates_;
   ImuSample latest_imu_;
   bool have_imu_ = false;
-  std::deque<Echo> held_;
+  // The last input the output predictor has reported (stamp, stream, seq): later ones are new.
+  bool have_frontier_ = false;
+  double frontier_s_ = 0.0;
+  int frontier_stream_ = 0;
+  std::uint64_t frontier_seq_ = 0;
   Counters counters_;
 };
 

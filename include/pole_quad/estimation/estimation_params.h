@@ -92,20 +92,24 @@ struct HorizontalEkfParams {
   double gravity_mps2 = 9.81;
 };
 
-// The cycle around the horizontal EKF (horizontal_estimator.h): which IMU sample a camera
-// frame is fused with, and when the filter starts and restarts.
+// The cycle around the horizontal EKF (horizontal_estimator.h): how long inputs wait to be
+// fused in stamp order, and when the filter starts and restarts.
 struct HorizontalCycleParams {
   // The line update (eq. 16) uses the IMU's yaw; false: yaw 0, the paper's assumption of a
   // vehicle held facing the pole.
   bool use_imu_yaw = false;
   bool fuse_imu_attitude = true;     // the IMU attitude update (eq. 19) at every cycle
   double reinit_after_lost_s = 1.0;  // vision lost this long: restart from the next lines [s]
-  // > 0: a frame is fused with the newest IMU sample stamped at least this long before it.
-  // Longer than the samples' transport delay (a 57600-baud D frame is 16.3 ms on the wire and
-  // is stamped with its first byte), the choice depends on the stamps alone, not on whether the
-  // sample or the lines arrived first, so a replay makes the same choice. It costs accuracy
-  // while the filter fuses the sample's attitude at the frame's time (0.02 on the regression
-  // bags: y and vy RMS 30% worse), hence off. 0 = the newest sample received [s].
+  // The delayed core (horizontal_estimator.h) fuses an input once nothing stamped before it
+  // can still arrive: this long after the newest stamp seen. Longer than any input's transport
+  // delay (demo bag: IMU samples arrive 16.5 ms after their stamp, p99.9 20.1, max 20.9 ms -
+  // a 57600-baud D frame is 16.3 ms on the wire, stamped with its first byte; lines 0.7 ms, max
+  // 8 ms), with a margin for a loaded computer. An input later than this is refused (counted).
+  // It delays nothing the controller gets: the output predictor covers it [s].
+  double horizon_s = 0.04;
+  // > 0: the output predictor (not the delayed core) leaves out IMU samples stamped less than
+  // this before the frame, so that its choice does not depend on whether they arrived before
+  // the frame's lines (unless it has no other). 0 = every sample received [s].
   double imu_delay_s = 0.0;
 };
 
@@ -127,6 +131,10 @@ struct AltitudeKfParams {
   // Sonar calibration: true range = scale * raw + offset (fitted by least squares).
   double sonar_scale = 1.0;
   double sonar_offset_m = 0.0;
+  // The altitude cycle's delayed horizon (altitude_estimator.h), as HorizontalCycleParams::
+  // horizon_s: the IMU sample and the echo of one FlightCtrl frame arrive 16.5 ms after their
+  // stamp (max 20.9 ms in the demo bag), on two topics in either order [s].
+  double horizon_s = 0.04;
   ImuGateParams imu_gate;
 };
 

@@ -1,9 +1,15 @@
 // The horizontal estimation cycle of section IV-A as it runs onboard, in replay and in the
-// offline simulator: the EKF (horizontal_ekf.h) and every decision around it — which IMU sample
-// a camera frame is fused with, the yaw rule, starting from the lines, restarting after vision
-// has been lost too long or after a gap too long to predict over. One object per flight, no
-// clock: every input carries its stamp, so the same inputs in the same order give the same
-// estimates wherever the object runs.
+// offline simulator: the EKF (horizontal_ekf.h) and every decision around it — the yaw rule,
+// starting from the lines, restarting after vision has been lost too long or after a gap too
+// long to predict over. One object per flight, no clock: every input carries its stamp.
+//
+// Two estimates (PX4 EKF2's structure). The delayed core fuses every input at its own stamp:
+// IMU samples and camera frames wait horizon_s in stamp order (stamp_ordered_horizon.h), then
+// each IMU sample predicts to its stamp and fuses its attitude, each frame predicts to its stamp
+// with the previous sample and fuses its lines. It is a pure function of the stamped inputs, so
+// a replay reproduces it bit for bit (takeDelayed()). The output predictor serves the
+// controller at every frame without that delay: a copy of the delayed core taken through the
+// inputs still waiting, up to the frame (filter(), the FrameResult of addFrame).
 #pragma once
 
 #include <cstdint>
@@ -12,6 +18,7 @@
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
 #include "pole_quad/estimation/imu_sample.h"
+#include "pole_quad/estimation/stamp_ordered_horizon.h"
 
 namespace pole_quad {
 namespace estimation {
@@ -20,23 +27,29 @@ class HorizontalEstimator {
  public:
   // What one camera frame did to the estimate.
   enum class FrameOutcome {
-    kNoImu,            // no IMU sample yet: nothing to predict with (counted)
+    kNoImu,            // no IMU sample stamped before it: nothing to predict with (counted)
     kWaitingForLines,  // not started, and the tracker has no lines
     kInitFailed,       // not started: these lines admit no pose (counted)
     kInitialized,      // started from this frame's lines
     kStepped,          // predicted to the frame, fused what the gates accepted
     kGapRestart,       // a gap too long to integrate over: restarts from the next lines
-    kRefused,          // stale or non-finite stamp: counted by the filter, state unchanged
+    kRefused,          // stamped before the horizon, or non-finite: counted, state unchanged
   };
 
   struct FrameResult {
     FrameOutcome outcome = FrameOutcome::kNoImu;
-    HorizontalEkf::CycleResult cycle;   // meaningful for kStepped
+    // Meaningful for kStepped. Its attitude: the last IMU attitude update since the previous
+    // frame (the attitude is fused at each sample's own stamp, not at the frame).
+    HorizontalEkf::CycleResult cycle;
     bool restarted_after_lost = false;  // vision lost longer than reinit_after_lost_s
     double lost_for_s = 0.0;            // how long, when restarted_after_lost
+    // Stamped before a newer frame already received (within the horizon): fused where it
+    // belongs, and the output brought again to the newer frame, which was published already.
+    bool late = false;
     // The state moved to this frame's stamp: publish it.
     bool publish() const {
-      return outcome == FrameOutcome::kInitialized || outcome == FrameOutcome::kStepped;
+      return !late &&
+             (outcome == FrameOutcome::kInitialized || outcome == FrameOutcome::kStepped);
     }
     // This frame's lines reached the state (a start or restart from them, or at least one
     // edge accepted): a vision fix.
@@ -50,56 +63,101 @@ class HorizontalEstimator {
 
   struct Counters {
     std::uint64_t frames = 0, frames_without_imu = 0, imu_samples = 0;
-    // Frames for which no kept sample was imu_delay_s old: the oldest kept one was used.
+    // Output frames for which no sample was imu_delay_s old: the oldest waiting one was used.
     std::uint64_t frames_with_recent_imu = 0;
     std::uint64_t initialisations = 0, init_failures = 0;
     std::uint64_t restarts_after_lost = 0, restarts_after_gap = 0;
     std::uint64_t published = 0;
+    // Inputs stamped before what the delayed core had already fused (later than horizon_s):
+    // refused. Non-finite stamps: refused.
+    std::uint64_t frames_too_late = 0, imu_too_late = 0, non_finite_stamps = 0;
+  };
+
+  // One frame as the delayed core fused it: what estimation/horizontal_delayed publishes.
+  struct DelayedFrame {
+    double stamp_s = 0.0;
+    FrameResult result;
+    HorizontalEkf::State x = HorizontalEkf::State::Zero();
+    HorizontalEkf::Covariance P = HorizontalEkf::Covariance::Identity();
+    std::uint64_t line_updates = 0, line_rejections = 0;  // as FilterState counts them
   };
 
   explicit HorizontalEstimator(const HorizontalEkfParams& ekf = HorizontalEkfParams(),
                                const HorizontalCycleParams& cycle = HorizontalCycleParams());
 
-  // New parameters take effect at the next frame, without a jump in the state (as a
+  // New parameters take effect at the next input, without a jump in the state (as a
   // reconfigure does in flight).
   void setParams(const HorizontalEkfParams& ekf, const HorizontalCycleParams& cycle);
 
-  // An IMU sample in the paper's frames, kept for the frames to come; its yaw is replaced by 0
-  // unless use_imu_yaw. A frame predicts with the newest sample stamped imu_delay_s before it.
+  // An IMU sample in the paper's frames (with the flight controller's attitude); its yaw is
+  // replaced by 0 unless use_imu_yaw.
   void addImu(const ImuSample& s);
   // One camera frame: the tracker's two edges, or have_lines false when it lost the pole (an
-  // IMU-only step once started).
+  // IMU-only step once started). Returns the output predictor's result for this frame; the
+  // output is at the newest frame's stamp.
   FrameResult addFrame(const LineMeasurement& z, bool have_lines);
-  // Continue from a given estimate at time t (a replay joining a recorded flight where the
-  // onboard filter was; not a start from the lines, not counted as one).
+  // Releases every waiting input to the delayed core (the end of a replay).
+  void flush();
+  // The frames the delayed core has fused since the last call, oldest first.
+  std::deque<DelayedFrame> takeDelayed();
+  // Continue from a given delayed-core estimate at time t (a replay joining a recorded flight
+  // where the onboard filter was; not a start from the lines, not counted as one).
   void startFrom(double t, const HorizontalEkf::State& x, const HorizontalEkf::Covariance& P);
 
-  const HorizontalEkf& filter() const { return ekf_; }
+  // The output predictor's filter: what the last frame published.
+  const HorizontalEkf& filter() const { return output_.ekf; }
+  // The delayed core's filter.
+  const HorizontalEkf& delayedFilter() const { return delayed_.ekf; }
   const HorizontalEkfParams& ekfParams() const { return ekf_params_; }
   const HorizontalCycleParams& cycleParams() const { return cycle_params_; }
   bool haveImu() const { return have_imu_; }
   // The newest sample received (yaw already ruled); a zero sample before the first.
-  const ImuSample& latestImu() const { return recent_.empty() ? frame_imu_ : recent_.back(); }
-  // The sample the last frame was fused with.
-  const ImuSample& frameImu() const { return frame_imu_; }
+  const ImuSample& latestImu() const { return latest_imu_; }
+  // The sample the last output frame was predicted with.
+  const ImuSample& frameImu() const { return output_.imu; }
+  // The output predictor's view, with the arrivals (imu_samples, too late) counted as received.
   const Counters& counters() const { return counters_; }
-
-  // Samples kept for the choice (at 61-200 Hz, well over any imu_delay_s worth having).
-  static constexpr std::size_t kKeptImuSamples = 32;
+  // Inputs waiting for the delayed core.
+  std::size_t pending() const { return horizon_.pending().size(); }
 
  private:
+  struct Input {
+    bool frame = false;
+    ImuSample imu;
+    LineMeasurement z;
+    bool have_lines = false;
+  };
+  using Horizon = StampOrderedHorizon<Input>;
+  static constexpr int kImuStream = 0, kFrameStream = 1;
+  // One filter and the decisions' memory: the delayed core, and the output copy of it.
+  struct Core {
+    HorizontalEkf ekf;
+    ImuSample imu;  // the last sample in stamp order
+    bool have_imu = false;
+    bool have_lines_stamp = false;
+    double last_lines_s = 0.0;
+    bool gap_restart = false;  // an IMU sample found a gap: the next frame reports it
+    Outcome attitude = Outcome::kNotInitialized;  // since the last frame
+    Counters counters;
+  };
+
   void applyPendingParams();
-  const ImuSample& imuFor(double frame_stamp_s) const;
+  void processImu(Core* c, const ImuSample& s) const;
+  FrameResult processFrame(Core* c, const LineMeasurement& z, bool have_lines) const;
+  void releaseToDelayed();
+  FrameResult deliverDelayed(const Horizon::Entry& e);
+  void syncCounters();
 
   HorizontalEkfParams ekf_params_;
   HorizontalCycleParams cycle_params_;
   bool params_pending_ = false;
-  HorizontalEkf ekf_;
-  std::deque<ImuSample> recent_;  // arrival order, newest last
-  ImuSample frame_imu_;
+  Horizon horizon_;
+  Core delayed_, output_;
+  std::deque<DelayedFrame> delayed_frames_;
+  ImuSample latest_imu_;
   bool have_imu_ = false;
-  bool have_lines_stamp_ = false;
-  double last_lines_s_ = 0.0;
+  bool have_frame_ = false;
+  double newest_frame_s_ = 0.0;
   Counters counters_;
 };
 

@@ -2,8 +2,9 @@
 // tracker (on recorded images, when re-tracking) and the onboard estimation cycles
 // (estimation::HorizontalEstimator, section IV-A; estimation::AltitudeEstimator, section IV-B;
 // the same objects the nodelets run) fed the recorded sensor data in recorded order: one
-// thread, no clock, so a replay is bit-identical run to run. The bag side is
-// src/tools/replay_flight.cpp.
+// thread, no clock, so a replay is bit-identical run to run. Their delayed cores depend on the
+// inputs' stamps only, so on recorded lines they reproduce the onboard delayed states. The bag side
+// is src/tools/replay_flight.cpp.
 #pragma once
 
 #include <Eigen/Dense>
@@ -58,6 +59,10 @@ class FlightReplayer {
   std::function<void(const ReplayLines&)> on_lines;
   std::function<void(const ReplayHorizontal&)> on_horizontal;
   std::function<void(const ReplayAltitude&)> on_altitude;
+  // The delayed cores' states (estimation/horizontal_delayed, estimation/altitude_delayed):
+  // what the onboard filters' delayed cores published, bit for bit, from the same inputs.
+  std::function<void(const ReplayHorizontal&)> on_horizontal_delayed;
+  std::function<void(const ReplayAltitude&)> on_altitude_delayed;
 
   // mikrokopter/imu, already converted to the paper's frames (ros_conventions.h).
   void imu(const estimation::ImuSample& s);
@@ -68,6 +73,8 @@ class FlightReplayer {
   void image(double t, const cv::Mat& mono8);
   // pole/lines as recorded (no re-tracking): the EKF cycle on them.
   void lines(const estimation::LineMeasurement& z, bool have_lines);
+  // The end of the recording: the inputs still waiting reach the delayed cores.
+  void finish();
   // Join the recorded flight: continue from an onboard estimate (estimation/horizontal or
   // estimation/altitude as recorded) instead of from the replay's own start, so that the
   // replay can reproduce the onboard estimates from there on.
@@ -90,6 +97,7 @@ class FlightReplayer {
  private:
   void horizontalCycle(const estimation::LineMeasurement& z, bool have_lines);
   void publishAltitude(const std::deque<estimation::AltitudeEstimator::Update>& updates);
+  void publishDelayed();
 
   ReplayParams params_;
   std::unique_ptr<vision::LineTracker> tracker_;

@@ -6,7 +6,10 @@ namespace pole_quad {
 namespace estimation {
 
 AltitudeEstimator::AltitudeEstimator(const AltitudeKfParams& params)
-    : params_(params), kf_(params) {}
+    : params_(params), horizon_(params.horizon_s) {
+  delayed_.kf = AltitudeKf(params);
+  output_ = delayed_;
+}
 
 void AltitudeEstimator::setParams(const AltitudeKfParams& params) {
   params_ = params;
@@ -15,92 +18,162 @@ void AltitudeEstimator::setParams(const AltitudeKfParams& params) {
 
 void AltitudeEstimator::applyPendingParams() {
   if (!params_pending_) return;
-  kf_.setParams(params_);
+  delayed_.kf.setParams(params_);
+  output_.kf.setParams(params_);
+  horizon_.setHorizon(params_.horizon_s);
   params_pending_ = false;
 }
 
-void AltitudeEstimator::fuseEcho(const Echo& e, std::deque<Update>* out) {
-  const double roll = latest_imu_.attitude_rad.x(), pitch = latest_imu_.attitude_rad.y();
-  if (kf_.updateSonar(e.stamp_s, e.raw_range_m, roll, pitch) == Outcome::kAccepted) {
-    emit(e.stamp_s, false, out);
+bool AltitudeEstimator::process(Core* c, const Horizon::Entry& e, bool* init) const {
+  *init = false;
+  if (!e.value.echo) {
+    const ImuSample& s = e.value.imu;
+    c->imu = s;
+    c->have_imu = true;
+    if (!c->kf.initialized()) return false;
+    const Outcome o = c->kf.predict(s.stamp_s, s, s.attitude_rad.x(), s.attitude_rad.y());
+    if (o == Outcome::kOutOfRange) {
+      // A gap too long to integrate over: restart from the next echo.
+      c->kf.reset();
+      ++c->counters.restarts_after_gap;
+      return false;
+    }
+    return o == Outcome::kAccepted;
   }
+  if (!c->have_imu) {
+    ++c->counters.echoes_without_imu;  // the tilt correction needs the attitude
+    return false;
+  }
+  // The tilt of the last sample at or before the echo.
+  const double roll = c->imu.attitude_rad.x(), pitch = c->imu.attitude_rad.y();
+  if (!c->kf.initialized()) {
+    if (!c->kf.initializeFromSonar(e.stamp_s, e.value.raw_range_m, roll, pitch)) return false;
+    ++c->counters.initialisations;
+    *init = true;
+    return true;
+  }
+  return c->kf.updateSonar(e.stamp_s, e.value.raw_range_m, roll, pitch) == Outcome::kAccepted;
 }
 
-void AltitudeEstimator::emit(double stamp_s, bool initialized, std::deque<Update>* out) {
+AltitudeEstimator::Update AltitudeEstimator::snapshot(const Core& c, double stamp_s, bool init) {
   Update u;
   u.stamp_s = stamp_s;
-  u.initialized = initialized;
-  u.x = kf_.state();
-  u.P = kf_.covariance();
-  out->push_back(u);
-  ++counters_.published;
+  u.initialized = init;
+  u.x = c.kf.state();
+  u.P = c.kf.covariance();
+  return u;
+}
+
+void AltitudeEstimator::syncCounters() {
+  const Counters& o = output_.counters;
+  counters_.echoes_without_imu = o.echoes_without_imu;
+  counters_.initialisations = o.initialisations;
+  counters_.restarts_after_gap = o.restarts_after_gap;
+}
+
+bool AltitudeEstimator::deliverDelayed(const Horizon::Entry& e) {
+  if (e.value.echo && latest_imu_.stamp_s < e.stamp_s - kSameTimeS) {
+    // No sample at or after it has come in a whole horizon: the IMU stopped.
+    ++counters_.echoes_dropped;
+    return false;
+  }
+  bool init = false;
+  if (!process(&delayed_, e, &init)) return false;
+  delayed_updates_.push_back(snapshot(delayed_, e.stamp_s, init));
+  return true;
+}
+
+std::deque<AltitudeEstimator::Update> AltitudeEstimator::afterInput(std::uint64_t seq) {
+  bool this_moved = false;
+  horizon_.release([&](const Horizon::Entry& e) {
+    const bool moved = deliverDelayed(e);
+    if (e.seq == seq) this_moved = moved;
+  });
+  // The output predictor. An echo newer than every sample received waits for the sample of its
+  // stamp (it would be corrected with an older tilt, predicted over with an older input), and
+  // so does everything after it.
+  output_ = delayed_;
+  std::deque<Update> out;
+  bool reported_this = false;
+  for (const Horizon::Entry& e : horizon_.pending()) {
+    if (e.value.echo && latest_imu_.stamp_s < e.stamp_s - kSameTimeS) break;
+    bool init = false;
+    const bool moved = process(&output_, e, &init);
+    if (e.seq == seq) this_moved = moved;
+    const bool is_new =
+        !have_frontier_ || e.stamp_s > frontier_s_ ||
+        (e.stamp_s == frontier_s_ &&
+         (e.stream > frontier_stream_ || (e.stream == frontier_stream_ && e.seq > frontier_seq_)));
+    if (!is_new) continue;
+    have_frontier_ = true;
+    frontier_s_ = e.stamp_s;
+    frontier_stream_ = e.stream;
+    frontier_seq_ = e.seq;
+    if (e.seq == seq) reported_this = true;
+    if (moved) out.push_back(snapshot(output_, e.stamp_s, init));
+  }
+  if (!reported_this && this_moved && out.empty()) {
+    // A late input (stamped before the newest already reported) moved the estimate: report it
+    // now, at the output's time.
+    out.push_back(snapshot(output_, output_.kf.time(), false));
+  }
+  counters_.published += out.size();
+  syncCounters();
+  return out;
 }
 
 std::deque<AltitudeEstimator::Update> AltitudeEstimator::addImu(const ImuSample& s) {
-  std::deque<Update> out;
   ++counters_.imu_samples;
   applyPendingParams();
-  // Echoes from between the previous sample and this one: with the previous sample's tilt.
-  while (have_imu_ && !held_.empty() && held_.front().stamp_s < s.stamp_s - kSameTimeS) {
-    fuseEcho(held_.front(), &out);
-    held_.pop_front();
-  }
-  latest_imu_ = s;
+  if (!have_imu_ || s.stamp_s > latest_imu_.stamp_s) latest_imu_ = s;
   have_imu_ = true;
-  if (!kf_.initialized()) return out;
-  const Outcome o = kf_.predict(s.stamp_s, s, s.attitude_rad.x(), s.attitude_rad.y());
-  if (o == Outcome::kOutOfRange) {
-    // A gap too long to integrate over: restart from the next echo.
-    kf_.reset();
-    held_.clear();
-    ++counters_.restarts_after_gap;
-    return out;
-  }
-  if (o == Outcome::kAccepted) emit(s.stamp_s, false, &out);
-  // Echoes of this sample's own stamp come after it: the same order whichever topic won.
-  while (!held_.empty() && held_.front().stamp_s <= s.stamp_s + kSameTimeS) {
-    fuseEcho(held_.front(), &out);
-    held_.pop_front();
-  }
-  return out;
+  Input in;
+  in.imu = s;
+  std::uint64_t seq = 0;
+  const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in, &seq);
+  if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
+  if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
+  if (a != Horizon::Admission::kPending) return {};
+  return afterInput(seq);
 }
 
 std::deque<AltitudeEstimator::Update> AltitudeEstimator::addSonar(double stamp_s,
                                                                   double raw_range_m) {
-  std::deque<Update> out;
   ++counters_.echoes;
   applyPendingParams();
-  if (!have_imu_) {
-    ++counters_.echoes_without_imu;  // the tilt correction needs the attitude
-    return out;
-  }
-  if (!kf_.initialized()) {
-    const double roll = latest_imu_.attitude_rad.x(), pitch = latest_imu_.attitude_rad.y();
-    if (kf_.initializeFromSonar(stamp_s, raw_range_m, roll, pitch)) {
-      ++counters_.initialisations;
-      emit(stamp_s, true, &out);
-    }
-    return out;
-  }
-  // Newer than the last IMU sample (finite stamps only: the KF counts a NaN as non-finite).
-  if (stamp_s > latest_imu_.stamp_s + kSameTimeS) {
-    ++counters_.echoes_held;
-    held_.push_back({stamp_s, raw_range_m});
-    if (held_.size() > kMaxHeldEchoes) {
-      held_.pop_front();
-      ++counters_.echoes_dropped;
-    }
-    return out;
-  }
-  fuseEcho({stamp_s, raw_range_m}, &out);
+  if (have_imu_ && stamp_s > latest_imu_.stamp_s + kSameTimeS) ++counters_.echoes_held;
+  Input in;
+  in.echo = true;
+  in.raw_range_m = raw_range_m;
+  std::uint64_t seq = 0;
+  const Horizon::Admission a = horizon_.push(stamp_s, kSonarStream, in, &seq);
+  if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
+  if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
+  if (a != Horizon::Admission::kPending) return {};
+  return afterInput(seq);
+}
+
+void AltitudeEstimator::flush() {
+  horizon_.releaseAll([this](const Horizon::Entry& e) { deliverDelayed(e); });
+}
+
+std::deque<AltitudeEstimator::Update> AltitudeEstimator::takeDelayed() {
+  std::deque<Update> out;
+  out.swap(delayed_updates_);
   return out;
 }
 
 void AltitudeEstimator::startFrom(double t, const AltitudeKf::State& x,
                                   const AltitudeKf::Covariance& P) {
   applyPendingParams();
-  kf_.initialize(t, x, P);
-  held_.clear();
+  horizon_.releaseUpTo(t, [this](const Horizon::Entry& e) {
+    if (!e.value.echo) {
+      delayed_.imu = e.value.imu;
+      delayed_.have_imu = true;
+    }
+  });
+  delayed_.kf.initialize(t, x, P);
+  output_ = delayed_;
 }
 
 }  // namespace estimation

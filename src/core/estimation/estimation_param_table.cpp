@@ -99,12 +99,15 @@ const params::Table<HorizontalCycleParams>& horizontalCycleParamTable() {
     t.add("use_imu_yaw", POLE_QUAD_MEMBER(C, use_imu_yaw), {}, "", kS,
           "The line update uses the IMU's yaw; false: yaw 0 (the vehicle held facing the pole)");
     t.add("fuse_imu_attitude", POLE_QUAD_MEMBER(C, fuse_imu_attitude), {}, "", kR,
-          "Fuse the IMU roll/pitch each cycle (eq. 19-20)");
+          "Fuse the IMU roll/pitch at each sample's stamp (eq. 19-20)");
     t.add("reinit_after_lost_s", POLE_QUAD_MEMBER(C, reinit_after_lost_s), positive(60.0), "s", kS,
           "Vision lost this long: restart from the next lines");
+    t.add("horizon_s", POLE_QUAD_MEMBER(C, horizon_s), params::closed(0.0, 0.5), "s", kS,
+          "Inputs wait this long after the newest stamp to be fused in stamp order (the delayed "
+          "core); older ones are refused");
     t.add("imu_delay_s", POLE_QUAD_MEMBER(C, imu_delay_s), params::closed(0.0, 0.2), "s", kS,
-          "> 0: a frame uses the newest IMU sample stamped this long before it (arrival-order "
-          "independent, replay-exact); 0: the newest sample received");
+          "> 0: the output predictor leaves out IMU samples stamped less than this before the "
+          "frame (arrival-order independent); 0: every sample received");
     return t;
   }();
   return t;
@@ -138,6 +141,9 @@ const params::Table<AltitudeKfParams>& altitudeKfParamTable() {
           positive(10.0), "m/s", kS, "Initial climb-rate sigma");
     t.add("gravity_mps2", POLE_QUAD_MEMBER(A, gravity_mps2), closed(9.7, 9.9), "m/s^2", kS,
           "Gravity");
+    t.add("horizon_s", POLE_QUAD_MEMBER(A, horizon_s), closed(0.0, 0.5), "s", kS,
+          "Inputs wait this long after the newest stamp to be fused in stamp order (the delayed "
+          "core); older ones are refused");
     t.include(imuGateParamTable(), POLE_QUAD_MEMBER(A, imu_gate), "imu_gate/");
     return t;
   }();

@@ -1,6 +1,7 @@
+#include "pole_quad/estimation/horizontal_estimator.h"
+
 #include <array>
 
-#include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/util/enum_name.h"
 
 namespace pole_quad {
@@ -8,7 +9,10 @@ namespace estimation {
 
 HorizontalEstimator::HorizontalEstimator(const HorizontalEkfParams& ekf,
                                          const HorizontalCycleParams& cycle)
-    : ekf_params_(ekf), cycle_params_(cycle), ekf_(ekf) {}
+    : ekf_params_(ekf), cycle_params_(cycle), horizon_(cycle.horizon_s) {
+  delayed_.ekf = HorizontalEkf(ekf);
+  output_ = delayed_;
+}
 
 void HorizontalEstimator::setParams(const HorizontalEkfParams& ekf,
                                     const HorizontalCycleParams& cycle) {
@@ -19,75 +23,82 @@ void HorizontalEstimator::setParams(const HorizontalEkfParams& ekf,
 
 void HorizontalEstimator::applyPendingParams() {
   if (!params_pending_) return;
-  ekf_.setParams(ekf_params_);
+  delayed_.ekf.setParams(ekf_params_);
+  output_.ekf.setParams(ekf_params_);
+  horizon_.setHorizon(cycle_params_.horizon_s);
   params_pending_ = false;
 }
 
-void HorizontalEstimator::addImu(const ImuSample& s) {
-  ++counters_.imu_samples;
-  recent_.push_back(s);
-  // The filter does not estimate yaw; the line update takes the IMU's only on request (the
-  // paper holds the heading facing the pole, and a magnetometer yaw near a steel pole is poor).
-  if (!cycle_params_.use_imu_yaw) recent_.back().attitude_rad.z() = 0.0;
-  if (recent_.size() > kKeptImuSamples) recent_.pop_front();
-  have_imu_ = true;
-}
-
-const ImuSample& HorizontalEstimator::imuFor(double frame_stamp_s) const {
-  if (cycle_params_.imu_delay_s <= 0.0) return recent_.back();
-  const double latest_allowed_s = frame_stamp_s - cycle_params_.imu_delay_s;
-  for (auto it = recent_.rbegin(); it != recent_.rend(); ++it) {
-    if (it->stamp_s <= latest_allowed_s) return *it;
+void HorizontalEstimator::processImu(Core* c, const ImuSample& s) const {
+  if (c->ekf.initialized()) {
+    // Predict to the sample's own stamp and fuse its attitude there, once.
+    const HorizontalEkf::CycleResult r =
+        c->ekf.step(s.stamp_s, s, nullptr, cycle_params_.fuse_imu_attitude);
+    if (r.predict == Outcome::kOutOfRange) {
+      c->ekf.reset();
+      ++c->counters.restarts_after_gap;
+      c->gap_restart = true;
+    } else if (r.attitude != Outcome::kNotInitialized) {
+      c->attitude = r.attitude;
+    }
   }
-  return recent_.front();
+  c->imu = s;
+  c->have_imu = true;
 }
 
-HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasurement& z,
-                                                               bool have_lines) {
-  ++counters_.frames;
-  applyPendingParams();
+HorizontalEstimator::FrameResult HorizontalEstimator::processFrame(Core* c,
+                                                                   const LineMeasurement& z,
+                                                                   bool have_lines) const {
   FrameResult r;
-  if (!have_imu_) {
-    ++counters_.frames_without_imu;
+  if (!c->have_imu) {
+    ++c->counters.frames_without_imu;
     r.outcome = FrameOutcome::kNoImu;
     return r;
   }
   const double t = z.stamp_s;
-  frame_imu_ = imuFor(t);
-  if (cycle_params_.imu_delay_s > 0.0 && frame_imu_.stamp_s > t - cycle_params_.imu_delay_s) {
-    ++counters_.frames_with_recent_imu;
-  }
   if (have_lines) {
-    last_lines_s_ = t;
-    have_lines_stamp_ = true;
+    c->last_lines_s = t;
+    c->have_lines_stamp = true;
   }
-  if (ekf_.initialized() && !have_lines && have_lines_stamp_ &&
-      t - last_lines_s_ > cycle_params_.reinit_after_lost_s) {
+  if (c->gap_restart) {
+    // The sample before this frame found the gap and reset the filter: restart from the next
+    // lines, as when the frame itself finds it.
+    c->gap_restart = false;
+    r.outcome = FrameOutcome::kGapRestart;
+    return r;
+  }
+  if (c->ekf.initialized() && !have_lines && c->have_lines_stamp &&
+      t - c->last_lines_s > cycle_params_.reinit_after_lost_s) {
     // Coasting on the IMU alone drifts without bound: start again from the next lines.
-    ekf_.reset();
-    ++counters_.restarts_after_lost;
+    c->ekf.reset();
+    ++c->counters.restarts_after_lost;
     r.restarted_after_lost = true;
-    r.lost_for_s = t - last_lines_s_;
+    r.lost_for_s = t - c->last_lines_s;
   }
-  if (!ekf_.initialized()) {
+  if (!c->ekf.initialized()) {
     if (!have_lines) {
       r.outcome = FrameOutcome::kWaitingForLines;
       return r;
     }
-    if (!ekf_.initializeFromLines(z, frame_imu_)) {
-      ++counters_.init_failures;
+    if (!c->ekf.initializeFromLines(z, c->imu)) {
+      ++c->counters.init_failures;
       r.outcome = FrameOutcome::kInitFailed;
       return r;
     }
-    ++counters_.initialisations;
-    ++counters_.published;
+    ++c->counters.initialisations;
+    ++c->counters.published;
+    c->attitude = Outcome::kNotInitialized;
     r.outcome = FrameOutcome::kInitialized;
     return r;
   }
-  r.cycle = ekf_.step(t, frame_imu_, have_lines ? &z : nullptr, cycle_params_.fuse_imu_attitude);
+  // The previous sample in stamp order carries the state to the frame; its attitude was fused
+  // at its own stamp.
+  r.cycle = c->ekf.step(t, c->imu, have_lines ? &z : nullptr, false);
+  r.cycle.attitude = c->attitude;
+  c->attitude = Outcome::kNotInitialized;
   if (r.cycle.predict == Outcome::kOutOfRange) {
-    ekf_.reset();
-    ++counters_.restarts_after_gap;
+    c->ekf.reset();
+    ++c->counters.restarts_after_gap;
     r.outcome = FrameOutcome::kGapRestart;
     return r;
   }
@@ -95,17 +106,150 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
     r.outcome = FrameOutcome::kRefused;
     return r;
   }
-  ++counters_.published;
+  ++c->counters.published;
   r.outcome = FrameOutcome::kStepped;
+  return r;
+}
+
+HorizontalEstimator::FrameResult HorizontalEstimator::deliverDelayed(const Horizon::Entry& e) {
+  if (!e.value.frame) {
+    processImu(&delayed_, e.value.imu);
+    return FrameResult();
+  }
+  DelayedFrame d;
+  d.stamp_s = e.stamp_s;
+  d.result = processFrame(&delayed_, e.value.z, e.value.have_lines);
+  if (!d.result.publish()) return d.result;
+  d.x = delayed_.ekf.state();
+  d.P = delayed_.ekf.covariance();
+  d.line_updates = delayed_.ekf.lineCounters().count(Outcome::kAccepted);
+  d.line_rejections = delayed_.ekf.lineCounters().rejected();
+  delayed_frames_.push_back(d);
+  return d.result;
+}
+
+void HorizontalEstimator::releaseToDelayed() {
+  horizon_.release([this](const Horizon::Entry& e) { deliverDelayed(e); });
+}
+
+void HorizontalEstimator::flush() {
+  horizon_.releaseAll([this](const Horizon::Entry& e) { deliverDelayed(e); });
+}
+
+std::deque<HorizontalEstimator::DelayedFrame> HorizontalEstimator::takeDelayed() {
+  std::deque<DelayedFrame> out;
+  out.swap(delayed_frames_);
+  return out;
+}
+
+void HorizontalEstimator::syncCounters() {
+  const Counters& o = output_.counters;
+  counters_.frames_without_imu = o.frames_without_imu;
+  counters_.frames_with_recent_imu = o.frames_with_recent_imu;
+  counters_.initialisations = o.initialisations;
+  counters_.init_failures = o.init_failures;
+  counters_.restarts_after_lost = o.restarts_after_lost;
+  counters_.restarts_after_gap = o.restarts_after_gap;
+  counters_.published = o.published;
+}
+
+void HorizontalEstimator::addImu(const ImuSample& s) {
+  ++counters_.imu_samples;
+  applyPendingParams();
+  ImuSample ruled = s;
+  // The filter does not estimate yaw; the line update takes the IMU's only on request (the
+  // paper holds the heading facing the pole, and a magnetometer yaw near a steel pole is poor).
+  if (!cycle_params_.use_imu_yaw) ruled.attitude_rad.z() = 0.0;
+  latest_imu_ = ruled;
+  have_imu_ = true;
+  Input in;
+  in.imu = ruled;
+  const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in);
+  if (a == Horizon::Admission::kTooLate) ++counters_.imu_too_late;
+  if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
+  releaseToDelayed();
+}
+
+HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasurement& z,
+                                                               bool have_lines) {
+  ++counters_.frames;
+  applyPendingParams();
+  FrameResult r;
+  Input in;
+  in.frame = true;
+  in.z = z;
+  in.have_lines = have_lines;
+  std::uint64_t seq = 0;
+  const Horizon::Admission a = horizon_.push(z.stamp_s, kFrameStream, in, &seq);
+  if (a != Horizon::Admission::kPending) {
+    ++(a == Horizon::Admission::kTooLate ? counters_.frames_too_late : counters_.non_finite_stamps);
+    r.outcome = FrameOutcome::kRefused;
+    return r;
+  }
+  bool found = false;
+  horizon_.release([&](const Horizon::Entry& e) {
+    if (e.value.frame && e.seq == seq) {
+      // Released at once (stamped horizon_s before the newest input): the delayed core's result.
+      r = deliverDelayed(e);
+      found = true;
+      return;
+    }
+    deliverDelayed(e);
+  });
+  // The output predictor: a copy of the delayed core through the inputs still waiting, up to
+  // the newest frame. With imu_delay_s > 0 it leaves out samples younger than that (so that its
+  // choice does not depend on whether they arrived before the frame), unless it has no other.
+  if (!have_frame_ || z.stamp_s > newest_frame_s_) newest_frame_s_ = z.stamp_s;
+  have_frame_ = true;
+  const double target_s = newest_frame_s_;
+  r.late = z.stamp_s < target_s;
+  output_ = delayed_;
+  const double newest_imu_allowed_s = target_s - cycle_params_.imu_delay_s;
+  const ImuSample* oldest_left_out = nullptr;
+  for (const Horizon::Entry& e : horizon_.pending()) {
+    if (e.stamp_s > target_s) break;
+    if (!e.value.frame) {
+      if (cycle_params_.imu_delay_s > 0.0 && e.stamp_s > newest_imu_allowed_s) {
+        if (oldest_left_out == nullptr) oldest_left_out = &e.value.imu;
+        continue;
+      }
+      processImu(&output_, e.value.imu);
+      continue;
+    }
+    if (e.stamp_s == target_s && !output_.have_imu && oldest_left_out != nullptr) {
+      processImu(&output_, *oldest_left_out);
+      ++output_.counters.frames_with_recent_imu;
+    }
+    const FrameResult fr = processFrame(&output_, e.value.z, e.value.have_lines);
+    if (e.seq == seq) {
+      const bool late = r.late;
+      r = fr;
+      r.late = late;
+      found = true;
+    }
+  }
+  if (!found) r.outcome = FrameOutcome::kRefused;
+  syncCounters();
   return r;
 }
 
 void HorizontalEstimator::startFrom(double t, const HorizontalEkf::State& x,
                                     const HorizontalEkf::Covariance& P) {
   applyPendingParams();
-  ekf_.initialize(t, x, P);
-  last_lines_s_ = t;
-  have_lines_stamp_ = true;
+  // What waits up to t is already in the given estimate; the last sample before it is what the
+  // next frame predicts with.
+  horizon_.releaseUpTo(t, [this](const Horizon::Entry& e) {
+    if (!e.value.frame) {
+      delayed_.imu = e.value.imu;
+      delayed_.have_imu = true;
+    }
+  });
+  delayed_.ekf.initialize(t, x, P);
+  delayed_.last_lines_s = t;
+  delayed_.have_lines_stamp = true;
+  delayed_.gap_restart = false;
+  delayed_.attitude = Outcome::kNotInitialized;
+  output_ = delayed_;
 }
 
 const char* frameOutcomeName(HorizontalEstimator::FrameOutcome o) {

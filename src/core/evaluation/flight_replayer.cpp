@@ -15,11 +15,43 @@ void FlightReplayer::imu(const est::ImuSample& s) {
   ++counters_.imu;
   horizontal_.addImu(s);
   publishAltitude(altitude_.addImu(s));
+  publishDelayed();
 }
 
 void FlightReplayer::sonar(double t, double raw_range_m) {
   ++counters_.sonar;
   publishAltitude(altitude_.addSonar(t, raw_range_m));
+  publishDelayed();
+}
+
+void FlightReplayer::finish() {
+  horizontal_.flush();
+  altitude_.flush();
+  publishDelayed();
+}
+
+void FlightReplayer::publishDelayed() {
+  for (const est::HorizontalEstimator::DelayedFrame& d : horizontal_.takeDelayed()) {
+    if (!on_horizontal_delayed) continue;
+    ReplayHorizontal h;
+    h.t = d.stamp_s;
+    h.x = d.x;
+    h.P = d.P;
+    h.updates = d.line_updates;
+    h.rejections = d.line_rejections;
+    on_horizontal_delayed(h);
+  }
+  const est::OutcomeCounters& sonar = altitude_.delayedFilter().sonarCounters();
+  for (const est::AltitudeEstimator::Update& u : altitude_.takeDelayed()) {
+    if (!on_altitude_delayed) continue;
+    ReplayAltitude a;
+    a.t = u.stamp_s;
+    a.x = u.x;
+    a.P = u.P;
+    a.updates = sonar.count(est::Outcome::kAccepted);
+    a.rejections = sonar.rejected();
+    on_altitude_delayed(a);
+  }
 }
 
 void FlightReplayer::image(double t, const cv::Mat& mono8) {
@@ -50,6 +82,7 @@ void FlightReplayer::horizontalCycle(const est::LineMeasurement& z, bool have_li
   counters_.horizontal_resets = n.restarts_after_lost + n.restarts_after_gap;
   counters_.init_failures = n.init_failures;
   counters_.horizontal_published = n.published;
+  publishDelayed();
   if (!r.publish() || !on_horizontal) return;
   const est::HorizontalEkf& ekf = horizontal_.filter();
   ReplayHorizontal h;
