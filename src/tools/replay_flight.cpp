@@ -30,6 +30,7 @@
 #include <chrono>
 #include <ctime>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "pole_quad/FilterState.h"
@@ -47,6 +48,10 @@ namespace tools = pole_quad::tools;
 using pole_quad::tools::bareTopic;
 
 namespace {
+
+// After the last input topic's first message, the join waits this long: past the horizon
+// within which the filters still order inputs (estimation_params.h), with a margin [s].
+constexpr double kJoinMarginS = 0.2;
 
 template <int N>
 pole_quad::FilterState filterState(double t, const std::vector<std::string>& names,
@@ -210,17 +215,62 @@ int main(int argc, char** argv) {
   try {
     rosbag::View view(in);
     bag_span_s = (view.getEndTime() - view.getBeginTime()).toSec();
-    // Join from the delayed cores' states when the bag has them (what the replay reproduces);
-    // older bags: from the published estimates.
-    std::set<std::string> topics;
-    for (const rosbag::ConnectionInfo* c : view.getConnections())
-      topics.insert(bareTopic(c->topic));
-    const std::string join_horizontal = topics.count("estimation/horizontal_delayed")
-                                            ? "estimation/horizontal_delayed"
-                                            : "estimation/horizontal";
-    const std::string join_altitude = topics.count("estimation/altitude_delayed")
-                                          ? "estimation/altitude_delayed"
-                                          : "estimation/altitude";
+    if (start_from_recorded) {
+      // Join from the delayed cores' first states when the bag has them (what the replay then
+      // reproduces), else from the first published estimates (older bags). Given before any
+      // input, so the cores take them exactly when they pass their stamps.
+      std::set<std::string> topics;
+      for (const rosbag::ConnectionInfo* c : view.getConnections()) {
+        topics.insert(bareTopic(c->topic));
+      }
+      // A recorder subscribes topic by topic: its first inputs may lack another topic's. Join
+      // where the bag holds every input topic (from its first stamp on, plus a margin).
+      std::map<std::string, double> first_input_s;
+      for (const rosbag::MessageInstance& mi : rosbag::View(in)) {
+        const std::string t = bareTopic(mi.getTopic());
+        if (first_input_s.count(t) ||
+            (t != "mikrokopter/imu" && t != "mikrokopter/sonar" && t != "pole/lines")) {
+          continue;
+        }
+        const auto imu = mi.instantiate<sensor_msgs::Imu>();
+        const auto sonar = mi.instantiate<sensor_msgs::Range>();
+        const auto lines = mi.instantiate<pole_quad::PoleLines>();
+        first_input_s[t] = imu     ? imu->header.stamp.toSec()
+                           : sonar ? sonar->header.stamp.toSec()
+                           : lines ? lines->header.stamp.toSec()
+                                   : 0.0;
+        if (first_input_s.size() == 3) break;
+      }
+      double join_after_s = -1e300;
+      for (const auto& [t, s0] : first_input_s) join_after_s = std::max(join_after_s, s0);
+      join_after_s += kJoinMarginS;
+      for (const bool horizontal : {true, false}) {
+        const std::string name = horizontal ? "estimation/horizontal" : "estimation/altitude";
+        const std::string join = topics.count(name + "_delayed") ? name + "_delayed" : name;
+        const std::size_t n = horizontal ? kH : 2;
+        for (const rosbag::MessageInstance& mi : rosbag::View(in)) {
+          if (bareTopic(mi.getTopic()) != join) continue;
+          const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
+          if (!m || m->state.size() != n || m->covariance.size() != n * n) continue;
+          const double t = m->header.stamp.toSec();
+          if (t < join_after_s) continue;
+          if (horizontal) {
+            replayer->startHorizontalFrom(
+                t, Eigen::Map<const Eigen::Matrix<double, kH, 1>>(m->state.data()),
+                Eigen::Map<const Eigen::Matrix<double, kH, kH, Eigen::RowMajor>>(
+                    m->covariance.data()));
+            joined_horizontal = true;
+          } else {
+            replayer->startAltitudeFrom(
+                t, Eigen::Map<const Eigen::Vector2d>(m->state.data()),
+                Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(
+                    m->covariance.data()));
+            joined_altitude = true;
+          }
+          break;
+        }
+      }
+    }
     for (const rosbag::MessageInstance& mi : view) {
       const std::string topic = bareTopic(mi.getTopic());
       seen.insert(topic);
@@ -262,31 +312,6 @@ int main(int argc, char** argv) {
         ++copied;
         replayer->lines(z, m->status != pole_quad::PoleLines::STATUS_LOST);
         continue;
-      }
-      if (start_from_recorded && (topic == join_horizontal || topic == join_altitude)) {
-        // The onboard estimates of each filter until the replay has an IMU sample to go on
-        // with: the replay joins the flight there.
-        const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
-        const bool horizontal = topic == join_horizontal;
-        bool& joined = horizontal ? joined_horizontal : joined_altitude;
-        const std::size_t n = horizontal ? kH : 2;
-        if (m && !joined && m->state.size() == n && m->covariance.size() == n * n) {
-          const double t = m->header.stamp.toSec();
-          if (horizontal) {
-            replayer->startHorizontalFrom(
-                t, Eigen::Map<const Eigen::Matrix<double, kH, 1>>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, kH, kH, Eigen::RowMajor>>(
-                    m->covariance.data()));
-          } else {
-            replayer->startAltitudeFrom(
-                t, Eigen::Map<const Eigen::Vector2d>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(
-                    m->covariance.data()));
-          }
-          // Before the replay has an IMU sample it cannot step: join again at the next one.
-          joined = horizontal ? replayer->horizontalEstimator().haveImu()
-                              : replayer->altitudeEstimator().haveImu();
-        }
       }
       // Pass-through, with the recorded outputs kept apart from the replayed ones.
       if (replaced.count(topic) || (retrack && topic == "pole/lines")) {
@@ -336,5 +361,10 @@ int main(int argc, char** argv) {
       (unsigned long long)c.horizontal_resets, (unsigned long long)c.init_failures,
       (unsigned long long)c.cycles_without_imu, (unsigned long long)c.altitude_published,
       (unsigned long long)c.altitude_resets);
+  if (start_from_recorded) {
+    std::printf("  joined the recorded estimates: horizontal %s, altitude %s\n",
+                joined_horizontal ? "yes" : "no (none recorded)",
+                joined_altitude ? "yes" : "no (none recorded)");
+  }
   return rc;
 }

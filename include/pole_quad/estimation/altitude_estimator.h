@@ -59,7 +59,8 @@ class AltitudeEstimator {
   // The delayed core's updates since the last call, oldest first:
   // estimation/altitude_delayed.
   std::deque<Update> takeDelayed();
-  // Continue from a given delayed-core estimate at time t (a replay joining a recorded flight).
+  // Continue from a given delayed-core estimate at time t (a replay joining a recorded flight),
+  // taken by the delayed core at the first input stamped after t (as HorizontalEstimator).
   void startFrom(double t, const AltitudeKf::State& x, const AltitudeKf::Covariance& P);
 
   // The output predictor's filter.
@@ -94,6 +95,7 @@ class AltitudeEstimator {
   std::deque<Update> afterInput(std::uint64_t seq);
   static Update snapshot(const Core& c, double stamp_s, bool init);
   void syncCounters();
+  void joinIfDue(double next_stamp_s);
 
   AltitudeKfParams params_;
   bool params_pending_ = false;
@@ -102,6 +104,10 @@ class AltitudeEstimator {
   std::deque<Update> delayed_updates_;
   ImuSample latest_imu_;
   bool have_imu_ = false;
+  bool join_pending_ = false;
+  double join_t_ = 0.0;
+  AltitudeKf::State join_x_ = AltitudeKf::State::Zero();
+  AltitudeKf::Covariance join_P_ = AltitudeKf::Covariance::Identity();
   // The last input the output predictor has reported (stamp, stream, seq): later ones are new.
   bool have_frontier_ = false;
   double frontier_s_ = 0.0;

@@ -48,8 +48,7 @@ class HorizontalEstimator {
     bool late = false;
     // The state moved to this frame's stamp: publish it.
     bool publish() const {
-      return !late &&
-             (outcome == FrameOutcome::kInitialized || outcome == FrameOutcome::kStepped);
+      return !late && (outcome == FrameOutcome::kInitialized || outcome == FrameOutcome::kStepped);
     }
     // This frame's lines reached the state (a start or restart from them, or at least one
     // edge accepted): a vision fix.
@@ -101,7 +100,10 @@ class HorizontalEstimator {
   // The frames the delayed core has fused since the last call, oldest first.
   std::deque<DelayedFrame> takeDelayed();
   // Continue from a given delayed-core estimate at time t (a replay joining a recorded flight
-  // where the onboard filter was; not a start from the lines, not counted as one).
+  // where the onboard filter was; not a start from the lines, not counted as one): the delayed
+  // core takes it when it reaches the first input stamped after t, whenever that is; until
+  // then inputs build up the cycle's memory (the last sample, the IMU gate) as onboard. Given
+  // before the replay passes t, the delayed states from t on are the onboard ones.
   void startFrom(double t, const HorizontalEkf::State& x, const HorizontalEkf::Covariance& P);
 
   // The output predictor's filter: what the last frame published.
@@ -147,6 +149,7 @@ class HorizontalEstimator {
   void releaseToDelayed();
   FrameResult deliverDelayed(const Horizon::Entry& e);
   void syncCounters();
+  void joinIfDue(double next_stamp_s);
 
   HorizontalEkfParams ekf_params_;
   HorizontalCycleParams cycle_params_;
@@ -156,6 +159,10 @@ class HorizontalEstimator {
   std::deque<DelayedFrame> delayed_frames_;
   ImuSample latest_imu_;
   bool have_imu_ = false;
+  bool join_pending_ = false;
+  double join_t_ = 0.0;
+  HorizontalEkf::State join_x_ = HorizontalEkf::State::Zero();
+  HorizontalEkf::Covariance join_P_ = HorizontalEkf::Covariance::Identity();
   bool have_frame_ = false;
   double newest_frame_s_ = 0.0;
   Counters counters_;

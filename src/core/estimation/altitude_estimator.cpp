@@ -72,6 +72,7 @@ void AltitudeEstimator::syncCounters() {
 }
 
 bool AltitudeEstimator::deliverDelayed(const Horizon::Entry& e) {
+  joinIfDue(e.stamp_s);
   if (e.value.echo && latest_imu_.stamp_s < e.stamp_s - kSameTimeS) {
     // No sample at or after it has come in a whole horizon: the IMU stopped.
     ++counters_.echoes_dropped;
@@ -93,6 +94,7 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::afterInput(std::uint64_
   // stamp (it would be corrected with an older tilt, predicted over with an older input), and
   // so does everything after it.
   output_ = delayed_;
+  if (join_pending_) output_.kf.initialize(join_t_, join_x_, join_P_);
   std::deque<Update> out;
   bool reported_this = false;
   for (const Horizon::Entry& e : horizon_.pending()) {
@@ -166,14 +168,16 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::takeDelayed() {
 void AltitudeEstimator::startFrom(double t, const AltitudeKf::State& x,
                                   const AltitudeKf::Covariance& P) {
   applyPendingParams();
-  horizon_.releaseUpTo(t, [this](const Horizon::Entry& e) {
-    if (!e.value.echo) {
-      delayed_.imu = e.value.imu;
-      delayed_.have_imu = true;
-    }
-  });
-  delayed_.kf.initialize(t, x, P);
-  output_ = delayed_;
+  join_pending_ = true;
+  join_t_ = t;
+  join_x_ = x;
+  join_P_ = P;
+}
+
+void AltitudeEstimator::joinIfDue(double next_stamp_s) {
+  if (!join_pending_ || next_stamp_s <= join_t_) return;
+  join_pending_ = false;
+  delayed_.kf.initialize(join_t_, join_x_, join_P_);
 }
 
 }  // namespace estimation

@@ -112,6 +112,7 @@ HorizontalEstimator::FrameResult HorizontalEstimator::processFrame(Core* c,
 }
 
 HorizontalEstimator::FrameResult HorizontalEstimator::deliverDelayed(const Horizon::Entry& e) {
+  joinIfDue(e.stamp_s);
   if (!e.value.frame) {
     processImu(&delayed_, e.value.imu);
     return FrameResult();
@@ -204,6 +205,13 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
   const double target_s = newest_frame_s_;
   r.late = z.stamp_s < target_s;
   output_ = delayed_;
+  if (join_pending_) {
+    // Not joined yet (the delayed core has not passed t): the output starts from the estimate.
+    output_.ekf.initialize(join_t_, join_x_, join_P_);
+    output_.last_lines_s = join_t_;
+    output_.have_lines_stamp = true;
+    output_.gap_restart = false;
+  }
   const double newest_imu_allowed_s = target_s - cycle_params_.imu_delay_s;
   const ImuSample* oldest_left_out = nullptr;
   for (const Horizon::Entry& e : horizon_.pending()) {
@@ -236,20 +244,21 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
 void HorizontalEstimator::startFrom(double t, const HorizontalEkf::State& x,
                                     const HorizontalEkf::Covariance& P) {
   applyPendingParams();
-  // What waits up to t is already in the given estimate; the last sample before it is what the
-  // next frame predicts with.
-  horizon_.releaseUpTo(t, [this](const Horizon::Entry& e) {
-    if (!e.value.frame) {
-      delayed_.imu = e.value.imu;
-      delayed_.have_imu = true;
-    }
-  });
-  delayed_.ekf.initialize(t, x, P);
-  delayed_.last_lines_s = t;
+  join_pending_ = true;
+  join_t_ = t;
+  join_x_ = x;
+  join_P_ = P;
+  // Inputs up to t already reached the given estimate: nothing of them is needed but the
+  // memory of the cycle (the last sample, the gate), which they still build up.
+}
+
+void HorizontalEstimator::joinIfDue(double next_stamp_s) {
+  if (!join_pending_ || next_stamp_s <= join_t_) return;
+  join_pending_ = false;
+  delayed_.ekf.initialize(join_t_, join_x_, join_P_);
+  delayed_.last_lines_s = join_t_;
   delayed_.have_lines_stamp = true;
   delayed_.gap_restart = false;
-  delayed_.attitude = Outcome::kNotInitialized;
-  output_ = delayed_;
 }
 
 const char* frameOutcomeName(HorizontalEstimator::FrameOutcome o) {
