@@ -361,6 +361,13 @@ int main(int argc, char** argv) {
       (unsigned long long)c.horizontal_resets, (unsigned long long)c.init_failures,
       (unsigned long long)c.cycles_without_imu, (unsigned long long)c.altitude_published,
       (unsigned long long)c.altitude_resets);
+  const auto& hn = replayer->horizontalEstimator().counters();
+  const auto& an = replayer->altitudeEstimator().counters();
+  std::printf(
+      "  later than the horizon (refused): horizontal %llu frames, %llu IMU samples; "
+      "altitude %llu inputs\n",
+      (unsigned long long)hn.frames_too_late, (unsigned long long)hn.imu_too_late,
+      (unsigned long long)an.too_late);
   if (start_from_recorded) {
     std::printf("  joined the recorded estimates: horizontal %s, altitude %s\n",
                 joined_horizontal ? "yes" : "no (none recorded)",

@@ -104,7 +104,8 @@ struct HorizontalCycleParams {
   // can still arrive: this long after the newest stamp seen. Longer than any input's transport
   // delay (demo bag: IMU samples arrive 16.5 ms after their stamp, p99.9 20.1, max 20.9 ms -
   // a 57600-baud D frame is 16.3 ms on the wire, stamped with its first byte; lines 0.7 ms, max
-  // 8 ms), with a margin for a loaded computer. An input later than this is refused (counted).
+  // 8 ms), with a margin for a loaded computer; a slower tracker (30 Hz with two frames of
+  // processing: 67 ms) needs more. An input later than this is refused (counted).
   // It delays nothing the controller gets: the output predictor covers it [s].
   double horizon_s = 0.04;
   // > 0: the output predictor (not the delayed core) leaves out IMU samples stamped less than

@@ -97,8 +97,12 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
   estimation::HorizontalEkfParams ekf_params = c.ekf;
   ekf_params.camera = c.camera;
   ekf_params.pole = c.pole;
-  // The onboard estimation cycles, as the nodelets and the replay run them.
-  estimation::HorizontalEstimator horizontal(ekf_params, c.cycle);
+  // The onboard estimation cycles, as the nodelets and the replay run them. Their horizon must
+  // outlast the lines' modelled processing delay (67 ms at 30 Hz), as onboard it must outlast
+  // the measured one, or every frame would arrive too late to be fused.
+  estimation::HorizontalCycleParams cycle = c.cycle;
+  cycle.horizon_s = std::max(cycle.horizon_s, c.processing_delay_s + 0.02);
+  estimation::HorizontalEstimator horizontal(ekf_params, cycle);
   estimation::AltitudeEstimator altitude_cycle(c.altitude);
   const HorizontalEkf& ekf = horizontal.filter();
   const estimation::AltitudeKf& altitude = altitude_cycle.filter();
