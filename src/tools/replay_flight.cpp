@@ -248,26 +248,31 @@ int main(int argc, char** argv) {
         const std::string name = horizontal ? "estimation/horizontal" : "estimation/altitude";
         const std::string join = topics.count(name + "_delayed") ? name + "_delayed" : name;
         const std::size_t n = horizontal ? kH : 2;
+        // The last state of the first stamp past join_after_s: an IMU sample and the echo of
+        // its stamp give two states at one stamp, and the cores join after both.
+        pole_quad::FilterState::ConstPtr chosen;
         for (const rosbag::MessageInstance& mi : rosbag::View(in)) {
           if (bareTopic(mi.getTopic()) != join) continue;
           const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
           if (!m || m->state.size() != n || m->covariance.size() != n * n) continue;
-          const double t = m->header.stamp.toSec();
-          if (t < join_after_s) continue;
-          if (horizontal) {
-            replayer->startHorizontalFrom(
-                t, Eigen::Map<const Eigen::Matrix<double, kH, 1>>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, kH, kH, Eigen::RowMajor>>(
-                    m->covariance.data()));
-            joined_horizontal = true;
-          } else {
-            replayer->startAltitudeFrom(
-                t, Eigen::Map<const Eigen::Vector2d>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(
-                    m->covariance.data()));
-            joined_altitude = true;
-          }
-          break;
+          if (m->header.stamp.toSec() < join_after_s) continue;
+          if (chosen && m->header.stamp != chosen->header.stamp) break;
+          chosen = m;
+        }
+        if (!chosen) continue;
+        const double t = chosen->header.stamp.toSec();
+        if (horizontal) {
+          replayer->startHorizontalFrom(
+              t, Eigen::Map<const Eigen::Matrix<double, kH, 1>>(chosen->state.data()),
+              Eigen::Map<const Eigen::Matrix<double, kH, kH, Eigen::RowMajor>>(
+                  chosen->covariance.data()));
+          joined_horizontal = true;
+        } else {
+          replayer->startAltitudeFrom(
+              t, Eigen::Map<const Eigen::Vector2d>(chosen->state.data()),
+              Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(
+                  chosen->covariance.data()));
+          joined_altitude = true;
         }
       }
     }

@@ -127,10 +127,12 @@ TEST(ReplaySilBag, ReplayReproducesTheOnboardDelayedCoresBitForBit) {
   for (const char* name : {"horizontal_delayed", "altitude_delayed"}) {
     const Agreement a = compare(out, name);
     std::printf(
-        "replay_sil_bag: %s: %d recorded states after the join, %d bit-identical, %d "
-        "not replayed, largest difference %.3g\n",
-        name, a.compared, a.identical, a.missing, a.largest);
+        "replay_sil_bag: %s: %d recorded states before the join, %d after, %d of them "
+        "bit-identical, %d not replayed, largest difference %.3g\n",
+        name, a.skipped, a.compared, a.identical, a.missing, a.largest);
     std::fflush(stdout);
+    // The join is 0.2 s after the last input topic's first message (about 20-40 states).
+    EXPECT_LT(a.skipped, 150) << name;
     // About 8 s: 100 Hz frames, 61 Hz IMU samples and their echoes.
     EXPECT_GT(a.compared, 400) << name;
     EXPECT_EQ(a.identical, a.compared) << name;
