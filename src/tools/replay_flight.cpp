@@ -5,11 +5,14 @@
 // new bag: every recorded message except images (unless --keep-images), the recorded
 // estimation/{horizontal,altitude} (and pole/lines when re-tracking) renamed under
 // recorded/, and the replayed ones under their own names, so that evaluate_flight judges the
-// replay. Results are bit-identical run to run.
+// replay; the same for the delayed cores' estimation/{horizontal,altitude}_delayed, which a
+// replay of the recorded lines reproduces bit for bit (the cores depend on the stamps alone).
+// Results are bit-identical run to run.
 //   replay_flight BAG --out NEW_BAG|DIR [--retrack] [--config DIR] [--imu-frame F]
 //                 [--keep-images] [--no-check] [--start-from-recorded]
-// --start-from-recorded: each filter continues from its first recorded estimate instead of
-// starting from the bag's first lines, so that the replay can reproduce the onboard estimates.
+// --start-from-recorded: each filter continues from its first recorded estimate (of the delayed
+// core when the bag has it) instead of starting from the bag's first lines, for a bag whose
+// recording began mid-flight.
 // --config: the directory of pole_tracker.yaml, horizontal_ekf.yaml, altitude_kf.yaml
 // (default: the package's config/). Exit: 0 done; 1 bad usage, unreadable bag or config,
 // unwritable output; 2 replayed, but the bag lacked what the replay needs (named).
@@ -27,6 +30,7 @@
 #include <chrono>
 #include <ctime>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "pole_quad/FilterState.h"
@@ -45,6 +49,10 @@ namespace tools = pole_quad::tools;
 using pole_quad::tools::bareTopic;
 
 namespace {
+
+// After the last input topic's first message, the join waits this long: past the horizon
+// within which the filters still order inputs (estimation_params.h), with a margin [s].
+constexpr double kJoinMarginS = 0.2;
 
 template <int N>
 pole_quad::FilterState filterState(double t, const std::vector<std::string>& names,
@@ -162,14 +170,29 @@ int main(int argc, char** argv) {
   // Outputs are written at the record time of the message that produced them.
   ros::Time now;
   std::vector<double> nis[2];
+  constexpr int kH = pole_quad::estimation::HorizontalEkf::kStateSize;
+  std::vector<std::string> horizontal_names = {"x_m",    "y_m",      "vx_mps",
+                                               "vy_mps", "roll_rad", "pitch_rad"};
+  for (int i = static_cast<int>(horizontal_names.size()); i < kH; ++i) {
+    horizontal_names.push_back("state_" + std::to_string(i));
+  }
+  horizontal_names.resize(kH);
+
   replayer->on_horizontal = [&](const ev::ReplayHorizontal& h) {
     for (int i = 0; i < 2; ++i) nis[i].push_back(h.line_nis[i]);
     bag_out.write("/estimation/horizontal", now,
-                  filterState<6>(h.t, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"},
-                                 h.x, h.P, h.updates, h.rejections));
+                  filterState<kH>(h.t, horizontal_names, h.x, h.P, h.updates, h.rejections));
   };
   replayer->on_altitude = [&](const ev::ReplayAltitude& a) {
     bag_out.write("/estimation/altitude", now,
+                  filterState<2>(a.t, {"z_m", "vz_mps"}, a.x, a.P, a.updates, a.rejections));
+  };
+  replayer->on_horizontal_delayed = [&](const ev::ReplayHorizontal& h) {
+    bag_out.write("/estimation/horizontal_delayed", now,
+                  filterState<kH>(h.t, horizontal_names, h.x, h.P, h.updates, h.rejections));
+  };
+  replayer->on_altitude_delayed = [&](const ev::ReplayAltitude& a) {
+    bag_out.write("/estimation/altitude_delayed", now,
                   filterState<2>(a.t, {"z_m", "vz_mps"}, a.x, a.P, a.updates, a.rejections));
   };
   std_msgs::Header image_header;
@@ -182,9 +205,10 @@ int main(int argc, char** argv) {
     bag_out.write("/pole/lines", now, m);
   };
 
-  const std::set<std::string> replaced = {"estimation/horizontal", "estimation/altitude",
-                                          "estimation/horizontal/odometry",
-                                          "estimation/altitude/odometry"};
+  const std::set<std::string> replaced = {
+      "estimation/horizontal",          "estimation/altitude",
+      "estimation/horizontal/odometry", "estimation/altitude/odometry",
+      "estimation/horizontal_delayed",  "estimation/altitude_delayed"};
   std::uint64_t imu_refused = 0, images_refused = 0, copied = 0;
   bool joined_horizontal = false, joined_altitude = false;
   std::set<std::string> seen;
@@ -194,6 +218,67 @@ int main(int argc, char** argv) {
   try {
     rosbag::View view(in);
     bag_span_s = (view.getEndTime() - view.getBeginTime()).toSec();
+    if (start_from_recorded) {
+      // Join from the delayed cores' first states when the bag has them (what the replay then
+      // reproduces), else from the first published estimates (older bags). Given before any
+      // input, so the cores take them exactly when they pass their stamps.
+      std::set<std::string> topics;
+      for (const rosbag::ConnectionInfo* c : view.getConnections()) {
+        topics.insert(bareTopic(c->topic));
+      }
+      // A recorder subscribes topic by topic: its first inputs may lack another topic's. Join
+      // where the bag holds every input topic (from its first stamp on, plus a margin).
+      std::map<std::string, double> first_input_s;
+      for (const rosbag::MessageInstance& mi : rosbag::View(in)) {
+        const std::string t = bareTopic(mi.getTopic());
+        if (first_input_s.count(t) ||
+            (t != "mikrokopter/imu" && t != "mikrokopter/sonar" && t != "pole/lines")) {
+          continue;
+        }
+        const auto imu = mi.instantiate<sensor_msgs::Imu>();
+        const auto sonar = mi.instantiate<sensor_msgs::Range>();
+        const auto lines = mi.instantiate<pole_quad::PoleLines>();
+        first_input_s[t] = imu     ? imu->header.stamp.toSec()
+                           : sonar ? sonar->header.stamp.toSec()
+                           : lines ? lines->header.stamp.toSec()
+                                   : 0.0;
+        if (first_input_s.size() == 3) break;
+      }
+      double join_after_s = -1e300;
+      for (const auto& [t, s0] : first_input_s) join_after_s = std::max(join_after_s, s0);
+      join_after_s += kJoinMarginS;
+      for (const bool horizontal : {true, false}) {
+        const std::string name = horizontal ? "estimation/horizontal" : "estimation/altitude";
+        const std::string join = topics.count(name + "_delayed") ? name + "_delayed" : name;
+        const std::size_t n = horizontal ? kH : 2;
+        // The last state of the first stamp past join_after_s: an IMU sample and the echo of
+        // its stamp give two states at one stamp, and the cores join after both.
+        pole_quad::FilterState::ConstPtr chosen;
+        for (const rosbag::MessageInstance& mi : rosbag::View(in)) {
+          if (bareTopic(mi.getTopic()) != join) continue;
+          const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
+          if (!m || m->state.size() != n || m->covariance.size() != n * n) continue;
+          if (m->header.stamp.toSec() < join_after_s) continue;
+          if (chosen && m->header.stamp != chosen->header.stamp) break;
+          chosen = m;
+        }
+        if (!chosen) continue;
+        const double t = chosen->header.stamp.toSec();
+        if (horizontal) {
+          replayer->startHorizontalFrom(
+              t, Eigen::Map<const Eigen::Matrix<double, kH, 1>>(chosen->state.data()),
+              Eigen::Map<const Eigen::Matrix<double, kH, kH, Eigen::RowMajor>>(
+                  chosen->covariance.data()));
+          joined_horizontal = true;
+        } else {
+          replayer->startAltitudeFrom(
+              t, Eigen::Map<const Eigen::Vector2d>(chosen->state.data()),
+              Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(
+                  chosen->covariance.data()));
+          joined_altitude = true;
+        }
+      }
+    }
     for (const rosbag::MessageInstance& mi : view) {
       const std::string topic = bareTopic(mi.getTopic());
       seen.insert(topic);
@@ -236,32 +321,6 @@ int main(int argc, char** argv) {
         replayer->lines(z, m->status != pole_quad::PoleLines::STATUS_LOST);
         continue;
       }
-      if (start_from_recorded &&
-          (topic == "estimation/horizontal" || topic == "estimation/altitude")) {
-        // The onboard estimates of each filter until the replay has an IMU sample to go on
-        // with: the replay joins the flight there.
-        const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
-        const bool horizontal = topic == "estimation/horizontal";
-        bool& joined = horizontal ? joined_horizontal : joined_altitude;
-        const std::size_t n = horizontal ? 6 : 2;
-        if (m && !joined && m->state.size() == n && m->covariance.size() == n * n) {
-          const double t = m->header.stamp.toSec();
-          if (horizontal) {
-            replayer->startHorizontalFrom(
-                t, Eigen::Map<const Eigen::Matrix<double, 6, 1>>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(
-                    m->covariance.data()));
-          } else {
-            replayer->startAltitudeFrom(
-                t, Eigen::Map<const Eigen::Vector2d>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, 2, 2, Eigen::RowMajor>>(
-                    m->covariance.data()));
-          }
-          // Before the replay has an IMU sample it cannot step: join again at the next one.
-          joined = horizontal ? replayer->horizontalEstimator().haveImu()
-                              : replayer->altitudeEstimator().haveImu();
-        }
-      }
       // Pass-through, with the recorded outputs kept apart from the replayed ones.
       if (replaced.count(topic) || (retrack && topic == "pole/lines")) {
         bag_out.write("/recorded/" + topic, now, mi);
@@ -272,6 +331,7 @@ int main(int argc, char** argv) {
       }
       ++copied;
     }
+    replayer->finish();
   } catch (const std::exception& e) {
     std::cerr << "replay_flight: reading " << in_path << ": " << e.what() << "\n";
     return 1;
@@ -319,6 +379,18 @@ int main(int argc, char** argv) {
         i == 0 ? "left" : "right", w.samples, w.nis_mean, 100.0 * w.within_band,
         w.autocorrelation[0], w.autocorrelation[1], w.autocorrelation[4], w.autocorrelation[9],
         w.band, w.lags_outside);
+  }
+  const auto& hn = replayer->horizontalEstimator().counters();
+  const auto& an = replayer->altitudeEstimator().counters();
+  std::printf(
+      "  later than the horizon (refused): horizontal %llu frames, %llu IMU samples; "
+      "altitude %llu inputs\n",
+      (unsigned long long)hn.frames_too_late, (unsigned long long)hn.imu_too_late,
+      (unsigned long long)an.too_late);
+  if (start_from_recorded) {
+    std::printf("  joined the recorded estimates: horizontal %s, altitude %s\n",
+                joined_horizontal ? "yes" : "no (none recorded)",
+                joined_altitude ? "yes" : "no (none recorded)");
   }
   return rc;
 }
