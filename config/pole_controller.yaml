@@ -5,6 +5,11 @@ paper_frame: pole_ned      # ... in this one the paper's W (z down)
 horizontal_timeout_s: 0.05 # no horizontal estimate this long: the watchdog cycles without it [s]
 altitude_timeout_s: 0.2    # an altitude estimate older than this is not valid [s]
 watchdog_period_s: 0.01
+max_estimate_age_s: 0.2    # a horizontal estimate older at arrival is refused; the last command holds [s]
+max_refused_estimates: 5   # ... this many in a row while enabled: hand back, latched
+enable_timeout_s: 5.0      # enabled and no vision fix this long: the enable expires (hand back) [s]
+preflight_checks: true     # ~enable refused (message names the check) unless estimates fresh, consistent, tracking
+preflight_max_age_s: 0.5   # ... fresh: received within this [s]
 setpoint: {x_m: -1.2, y_m: 0.0, height_m: 0.6}
 # Gains and lost-vision policy (reconfigurable)
 position_kp: 1.0
@@ -22,6 +27,7 @@ max_climb_rate_mps: 0.2    # the height reference ramps to a new set-point (0: a
 max_climb_accel_mps2: 0.3  # ... in a trapezoidal profile, fed forward [m/s^2]
 lost_hold_after_s: 0.1
 lost_handback_after_s: 3.0
+brake_on_loss_s: 1.5       # hold-level brakes the IMU-coasted velocity to zero this long, then levels [s]
 resume_after_hand_back: false  # false: after a hand-back the pilot keeps it until ~enable again (start-up only)
 gain_transition_s: 0.5     # a reconfigured gain is blended in over this time (bumpless) [s]
 # Fixed
@@ -30,7 +36,16 @@ min_thrust: 0.1
 max_thrust: 0.9
 hover: {c0: 4.7072045, c1: -0.82124947, c2: 0.053656861, c3: -0.0012447778,
         min_voltage_v: 10.4, max_voltage_v: 12.6}
-envelope: {min_standoff_m: 0.6, max_standoff_m: 3.0, min_height_m: 0.2, max_height_m: 1.8}
+# min_standoff_m >= the EKF's pole radius + airframe_radius_m + 0.3 m (checked at start)
+envelope: {min_standoff_m: 0.6, max_standoff_m: 3.0, min_height_m: 0.2, max_height_m: 1.8,
+           airframe_radius_m: 0.2}
+# Keep-out monitor (keep_out_monitor.h): the range from the two edges of pole/lines (pole
+# diameter and intrinsics read from the horizontal_ekf node's parameters), independent of the
+# filter. Below min_range_m, closing faster than max_closing_speed_mps, or disagreeing with the
+# filter: hand back.
+keep_out: {enabled: true, min_range_m: 0.45, max_closing_speed_mps: 0.4, closing_window_s: 0.2,
+           max_disagreement_m: 0.15, max_disagreement_ratio: 0.15, disagreement_persist_s: 0.1,
+           lines_timeout_s: 0.1, hold_handback_margin_m: 0.15}
 # Shared autonomy (sensor_msgs/Joy on joy): "topic" = control/setpoint messages; "joystick" =
 # the pad moves the set-point (also switchable: rosservice call pole_controller/joystick_mode true)
 setpoint_source: topic

@@ -56,6 +56,31 @@ struct SafetyEnvelopeParams {
   double max_standoff_m = 3.0;  // farthest (the tracker loses the pole beyond) [m]
   double min_height_m = 0.2;    // [m]
   double max_height_m = 1.8;    // ceiling: the sonar works to 2 m [m]
+  // The airframe's reach from its centre (propeller tips and guards). min_standoff_m must be at
+  // least the pole's radius + this + 0.3 m (validateStandoff) [m].
+  double airframe_radius_m = 0.2;
+};
+
+// The keep-out monitor (keep_out_monitor.h): the range from the current frame's two edges,
+// independent of the filter, against limits and against the filter's range.
+struct KeepOutParams {
+  bool enabled = true;
+  // Range to the pole axis below which the monitor hands back (from either the edges or the
+  // filter). Between the airframe's reach and envelope/min_standoff_m - 0.1 [m].
+  double min_range_m = 0.45;
+  // Closing speed towards the pole (the edges' range, fitted over closing_window_s) above which
+  // the monitor hands back: 4x the velocity set-point limit, under what an edge jump gives [m/s].
+  double max_closing_speed_mps = 0.4;
+  double closing_window_s = 0.2;  // [s]
+  // The edges' and the filter's range differing by more than this plus max_disagreement_ratio
+  // of the range, for disagreement_persist_s, is a fault: hand back [m].
+  double max_disagreement_m = 0.15;
+  double max_disagreement_ratio = 0.15;  // [-]
+  double disagreement_persist_s = 0.1;   // [s]
+  double lines_timeout_s = 0.1;          // edges older than this are not compared [s]
+  // In hold-level (no vision) hand back at once when the coasted range is inside
+  // min_range_m + this: the pilot, not a blind controller, flies near the keep-out [m].
+  double hold_handback_margin_m = 0.15;
 };
 
 struct ServoParams {
@@ -63,6 +88,7 @@ struct ServoParams {
   AltitudeControlParams altitude;
   HoverThrustParams hover;
   SafetyEnvelopeParams envelope;
+  KeepOutParams keep_out;
   // Vision lost for longer than this: hold level attitude and altitude [s] ...
   double lost_hold_after_s = 0.1;
   // ... and for longer than this: hand the vehicle back to the RC pilot [s].
@@ -73,6 +99,11 @@ struct ServoParams {
   // at the next vision fix with altitude. A hand-back right after enabling, before the
   // controller has commanded anything, does not latch (enabling arms it).
   bool resume_after_hand_back = false;
+  // Braking on loss: in hold-level the velocity loop brings the EKF's IMU-coasted velocity to
+  // zero (velocity set-point 0) for at most this long after vision was lost, then levels (the
+  // coasted velocity drifts with the accelerometer's bias). Without it a 0.3 m/s drift towards
+  // the pole covers 0.9 m before the hand-back. 0: level at once [s].
+  double brake_on_loss_s = 1.5;
   // Bumpless tuning: new gains (position kp/ki, velocity kp, altitude kp/ki/kd) are
   // blended in linearly over this time while servoing, so the command changes by at most
   // 1/(rate x gain_transition_s) of the old-to-new difference per cycle (2% at 100 Hz);
@@ -92,6 +123,19 @@ struct ServoCycleParams {
   double horizontal_timeout_s = 0.05;  // horizontal estimate older than this: no fix (5 frames) [s]
   double altitude_timeout_s = 0.2;     // altitude estimate older than this at a cycle: stale [s]
   double watchdog_period_s = 0.01;     // check for a missing estimate this often [s]
+  // A horizontal estimate stamped more than this before its arrival (local clock) is stale and,
+  // like one stamped at or before the previous one, refused: no cycle, the last command holds [s].
+  double max_estimate_age_s = 0.2;
+  // This many refused horizontal estimates in a row while enabled: hand back, latched [-].
+  int max_refused_estimates = 5;
+  // Enabled and no vision fix for this long since enabling: the enable expires (hand back,
+  // disabled until ~enable again) rather than taking control at a fix minutes later [s].
+  double enable_timeout_s = 5.0;
+  // ~enable (and the pad's Start) refused unless the pre-flight checks pass: a horizontal and an
+  // altitude estimate received within preflight_max_age_s, the range inside the envelope and
+  // agreeing with the tracked edges' (ServoCycle::preflightRefusal).
+  bool preflight_checks = true;
+  double preflight_max_age_s = 0.5;  // [s]
 };
 
 struct JoystickParams {
@@ -118,6 +162,11 @@ struct JoystickParams {
 // as config/pole_controller.yaml spells it, its value and the allowed range; empty when all is
 // well. The ranges are cfg/PoleController.cfg's where a value is reconfigurable.
 std::vector<std::string> validate(const ServoParams& p);
+// envelope/min_standoff_m against the pole the EKF is configured with: at least the pole's radius
+// + envelope/airframe_radius_m + 0.3 m, and keep_out/min_range_m beyond the pole's radius +
+// the airframe radius. Empty when all is well.
+std::vector<std::string> validateStandoff(const ServoParams& p, double pole_diameter_m);
+constexpr double kStandoffClearanceM = 0.3;
 // joystick/* of config/pole_controller.yaml. A dead-man button is required.
 std::vector<std::string> validate(const JoystickParams& p);
 

@@ -91,11 +91,23 @@ class PoleServoController {
   bool handBackLatched() const { return latched_; }
   // Hand-backs since construction (each entry into kHandedBack after having commanded).
   std::uint64_t handBacks() const { return hand_backs_; }
+  // Hand back now and stay so until enable(true), whatever resume_after_hand_back says: a
+  // fault (keep-out breach, refused estimates) the pilot has to clear. No-op when not enabled.
+  void latchHandBack();
+  // Inputs stamped before the previous one: the previous command was returned again.
+  std::uint64_t outOfOrderInputs() const { return out_of_order_; }
+  // Hold-level cycles that braked the coasted velocity, and hand-backs from hold-level near
+  // the keep-out (keep_out/min_range_m + hold_handback_margin_m).
+  std::uint64_t brakingCycles() const { return braking_cycles_; }
+  std::uint64_t holdHandBacksNearKeepOut() const { return hold_near_keep_out_; }
+  // The last update braked (hold-level, velocity set-point zero on the coasted estimate).
+  bool braking() const { return braking_; }
 
  private:
   static Gains gainsOf(const ServoParams& p);
   void applyGains();
   double altitudeThrust(const ServoInput& in, double dt);
+  void tilt(const Eigen::Vector2d& v_sp, const Eigen::Vector2d& v, ServoCommand* cmd) const;
 
   ServoParams params_;
   Gains from_, active_;  // transition start, gains in force
@@ -112,6 +124,9 @@ class PoleServoController {
   bool commanded_ = false;  // a valid command since the last fresh start
   bool latched_ = false;
   std::uint64_t hand_backs_ = 0;
+  ServoCommand last_cmd_;
+  std::uint64_t out_of_order_ = 0, braking_cycles_ = 0, hold_near_keep_out_ = 0;
+  bool braking_ = false;
   PiController position_[2];
   PiController altitude_;
   std::uint64_t clipped_setpoints_ = 0;

@@ -65,12 +65,35 @@ const params::Table<ServoParams>& servoParamTable() {
           "m", kS, "Lowest set-point height");
     t.add("envelope/max_height_m", POLE_QUAD_MEMBER(P, envelope.max_height_m), closed(0.0, 10.0),
           "m", kS, "Highest set-point height (the sonar works to 2 m)");
+    t.add("envelope/airframe_radius_m", POLE_QUAD_MEMBER(P, envelope.airframe_radius_m),
+          closed(0.0, 5.0), "m", kS,
+          "Airframe's reach from its centre (min_standoff_m >= pole radius + this + 0.3 m)");
+    t.add("keep_out/enabled", POLE_QUAD_MEMBER(P, keep_out.enabled), {}, "", kS,
+          "Keep-out monitor on (the edges' range against limits and the filter)");
+    t.add("keep_out/min_range_m", POLE_QUAD_MEMBER(P, keep_out.min_range_m), positive(10.0), "m",
+          kS, "Range to the pole axis (edges or filter) below which the monitor hands back");
+    t.add("keep_out/max_closing_speed_mps", POLE_QUAD_MEMBER(P, keep_out.max_closing_speed_mps),
+          positive(5.0), "m/s", kS, "Closing speed (the edges' range) above which it hands back");
+    t.add("keep_out/closing_window_s", POLE_QUAD_MEMBER(P, keep_out.closing_window_s),
+          closed(0.05, 2.0), "s", kS, "The closing speed is fitted over this window");
+    t.add("keep_out/max_disagreement_m", POLE_QUAD_MEMBER(P, keep_out.max_disagreement_m),
+          positive(5.0), "m", kS, "Edges' and filter's range differ by more: a fault");
+    t.add("keep_out/max_disagreement_ratio", POLE_QUAD_MEMBER(P, keep_out.max_disagreement_ratio),
+          closed(0.0, 1.0), "-", kS, "... plus this fraction of the range");
+    t.add("keep_out/disagreement_persist_s", POLE_QUAD_MEMBER(P, keep_out.disagreement_persist_s),
+          closed(0.0, 2.0), "s", kS, "... for this long");
+    t.add("keep_out/lines_timeout_s", POLE_QUAD_MEMBER(P, keep_out.lines_timeout_s), positive(1.0),
+          "s", kS, "Edges older than this are not compared");
+    t.add("keep_out/hold_handback_margin_m", POLE_QUAD_MEMBER(P, keep_out.hold_handback_margin_m),
+          closed(0.0, 5.0), "m", kS, "Hold-level hands back at once inside min_range_m + this");
     t.add("lost_hold_after_s", POLE_QUAD_MEMBER(P, lost_hold_after_s), closed(0.0, 5.0), "s", kR,
           "Vision lost this long: hold level attitude and altitude");
     t.add("lost_handback_after_s", POLE_QUAD_MEMBER(P, lost_handback_after_s), closed(0.0, 30.0),
           "s", kR, "Vision lost this long: hand back to the pilot");
     t.add("resume_after_hand_back", POLE_QUAD_MEMBER(P, resume_after_hand_back), {}, "", kS,
           "After a hand-back take control again at the next fix (false: wait for ~enable)");
+    t.add("brake_on_loss_s", POLE_QUAD_MEMBER(P, brake_on_loss_s), closed(0.0, 5.0), "s", kR,
+          "Hold-level brakes the coasted velocity to zero this long, then levels (0: level)");
     t.add("gain_transition_s", POLE_QUAD_MEMBER(P, gain_transition_s), closed(0.0, 10.0), "s", kR,
           "New gains blended in over this time (0: at once)");
     return t;
@@ -88,6 +111,16 @@ const params::Table<ServoCycleParams>& servoCycleParamTable() {
           "Altitude estimate older than this at a cycle: stale");
     t.add("watchdog_period_s", POLE_QUAD_MEMBER(C, watchdog_period_s), positive(0.1), "s", kS,
           "Check for a missing estimate this often");
+    t.add("max_estimate_age_s", POLE_QUAD_MEMBER(C, max_estimate_age_s), positive(5.0), "s", kS,
+          "Horizontal estimate older than this at arrival: refused (the last command holds)");
+    t.add("max_refused_estimates", POLE_QUAD_MEMBER(C, max_refused_estimates), closed(1, 1000), "-",
+          kS, "This many refused in a row while enabled: hand back, latched");
+    t.add("enable_timeout_s", POLE_QUAD_MEMBER(C, enable_timeout_s), positive(600.0), "s", kS,
+          "Enabled without a vision fix this long: the enable expires (hand back)");
+    t.add("preflight_checks", POLE_QUAD_MEMBER(C, preflight_checks), {}, "", kS,
+          "~enable refused unless estimates are fresh, consistent and the pole tracked");
+    t.add("preflight_max_age_s", POLE_QUAD_MEMBER(C, preflight_max_age_s), positive(10.0), "s", kS,
+          "Pre-flight: estimates received within this");
     return t;
   }();
   return t;

@@ -63,9 +63,42 @@ std::vector<std::string> validate(const ServoParams& p) {
     c.fail("envelope/max_height_m", e.max_height_m,
            "must exceed envelope/min_height_m = " + Checker::num(e.min_height_m));
   }
+  const KeepOutParams& k = p.keep_out;
+  if (!(k.min_range_m <= e.min_standoff_m - 0.1)) {
+    c.fail("keep_out/min_range_m", k.min_range_m,
+           "must be at most envelope/min_standoff_m - 0.1 = " +
+               Checker::num(e.min_standoff_m - 0.1) + ", or the stand-off trips it");
+  }
+  if (!(k.min_range_m > e.airframe_radius_m)) {
+    c.fail("keep_out/min_range_m", k.min_range_m,
+           "must exceed envelope/airframe_radius_m = " + Checker::num(e.airframe_radius_m));
+  }
   if (p.lost_handback_after_s < p.lost_hold_after_s) {
     c.fail("lost_handback_after_s", p.lost_handback_after_s,
            "must be at least lost_hold_after_s = " + Checker::num(p.lost_hold_after_s));
+  }
+  return c.errors;
+}
+
+std::vector<std::string> validateStandoff(const ServoParams& p, double pole_diameter_m) {
+  Checker c;
+  if (!(std::isfinite(pole_diameter_m) && pole_diameter_m > 0.0)) {
+    c.fail("pole_diameter_m", pole_diameter_m, "the EKF's pole diameter must be positive");
+    return c.errors;
+  }
+  const double radius = 0.5 * pole_diameter_m;
+  const SafetyEnvelopeParams& e = p.envelope;
+  const double least = radius + e.airframe_radius_m + kStandoffClearanceM;
+  if (!(e.min_standoff_m >= least - 1e-9)) {
+    c.fail("envelope/min_standoff_m", e.min_standoff_m,
+           "must be at least the pole's radius " + Checker::num(radius) +
+               " + envelope/airframe_radius_m " + Checker::num(e.airframe_radius_m) + " + " +
+               Checker::num(kStandoffClearanceM) + " = " + Checker::num(least));
+  }
+  if (!(p.keep_out.min_range_m > radius + e.airframe_radius_m)) {
+    c.fail("keep_out/min_range_m", p.keep_out.min_range_m,
+           "must exceed the pole's radius + envelope/airframe_radius_m = " +
+               Checker::num(radius + e.airframe_radius_m));
   }
   return c.errors;
 }

@@ -81,9 +81,20 @@ void PoleServoController::enable(bool on) {
     mode_ = ServoMode::kIdle;
     commanded_ = false;
     latched_ = false;
+    last_cmd_ = ServoCommand();
   }
   enabled_ = on;
   if (!on) mode_ = ServoMode::kIdle;
+}
+
+void PoleServoController::latchHandBack() {
+  if (!enabled_) return;
+  if (mode_ != ServoMode::kHandedBack && commanded_) ++hand_backs_;
+  mode_ = ServoMode::kHandedBack;
+  latched_ = true;
+  braking_ = false;
+  last_cmd_ = ServoCommand();
+  last_cmd_.mode = mode_;
 }
 
 bool PoleServoController::setSetpoint(const Setpoint& sp_in) {
@@ -167,8 +178,12 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
   }
   const double dt = have_time_ ? in.stamp_s - last_stamp_ : 0.0;
   if (!std::isfinite(in.stamp_s) || (have_time_ && dt < 0.0)) {
-    cmd.mode = mode_;
-    return cmd;  // out-of-order input: no command rather than a wrong one
+    // Out of order: the previous command again. An invalid one here would be a one-cycle
+    // hand-back without a mode change (the bridge's Config = 0 blip).
+    ++out_of_order_;
+    ServoCommand again = last_cmd_;
+    again.mode = mode_;
+    return again;
   }
   have_time_ = true;
   last_stamp_ = in.stamp_s;
@@ -194,11 +209,24 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
   if (in.horizontal_valid && estimate_finite) last_vision_stamp_ = in.stamp_s;
   const double lost_for = in.stamp_s - last_vision_stamp_;
 
+  braking_ = false;
   if (latched_) {
     cmd.mode = mode_;  // the pilot keeps the vehicle until enable(true)
+    last_cmd_ = cmd;
     return cmd;
   }
-  if (!altitude_ok || lost_for > params_.lost_handback_after_s) {
+  const double range = estimate_finite ? in.position_m.norm() : std::nan("");
+  const KeepOutParams& k = params_.keep_out;
+  // Blind near the keep-out the pilot flies, not a controller on a coasted estimate.
+  const bool blind = !estimate_finite || lost_for > params_.lost_hold_after_s;
+  const bool near_keep_out = k.enabled && blind && commanded_ && std::isfinite(range) &&
+                             range < k.min_range_m + k.hold_handback_margin_m;
+  if (near_keep_out && mode_ != ServoMode::kHandedBack) {
+    ++hold_near_keep_out_;
+    ++hand_backs_;
+    latched_ = true;
+    mode_ = ServoMode::kHandedBack;
+  } else if (!altitude_ok || lost_for > params_.lost_handback_after_s) {
     if (mode_ != ServoMode::kHandedBack && commanded_) {
       ++hand_backs_;
       latched_ = !params_.resume_after_hand_back;
@@ -213,23 +241,45 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
     mode_ = ServoMode::kServoing;
   }
   cmd.mode = mode_;
-  if (mode_ == ServoMode::kHandedBack) return cmd;
+  if (mode_ == ServoMode::kHandedBack) {
+    last_cmd_ = cmd;
+    return cmd;
+  }
 
   cmd.valid = true;
   commanded_ = true;
   cmd.thrust = altitudeThrust(in, dt);
-  if (mode_ == ServoMode::kHoldLevel) return cmd;  // level attitude, altitude held
+  if (mode_ == ServoMode::kHoldLevel) {
+    // Brake first: the inner loop on the EKF's IMU-coasted velocity with a zero set-point, for
+    // a bounded time (the coasted velocity drifts), and only on a fresh estimate. Then level.
+    const double braking_for = lost_for - params_.lost_hold_after_s;
+    if (estimate_finite && braking_for <= params_.brake_on_loss_s && params_.brake_on_loss_s > 0) {
+      braking_ = true;
+      ++braking_cycles_;
+      tilt(Eigen::Vector2d::Zero(), in.velocity_mps, &cmd);
+    }
+    last_cmd_ = cmd;
+    return cmd;  // level attitude (after braking), altitude held
+  }
 
-  const HorizontalControlParams& h = params_.horizontal;
   const Eigen::Vector2d target(setpoint_.x_m, setpoint_.y_m);
-  Eigen::Vector2d accel;
+  Eigen::Vector2d v_sp;
   for (int i = 0; i < 2; ++i) {
     // Outer PI: position error -> velocity set-point; inner P: velocity error -> accel.
-    const double v_sp = dt > 0.0 ? position_[i].update(target[i] - in.position_m[i], 0.0, dt)
-                                 : position_[i].lastOutput();
-    cmd.velocity_setpoint_mps[i] = v_sp;
-    accel[i] = active_.velocity_kp * (v_sp - in.velocity_mps[i]);
+    v_sp[i] = dt > 0.0 ? position_[i].update(target[i] - in.position_m[i], 0.0, dt)
+                       : position_[i].lastOutput();
   }
+  tilt(v_sp, in.velocity_mps, &cmd);
+  last_cmd_ = cmd;
+  return cmd;
+}
+
+void PoleServoController::tilt(const Eigen::Vector2d& v_sp, const Eigen::Vector2d& v,
+                               ServoCommand* out) const {
+  ServoCommand& cmd = *out;
+  const HorizontalControlParams& h = params_.horizontal;
+  cmd.velocity_setpoint_mps = v_sp;
+  Eigen::Vector2d accel = active_.velocity_kp * (v_sp - v);
   const double norm = accel.norm();
   if (norm > h.max_accel_mps2) accel *= h.max_accel_mps2 / norm;
   // Small-angle thrust tilt in the paper's frames (WRB = Rx(roll) Ry(pitch) Rz(yaw)):
@@ -241,7 +291,6 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
       std::min(
           h.max_tilt_rad,
           std::asin(std::max(-1.0, std::min(1.0, accel.y() / (g * std::cos(cmd.pitch_rad)))))));
-  return cmd;
 }
 
 }  // namespace control
