@@ -242,6 +242,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         servo.onAltitude(a);
       }
       servo.onBattery(battery_v);
+      servo.onEdges(f.stamp_s, have_lines, z.lines);  // the keep-out monitor, as pole/lines
       control::CycleTrigger trigger;
       if (frame.publish()) {
         control::HorizontalEstimate h;
