@@ -7,20 +7,22 @@
 // is sent and the bridge's own 50 ms watchdog hands back to the pilot.
 //
 // Topics (node namespace): sub estimation/horizontal, estimation/altitude
-// (pole_quad/FilterState), mikrokopter/battery (sensor_msgs/BatteryState), control/setpoint
-// (geometry_msgs/PointStamped in frame "pole" (REP-103, z up: z = height) or "pole_ned" (the
-// paper's W, z down)); pub mikrokopter/attitude_thrust_command (pole_quad/AttitudeThrustCommand,
-// stamped with the stamp of the estimate it was computed from; only while enabled, plus one
-// valid=false on disable), control/mode (std_msgs/String, latched, at every transition),
-// control/desired_velocity (geometry_msgs/Vector3Stamped in ~paper_frame "pole_ned" = the
-// paper's W: the position loop's velocity set-point x, y, z = 0 (the altitude loop has none);
-// stamped like the command, at every cycle while enabled; zero while holding level).
-// Service ~enable (std_srvs/SetBool): never enabled at start; after a hand-back (vision lost
-// beyond ~lost_handback_after_s, or altitude lost) the pilot keeps the vehicle until ~enable
-// true again (~resume_after_hand_back false, the default). Bridge's external control is a
-// separate switch (its ~enable_external_control).
-// Shared autonomy: sub joy (sensor_msgs/Joy). With ~setpoint_source "joystick" (or after
-// ~joystick_mode true, std_srvs/SetBool) the pad moves the set-point through
+// (pole_quad/FilterState), pole/lines (pole_quad/PoleLines: the keep-out monitor's edges, with
+// the horizontal_ekf node's pole_diameter_m and camera/*), mikrokopter/battery
+// (sensor_msgs/BatteryState), control/setpoint (geometry_msgs/PointStamped in frame "pole"
+// (REP-103, z up: z = height) or "pole_ned" (the paper's W, z down)); pub
+// mikrokopter/attitude_thrust_command (pole_quad/AttitudeThrustCommand, stamped with the stamp of
+// the estimate it was computed from; only while enabled, plus one valid=false on disable),
+// control/mode (std_msgs/String, latched, at every transition), control/desired_velocity
+// (geometry_msgs/Vector3Stamped in ~paper_frame "pole_ned" = the paper's W: the position loop's
+// velocity set-point x, y, z = 0 (the altitude loop has none); stamped like the command, at every
+// cycle while enabled; zero while holding level). Service ~enable (std_srvs/SetBool): behind the
+// core's pre-flight checks (refused: success false, the message names the check); expires without a
+// fix in enable_timeout_s. Never enabled at start; after a hand-back (vision lost beyond
+// ~lost_handback_after_s, or altitude lost) the pilot keeps the vehicle until ~enable true again
+// (~resume_after_hand_back false, the default). Bridge's external control is a separate switch (its
+// ~enable_external_control). Shared autonomy: sub joy (sensor_msgs/Joy). With ~setpoint_source
+// "joystick" (or after ~joystick_mode true, std_srvs/SetBool) the pad moves the set-point through
 // control::JoystickMapping (dead-man, deadband, rate limits, freeze when Joy stops) and
 // control/setpoint messages are counted and ignored; with "topic" (the default) Joy is only
 // watched. ~joystick_buttons_enable (default true): Start (with the dead-man) enables and Back
@@ -41,7 +43,9 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
+#include "pole_quad/PoleLines.h"
 #include "pole_quad/control/servo_cycle.h"
+#include "pole_quad/geometry/geometry_param_table.h"
 #include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_controller_params_ros.h"
 #include "ros_adapters/ros_conventions.h"
@@ -69,6 +73,19 @@ class PoleControllerNodelet
     servo_.setJoystickParams(nodelets_ros::load(pnh, ctl::joystickParamTable()));
     servo_.setJoystickMode(settings.setpoint_source == "joystick");  // checked: topic or joystick
     servo_.setJoystickButtonsEnable(settings.joystick_buttons_enable);
+    {
+      // The keep-out monitor's pole and camera as the EKF has them (controllerConfigErrors has
+      // checked the stand-off against this diameter).
+      const ros::NodeHandle ekf = nodelets_ros::ekfNodeHandle(pnh);
+      const geometry::CameraIntrinsics camera =
+          nodelets_ros::load(ekf, geometry::prefixedCameraParamTable());
+      const geometry::PoleParams pole = nodelets_ros::load(ekf, geometry::poleParamTable());
+      servo_.setKeepOutGeometry(camera, pole.diameter_m);
+      pole_diameter_m_ = pole.diameter_m;
+      NODELET_INFO("pole controller: keep-out monitor %s, pole %.3f m (%s), fx %.1f px",
+                   params_.keep_out.enabled ? "on" : "off", pole.diameter_m,
+                   ekf.getNamespace().c_str(), camera.fx);
+    }
 
     command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
     mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);
@@ -85,12 +102,30 @@ class PoleControllerNodelet
         nh.subscribe("control/setpoint", 2, &PoleControllerNodelet::setpointCallback, this);
     enable_srv_ = pnh.advertiseService("enable", &PoleControllerNodelet::enableCallback, this);
     joy_sub_ = nh.subscribe("joy", 10, &PoleControllerNodelet::joyCallback, this);
+    lines_sub_ = nh.subscribe("pole/lines", 5, &PoleControllerNodelet::linesCallback, this, hints);
     joystick_mode_srv_ =
         pnh.advertiseService("joystick_mode", &PoleControllerNodelet::joystickModeCallback, this);
 
     reconfigure_.start(pnh, [this](PoleControllerConfig& c, uint32_t) {
       std::lock_guard<std::mutex> lock(mutex_);
-      nodelets_ros::applyReconfigurable(c, ctl::servoParamTable(), &params_);
+      // Every cross-field check on every change: a refused set is answered with the values in
+      // force (the server returns c), counted and logged.
+      ctl::ServoParams candidate = params_;
+      nodelets_ros::applyReconfigurable(c, ctl::servoParamTable(), &candidate);
+      std::vector<std::string> errors = ctl::validate(candidate);
+      const std::vector<std::string> standoff = ctl::validateStandoff(candidate, pole_diameter_m_);
+      errors.insert(errors.end(), standoff.begin(), standoff.end());
+      if (!errors.empty()) {
+        ++reconfigures_refused_;
+        std::string all;
+        for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+        last_reconfigure_refusal_ = all;
+        NODELET_WARN("pole controller: reconfigure refused, the old values stay: %s", all.c_str());
+        c = config_in_force_;
+        return;
+      }
+      config_in_force_ = c;
+      params_ = candidate;
       servo_.setServoParamsAtNextCycle(params_);
     });
     diagnostics_.start(nh, pnh, getName(), "pole_controller", "Pole controller", this,
@@ -137,6 +172,16 @@ class PoleControllerNodelet
     h.updates = m->updates;
     std::lock_guard<std::mutex> lock(mutex_);
     cycle(servo_.onHorizontal(h, ros::Time::now().toSec()), m->header.stamp);
+  }
+
+  void linesCallback(const PoleLines::ConstPtr& m) {
+    std::array<geometry::ImageLine, 2> lines;
+    lines[0].alpha = m->left.alpha;
+    lines[0].beta = m->left.beta;
+    lines[1].alpha = m->right.alpha;
+    lines[1].beta = m->right.beta;
+    std::lock_guard<std::mutex> lock(mutex_);
+    servo_.onEdges(m->header.stamp.toSec(), m->status != PoleLines::STATUS_LOST, lines);
   }
 
   void altitudeCallback(const FilterState::ConstPtr& m) {
@@ -188,7 +233,15 @@ class PoleControllerNodelet
 
   bool enableCallback(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
-    apply(servo_.enable(req.data));
+    const ctl::EnableResult r = servo_.enableChecked(req.data, ros::Time::now().toSec());
+    if (!r.refused.empty()) {
+      NODELET_WARN("pole controller: enable refused: %s", r.refused.c_str());
+      last_enable_refusal_ = r.refused;
+      res.success = false;
+      res.message = "refused: " + r.refused;
+      return true;
+    }
+    apply(r);
     NODELET_INFO("pole controller: %s", req.data ? "enabled" : "disabled");
     res.success = true;
     res.message = req.data ? "enabled" : "disabled";
@@ -217,12 +270,31 @@ class PoleControllerNodelet
   void cycle(const ctl::CycleTrigger& trigger, const ros::Time& stamp) {
     if (!trigger.run) return;
     const ctl::CycleResult r = servo_.cycle(trigger, ros::Time::now().toSec());
-    last_cycle_stamp_ = stamp;
+    if (r.held) return;  // stamped before the last cycle: nothing sent, the last command holds
+    // Latch and expiry triggers carry the last cycle's stamp, not the estimate's.
+    if (!trigger.refused_latch && !trigger.expire) last_cycle_stamp_ = stamp;
+    const ros::Time command_stamp =
+        trigger.refused_latch || trigger.expire ? last_cycle_stamp_ : stamp;
+    if (r.breach != ctl::KeepOutBreach::kNone) {
+      NODELET_ERROR("pole controller: keep-out %s (edges %.3f m, closing %.2f m/s): handed back",
+                    ctl::keepOutBreachName(r.breach), servo_.keepOut().edgesRange(),
+                    servo_.keepOut().closingSpeed());
+    }
+    if (r.expired) {
+      NODELET_WARN("pole controller: enable expired: no vision fix within %.1f s; ~enable again",
+                   servo_.params().enable_timeout_s);
+    }
+    if (trigger.refused_latch) {
+      NODELET_ERROR(
+          "pole controller: %d horizontal estimates refused in a row (last: %s): "
+          "handed back",
+          servo_.params().max_refused_estimates, ctl::estimateRefusalName(servo_.lastRefusal()));
+    }
     noteMode(r.mode);
     if (!r.publish) return;
     const ctl::ServoCommand& cmd = r.command;
     AttitudeThrustCommandPtr c(new AttitudeThrustCommand);
-    c->header.stamp = stamp;  // the estimate's stamp: the bridge measures latency from it
+    c->header.stamp = command_stamp;  // the estimate's: the bridge measures latency from it
     c->roll = cmd.roll_rad;
     c->pitch = cmd.pitch_rad;
     c->yaw_rate = 0.0;
@@ -231,7 +303,7 @@ class PoleControllerNodelet
     last_command_ = *c;
     command_pub_.publish(c);
     geometry_msgs::Vector3StampedPtr v(new geometry_msgs::Vector3Stamped);
-    v->header.stamp = stamp;
+    v->header.stamp = command_stamp;
     v->header.frame_id = paper_frame_;
     v->vector.x = cmd.velocity_setpoint_mps.x();
     v->vector.y = cmd.velocity_setpoint_mps.y();
@@ -271,6 +343,30 @@ class PoleControllerNodelet
     st.add("mode_transitions", sc.transitions);
     st.add("hand_backs", ctrl.handBacks());
     st.add("hand_back_latched", ctrl.handBackLatched());
+    st.add("hand_back_reason", ctl::handBackReasonName(servo_.handBackReason()));
+    const ctl::KeepOutMonitor& ko = servo_.keepOut();
+    const ctl::KeepOutCounters& kc = ko.counters();
+    st.add("keep_out_breach", ctl::keepOutBreachName(servo_.lastBreach()));
+    st.add("keep_out_hand_backs", sc.keep_out_hand_backs);
+    st.add("keep_out_edges_range", kc.edges_range);
+    st.add("keep_out_filter_range", kc.filter_range);
+    st.add("keep_out_closing_speed", kc.closing_speed);
+    st.add("keep_out_disagreement", kc.disagreement);
+    st.add("keep_out_range_edges_m", ko.edgesRange());
+    st.add("keep_out_closing_mps", ko.closingSpeed());
+    st.add("keep_out_edges_refused", kc.edges_refused);
+    st.add("hold_hand_backs_near_keep_out", ctrl.holdHandBacksNearKeepOut());
+    st.add("braking_cycles", ctrl.brakingCycles());
+    st.add("estimates_refused_order", sc.estimates_refused_order);
+    st.add("estimates_refused_stale", sc.estimates_refused_stale);
+    st.add("estimates_refused_non_finite", sc.estimates_refused_non_finite);
+    st.add("cycles_held", sc.cycles_held);
+    st.add("refused_hand_backs", sc.refused_hand_backs);
+    st.add("enable_expiries", sc.enable_expiries);
+    st.add("enables_refused", sc.enables_refused);
+    st.add("last_enable_refusal", last_enable_refusal_);
+    st.add("reconfigures_refused", reconfigures_refused_);
+    st.add("last_reconfigure_refusal", last_reconfigure_refusal_);
     st.add("setpoint_x_m", ctrl.setpoint().x_m);
     st.add("setpoint_y_m", ctrl.setpoint().y_m);
     st.add("setpoint_height_m", ctrl.setpoint().height_m);
@@ -295,7 +391,13 @@ class PoleControllerNodelet
     using diagnostic_msgs::DiagnosticStatus;
     switch (servo_.mode()) {
       case ctl::ServoMode::kIdle:
-        st.summary(DiagnosticStatus::OK, "idle (not enabled)");
+        if (servo_.handBackReason() == ctl::HandBackReason::kEnableExpired) {
+          st.summaryf(DiagnosticStatus::WARN,
+                      "idle: the enable expired (no vision fix within %.1f s); ~enable again",
+                      servo_.params().enable_timeout_s);
+        } else {
+          st.summary(DiagnosticStatus::OK, "idle (not enabled)");
+        }
         break;
       case ctl::ServoMode::kServoing:
         st.summaryf(DiagnosticStatus::OK, "servoing at %.0f Hz", rate);
@@ -304,9 +406,13 @@ class PoleControllerNodelet
         st.summary(DiagnosticStatus::WARN, "vision lost: holding level");
         break;
       case ctl::ServoMode::kHandedBack:
-        st.summary(DiagnosticStatus::ERROR, ctrl.handBackLatched()
-                                                ? "handed back to the pilot until ~enable"
-                                                : "handed back to the pilot");
+        st.summaryf(DiagnosticStatus::ERROR, "handed back to the pilot%s (%s%s%s)",
+                    ctrl.handBackLatched() ? " until ~enable" : "",
+                    ctl::handBackReasonName(servo_.handBackReason()),
+                    servo_.handBackReason() == ctl::HandBackReason::kKeepOut ? ": " : "",
+                    servo_.handBackReason() == ctl::HandBackReason::kKeepOut
+                        ? ctl::keepOutBreachName(servo_.lastBreach())
+                        : "");
         break;
     }
   }
@@ -317,11 +423,14 @@ class PoleControllerNodelet
   std::string pole_frame_ = "pole", paper_frame_ = "pole_ned";
   ros::Time altitude_stamp_, last_cycle_stamp_;  // header stamps, carried to the commands
   AttitudeThrustCommand last_command_;
-  uint64_t last_cycles_ = 0, setpoints_refused_ = 0;
+  uint64_t last_cycles_ = 0, setpoints_refused_ = 0, reconfigures_refused_ = 0;
+  std::string last_enable_refusal_, last_reconfigure_refusal_;
+  double pole_diameter_m_ = 0.15;         // the EKF's, for the stand-off check on reconfigure
+  PoleControllerConfig config_in_force_;  // the last accepted reconfigure, answered on a refusal
   nodelets_ros::DiagnosticsSpan span_;
 
   ros::Publisher command_pub_, mode_pub_, desired_velocity_pub_;
-  ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_, joy_sub_;
+  ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_, joy_sub_, lines_sub_;
   ros::ServiceServer enable_srv_, joystick_mode_srv_;
   nodelets_ros::ReconfigureServer<PoleControllerConfig> reconfigure_;
   nodelets_ros::PeriodicDiagnostics diagnostics_;

@@ -20,6 +20,8 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
+#include "pole_quad/PoleLines.h"
+#include "pole_quad/geometry/pole_projection.h"
 #include "ros_test_helpers.h"
 
 namespace {
@@ -49,7 +51,27 @@ class Feeder {
     if (fix_) ++updates_;  // a vision fix: the EKF's line-update count grows
     h.updates = updates_;
     estimates_.horizontal.publish(h);
+    if (fix_ && lines_) publishLines(stamp);
     return stamp;
+  }
+
+  // The tracker's edges of the pole seen from the estimate's (-1.15, 0), level, facing it (the
+  // controller's keep-out monitor and its pre-flight check compare them with the estimate).
+  void publishLines(const ros::Time& stamp) {
+    pole_quad::geometry::PoleView v;
+    if (!pole_quad::geometry::projectPoleEdges(pole_quad::geometry::CameraIntrinsics(),
+                                               pole_quad::geometry::PoleParams(), -1.15, 0.0, 0.0,
+                                               0.0, 0.0, &v)) {
+      return;
+    }
+    pole_quad::PoleLines l;
+    l.header.stamp = stamp;
+    l.status = pole_quad::PoleLines::STATUS_TRACKING;
+    l.left.alpha = v.lines[0].alpha;
+    l.left.beta = v.lines[0].beta;
+    l.right.alpha = v.lines[1].alpha;
+    l.right.beta = v.lines[1].beta;
+    lines_pub_.publish(l);
   }
 
   // The controller up: its enable service (false if it never came), then (up to 5 s) its
@@ -83,7 +105,8 @@ class Feeder {
   }
   ros::NodeHandle nh_;
   ros_test::EstimateFeed estimates_;
-  bool fix_ = true, horizontal_ = true;
+  ros::Publisher lines_pub_ = nh_.advertise<pole_quad::PoleLines>("/pole/lines", 10);
+  bool fix_ = true, horizontal_ = true, lines_ = true;
 
  private:
   void command(const pole_quad::AttitudeThrustCommand::ConstPtr& m) {
@@ -108,14 +131,27 @@ class Feeder {
 
 bool enable(bool on) { return ros_test::callSetBool("/pole_controller/enable", on); }
 
+// The value the controller answers a change with (NaN: the call failed).
+double answered(const std::string& name, double value) {
+  dynamic_reconfigure::Config answer;
+  if (!ros_test::setParameter("/pole_controller", name, value, &answer)) return std::nan("");
+  for (const auto& d : answer.doubles) {
+    if (d.name == name) return d.value;
+  }
+  return std::nan("");
+}
+
 // True when the controller took the gain and reports it back.
 bool setGain(const std::string& name, double value) {
-  dynamic_reconfigure::Config answer;
-  if (!ros_test::setParameter("/pole_controller", name, value, &answer)) return false;
-  for (const auto& d : answer.doubles) {
-    if (d.name == name) return std::fabs(d.value - value) < 1e-12;
-  }
-  return false;
+  return std::fabs(answered(name, value) - value) < 1e-12;
+}
+
+// The ~enable service's answer.
+std_srvs::SetBool::Response callEnable(bool on) {
+  std_srvs::SetBool s;
+  s.request.data = on;
+  if (!ros::service::call("/pole_controller/enable", s)) s.response.message = "call failed";
+  return s.response;
 }
 
 }  // namespace
@@ -133,6 +169,19 @@ TEST(OnboardReconfigure, GainChangeTakesEffectAtTheNextCycleWithoutAJump) {
   ASSERT_DOUBLE_EQ(config.position_kp, 1.0);
   const double transition_s = config.gain_transition_s;
   ASSERT_GT(transition_s, 0.1) << "config/pole_controller.yaml: gain_transition_s";
+
+  // Estimates but no tracked edges: the pre-flight check refuses the enable, naming itself.
+  f.lines_ = false;
+  f.run(0.3, nullptr);
+  const std_srvs::SetBool::Response refused = callEnable(true);
+  EXPECT_FALSE(refused.success);
+  EXPECT_EQ(refused.message.rfind("refused: tracking:", 0), 0u) << refused.message;
+  f.lines_ = true;
+  // A cross-field check on reconfigure: hold-level after 5 s but hand back after 3 s is
+  // refused, and the server answers with the value in force.
+  EXPECT_DOUBLE_EQ(answered("lost_hold_after_s", 5.0), 0.1);
+  ASSERT_TRUE(client.getCurrentConfiguration(config, ros::Duration(5.0)));
+  EXPECT_DOUBLE_EQ(config.lost_hold_after_s, 0.1);
 
   // Not enabled: estimates flow, no command.
   f.run(0.5, nullptr);
@@ -266,6 +315,7 @@ TEST(OnboardReconfigure, LostVisionHoldsLevelThenHandsBackAndDisableIsImmediate)
   ASSERT_TRUE(f.waitForController());
   ASSERT_TRUE(setGain("lost_handback_after_s", 0.6));  // hold 0.1 s .. 0.6 s, then hand back
   ASSERT_TRUE(enable(false));
+  f.run(0.2, nullptr);  // fresh estimates and edges for the pre-flight check
   ASSERT_TRUE(enable(true));
   f.run(0.5, nullptr);  // servoing on fresh fixes
   // Estimates keep coming (the EKF's IMU-only prediction) but no line update is accepted.
