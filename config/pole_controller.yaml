@@ -44,6 +44,7 @@ envelope: {min_standoff_m: 0.6, max_standoff_m: 3.0, min_height_m: 0.2, max_heig
 # filter. Below min_range_m, closing faster than max_closing_speed_mps, or disagreeing with the
 # filter: hand back.
 keep_out: {enabled: true, min_range_m: 0.45, max_closing_speed_mps: 0.4, closing_window_s: 0.2,
+           closing_guard_m: 0.4,
            max_disagreement_m: 0.15, max_disagreement_ratio: 0.15, disagreement_persist_s: 0.1,
            lines_timeout_s: 0.1, hold_handback_margin_m: 0.15}
 # Shared autonomy (sensor_msgs/Joy on joy): "topic" = control/setpoint messages; "joystick" =

@@ -253,25 +253,30 @@ TEST(KeepOutMonitor, TheEdgesGiveTheRangeWhateverTheAttitude) {
 }
 
 TEST(KeepOutMonitor, ClosingSpeedIsFittedOverTheWindow) {
-  KeepOutMonitor m;  // window 0.2 s, limit 0.4 m/s
+  KeepOutMonitor m;  // window 0.2 s, limit 0.4 m/s inside 0.45 + 0.4 m
   for (int i = 0; i <= 30; ++i) {
     const double t = 0.01 * i;
-    m.onEdges(t, edges(-1.2 + 0.3 * t, 0.0));  // 0.3 m/s towards the pole
+    m.onEdges(t, edges(-0.95 + 0.3 * t, 0.0));  // 0.3 m/s towards the pole
   }
   EXPECT_NEAR(m.closingSpeed(), 0.3, 0.01);
-  EXPECT_EQ(m.check(0.3, 1.2 - 0.09), KeepOutBreach::kNone);
+  EXPECT_EQ(m.check(0.3, 0.95 - 0.09), KeepOutBreach::kNone);
   for (int i = 31; i <= 60; ++i) {
     const double t = 0.01 * i;
-    m.onEdges(t, edges(-1.11 + 0.6 * (t - 0.3), 0.0));  // now 0.6 m/s
+    m.onEdges(t, edges(-0.86 + 0.6 * (t - 0.3), 0.0));  // now 0.6 m/s, at 0.68 m
   }
   EXPECT_NEAR(m.closingSpeed(), 0.6, 0.01);
-  EXPECT_EQ(m.check(0.6, 1.11 - 0.18), KeepOutBreach::kClosingSpeed);
+  EXPECT_EQ(m.check(0.6, 0.86 - 0.18), KeepOutBreach::kClosingSpeed);
   // Lost: no range, no speed; the filter's range is still checked.
   m.onLost(0.61);
   EXPECT_TRUE(std::isnan(m.edgesRange()));
   EXPECT_EQ(m.check(0.62, 0.44), KeepOutBreach::kFilterRange);
   EXPECT_EQ(m.counters().closing_speed, 1u);
   EXPECT_EQ(m.counters().filter_range, 1u);
+  // The same 0.6 m/s at 1.2-1.0 m, outside the guard: not a breach.
+  KeepOutMonitor far;
+  for (int i = 0; i <= 30; ++i) far.onEdges(0.01 * i, edges(-1.2 + 0.6 * 0.01 * i, 0.0));
+  EXPECT_NEAR(far.closingSpeed(), 0.6, 0.01);
+  EXPECT_EQ(far.check(0.3, 1.02), KeepOutBreach::kNone);
 }
 
 TEST(KeepOutMonitor, ADisagreementCountsOnlyWhenItPersists) {

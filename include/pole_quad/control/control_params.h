@@ -72,6 +72,10 @@ struct KeepOutParams {
   // the monitor hands back: 4x the velocity set-point limit, under what an edge jump gives [m/s].
   double max_closing_speed_mps = 0.4;
   double closing_window_s = 0.2;  // [s]
+  // ... applied only with the edges' range inside min_range_m + this: farther out the edges of a
+  // side-step's blurred frames gave 0.41 m/s at 1.14 m in the demo mission, and there the range
+  // and disagreement checks are what matter [m].
+  double closing_guard_m = 0.4;
   // The edges' and the filter's range differing by more than this plus max_disagreement_ratio
   // of the range, for disagreement_persist_s, is a fault: hand back [m].
   double max_disagreement_m = 0.15;

@@ -76,6 +76,8 @@ const params::Table<ServoParams>& servoParamTable() {
           positive(5.0), "m/s", kS, "Closing speed (the edges' range) above which it hands back");
     t.add("keep_out/closing_window_s", POLE_QUAD_MEMBER(P, keep_out.closing_window_s),
           closed(0.05, 2.0), "s", kS, "The closing speed is fitted over this window");
+    t.add("keep_out/closing_guard_m", POLE_QUAD_MEMBER(P, keep_out.closing_guard_m),
+          closed(0.0, 10.0), "m", kS, "The closing-speed limit applies inside min_range_m + this");
     t.add("keep_out/max_disagreement_m", POLE_QUAD_MEMBER(P, keep_out.max_disagreement_m),
           positive(5.0), "m", kS, "Edges' and filter's range differ by more: a fault");
     t.add("keep_out/max_disagreement_ratio", POLE_QUAD_MEMBER(P, keep_out.max_disagreement_ratio),

@@ -118,7 +118,8 @@ KeepOutBreach KeepOutMonitor::check(double stamp_s, double filter_range_m) {
     ++counters_.filter_range;
     return KeepOutBreach::kFilterRange;
   }
-  if (fresh && std::isfinite(closing_mps_) && closing_mps_ > params_.max_closing_speed_mps) {
+  if (fresh && std::isfinite(closing_mps_) && closing_mps_ > params_.max_closing_speed_mps &&
+      edges_range_m_ < params_.min_range_m + params_.closing_guard_m) {
     ++counters_.closing_speed;
     return KeepOutBreach::kClosingSpeed;
   }
