@@ -8,9 +8,9 @@
 //
 // Topics (node namespace): sub estimation/horizontal, estimation/altitude
 // (pole_quad/FilterState), pole/lines (pole_quad/PoleLines: the keep-out monitor's edges, with
-// the horizontal_ekf node's pole_diameter_m and camera/*), mikrokopter/battery
-// (sensor_msgs/BatteryState), control/setpoint (geometry_msgs/PointStamped in frame "pole"
-// (REP-103, z up: z = height) or "pole_ned" (the paper's W, z down)); pub
+// the horizontal_ekf node's pole_diameter_m), camera/camera_info (the monitor's camera),
+// mikrokopter/battery (sensor_msgs/BatteryState), control/setpoint (geometry_msgs/PointStamped in
+// frame "pole" (REP-103, z up: z = height) or "pole_ned" (the paper's W, z down)); pub
 // mikrokopter/attitude_thrust_command (pole_quad/AttitudeThrustCommand, stamped with the stamp of
 // the estimate it was computed from; only while enabled, plus one valid=false on disable),
 // control/mode (std_msgs/String, latched, at every transition), control/desired_velocity
@@ -31,6 +31,7 @@
 #include <geometry_msgs/Vector3Stamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Joy.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
@@ -46,6 +47,7 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/control/servo_cycle.h"
 #include "pole_quad/geometry/geometry_param_table.h"
+#include "pole_quad/geometry/lens_model.h"
 #include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_controller_params_ros.h"
 #include "ros_adapters/ros_conventions.h"
@@ -74,18 +76,19 @@ class PoleControllerNodelet
     servo_.setJoystickMode(settings.setpoint_source == "joystick");  // checked: topic or joystick
     servo_.setJoystickButtonsEnable(settings.joystick_buttons_enable);
     {
-      // The keep-out monitor's pole and camera as the EKF has them (controllerConfigErrors has
-      // checked the stand-off against this diameter).
+      // The keep-out monitor's pole as the EKF has it (controllerConfigErrors has checked the
+      // stand-off against this diameter); its camera is camera/camera_info's, as the tracker's
+      // and the EKF's are (no lines are tracked or fused before the first one arrives).
       const ros::NodeHandle ekf = nodelets_ros::ekfNodeHandle(pnh);
-      const geometry::CameraIntrinsics camera =
-          nodelets_ros::load(ekf, geometry::prefixedCameraParamTable());
       const geometry::PoleParams pole = nodelets_ros::load(ekf, geometry::poleParamTable());
-      servo_.setKeepOutGeometry(camera, pole.diameter_m);
+      servo_.setKeepOutGeometry(geometry::CameraIntrinsics(), pole.diameter_m);
       pole_diameter_m_ = pole.diameter_m;
-      NODELET_INFO("pole controller: keep-out monitor %s, pole %.3f m (%s), fx %.1f px",
+      NODELET_INFO("pole controller: keep-out monitor %s, pole %.3f m (%s)",
                    params_.keep_out.enabled ? "on" : "off", pole.diameter_m,
-                   ekf.getNamespace().c_str(), camera.fx);
+                   ekf.getNamespace().c_str());
     }
+    camera_info_sub_ =
+        nh.subscribe("camera/camera_info", 1, &PoleControllerNodelet::cameraInfoCallback, this);
 
     command_pub_ = nh.advertise<AttitudeThrustCommand>("mikrokopter/attitude_thrust_command", 5);
     mode_pub_ = nh.advertise<std_msgs::String>("control/mode", 1, true);
@@ -193,6 +196,19 @@ class PoleControllerNodelet
     std::lock_guard<std::mutex> lock(mutex_);
     servo_.onAltitude(a);
     altitude_stamp_ = m->header.stamp;
+  }
+
+  void cameraInfoCallback(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    geometry::CameraIntrinsics c;
+    const std::string error = geometry::cameraFromCalibration(
+        m->K.data(), m->D, m->distortion_model, static_cast<int>(m->width),
+        static_cast<int>(m->height), &c);
+    if (!error.empty()) {
+      NODELET_ERROR_THROTTLE(5.0, "pole controller: camera_info refused: %s", error.c_str());
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    servo_.setKeepOutGeometry(c, pole_diameter_m_);
   }
 
   void batteryCallback(const sensor_msgs::BatteryState::ConstPtr& m) {
@@ -430,7 +446,8 @@ class PoleControllerNodelet
   nodelets_ros::DiagnosticsSpan span_;
 
   ros::Publisher command_pub_, mode_pub_, desired_velocity_pub_;
-  ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_, joy_sub_, lines_sub_;
+  ros::Subscriber horizontal_sub_, altitude_sub_, battery_sub_, setpoint_sub_, joy_sub_, lines_sub_,
+      camera_info_sub_;
   ros::ServiceServer enable_srv_, joystick_mode_srv_;
   nodelets_ros::ReconfigureServer<PoleControllerConfig> reconfigure_;
   nodelets_ros::PeriodicDiagnostics diagnostics_;
