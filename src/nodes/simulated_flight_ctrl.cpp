@@ -25,8 +25,8 @@
 #include <sstream>
 #include <thread>
 
-#include "ros_adapters/mikrokopter_params_ros.h"
 #include "pole_quad/sim/simulated_flight_ctrl.h"
+#include "ros_adapters/mikrokopter_params_ros.h"
 
 namespace {
 
@@ -212,6 +212,8 @@ int main(int argc, char** argv) {
   pnh.param("baud", p.baud, p.baud);
   pnh.param("stick_gain", p.stick_gain, p.stick_gain);
   pnh.param("extern_timeout_s", p.extern_timeout_s, p.extern_timeout_s);
+  pnh.param("extern_timeout_any_frame", p.extern_timeout_any_frame, p.extern_timeout_any_frame);
+  pnh.param("external_adds_to_sticks", p.external_adds_to_sticks, p.external_adds_to_sticks);
   pnh.param("debug_subscription_s", p.debug_subscription_s, p.debug_subscription_s);
   pnh.param("range_m", p.range_m, p.range_m);
   pnh.param("voltage_v", p.voltage_v, p.voltage_v);

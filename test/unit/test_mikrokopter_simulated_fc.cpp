@@ -1,6 +1,7 @@
 // Simulated FlightCtrl: the D rate is the link budget's (94 bytes at 57600 baud = 61.3 Hz
 // when asked for 100 Hz), ExternControl drives the eq. 23 model, the firmware's timeouts
-// (5 s without 'b', 4 s without 'd') apply, and injected faults reach the receiver exactly.
+// (the stock 5.1 s without any frame, or the 'b'-only option; 4 s without 'd') apply, the stock
+// stick mixing and RC switch hold, and injected faults reach the receiver exactly.
 #include <gtest/gtest.h>
 
 #include "pole_quad/mikrokopter/flight_ctrl_sample.h"
@@ -102,7 +103,12 @@ TEST(MikroKopterSimulatedFc, AnswersVersionAndLabels) {
 }
 
 TEST(MikroKopterSimulatedFc, ExternControlDrivesEq23AndFallsBackAfterFiveSeconds) {
-  Harness h;
+  // The 'b'-only watchdog option (the stock one, reset by the 'd' renewals below, is tested in
+  // StockWatchdogIsResetByAnyFrameAndHoldsTheLastCommand).
+  pole_quad::sim::SimulatedFlightCtrlParams p;
+  p.extern_timeout_s = 5.0;
+  p.extern_timeout_any_frame = false;
+  Harness h(p);
   h.send('d', {1});
   ExternControl e;
   e.nick = 20;  // 80 stick units -> 0.35 rad at steady state
@@ -130,6 +136,108 @@ TEST(MikroKopterSimulatedFc, ExternControlDrivesEq23AndFallsBackAfterFiveSeconds
   EXPECT_FALSE(h.fc.externalActive());
   h.runUntil(7.0);
   EXPECT_NEAR(h.fc.pitchRad(), 0.0, 1e-3);  // RC sticks centred
+}
+
+namespace {
+uint8_t lastStatus(const Harness& h) {
+  for (auto it = h.frames.rbegin(); it != h.frames.rend(); ++it) {
+    if (it->second.command != 'D') continue;
+    DebugOut d;
+    EXPECT_TRUE(DebugOut::unpack(it->second.payload, d));
+    return d.status[0];
+  }
+  return 0xff;
+}
+}  // namespace
+
+TEST(MikroKopterSimulatedFc, StockWatchdogIsResetByAnyFrameAndHoldsTheLastCommand) {
+  Harness h;                                              // defaults: the stock firmware
+  EXPECT_DOUBLE_EQ(h.fc.params().extern_timeout_s, 5.1);  // 255 x 20 ms
+  h.send('d', {1});
+  ExternControl e;
+  e.nick = 20;  // 0.35 rad
+  e.gas = 120;
+  e.config = 1;
+  h.send('b', e.pack());
+  // Only debug renewals from here on: each one resets the watchdog, the last command stays.
+  h.runUntil(4.0);
+  h.send('d', {1});
+  h.runUntil(8.0);
+  h.send('d', {1});
+  h.runUntil(13.0);
+  EXPECT_TRUE(h.fc.externalActive()) << "a 'd' at 8.0 s keeps it to 13.1 s";
+  EXPECT_NEAR(h.fc.pitchRad(), 0.35, 1e-3) << "the 13 s old command is still flown";
+  EXPECT_EQ(lastStatus(h), 0x01);
+  EXPECT_NEAR(h.fc.watchdogAgeS(h.t), 5.0, 1e-6);
+  h.runUntil(13.2);
+  EXPECT_FALSE(h.fc.externalActive());
+  // Silence from the start: exactly 5.1 s.
+  Harness q;
+  q.send('b', e.pack());
+  q.runUntil(5.09);
+  EXPECT_TRUE(q.fc.externalActive());
+  q.runUntil(5.11);
+  EXPECT_FALSE(q.fc.externalActive());
+}
+
+TEST(MikroKopterSimulatedFc, StockMixingAddsTheSticksAndGasIsAtMostTheStickThrottle) {
+  Harness h;
+  ExternControl rc;
+  rc.nick = 10;  // the pilot holds a little nick
+  rc.gas = 100;  // and his throttle stick at 100
+  h.fc.setRcInput(rc);
+  h.send('d', {1});
+  ExternControl e;
+  e.nick = 20;
+  e.gas = 120;
+  e.config = 1;
+  h.send('b', e.pack());
+  h.runUntil(2.0);
+  // (10 + 20) units x STICK_GAIN 4 = 120 stick units -> 120 x 8.75e-5 / 0.02 rad.
+  EXPECT_NEAR(h.fc.pitchRad(), 120 * 8.75e-5 / 0.02, 1e-4);
+  EXPECT_EQ(h.fc.appliedInput().gas, 100);  // min(120, 100)
+  EXPECT_NEAR(h.lastSample().gas, 100.0, 1e-9);
+  e.gas = 80;
+  h.send('b', e.pack());
+  h.runUntil(2.1);
+  EXPECT_EQ(h.fc.appliedInput().gas, 80);  // the computer can only lower it
+  // Bad input: sums beyond int8 saturate instead of wrapping.
+  e.nick = 127;
+  h.send('b', e.pack());
+  EXPECT_EQ(h.fc.appliedInput().nick, 127);
+  // The option: ExternControl replaces the sticks.
+  pole_quad::sim::SimulatedFlightCtrlParams p;
+  p.external_adds_to_sticks = false;
+  Harness r(p);
+  r.fc.setRcInput(rc);
+  e.nick = 20;
+  e.gas = 120;
+  r.send('b', e.pack());
+  r.runUntil(2.0);
+  EXPECT_NEAR(r.fc.pitchRad(), 80 * 8.75e-5 / 0.02, 1e-4);
+  EXPECT_EQ(r.fc.appliedInput().gas, 120);
+}
+
+TEST(MikroKopterSimulatedFc, RcSwitchOffIgnoresExternControlAndOnRestoresIt) {
+  Harness h;
+  h.send('d', {1});
+  ExternControl e;
+  e.nick = 20;
+  e.config = 1;
+  h.send('b', e.pack());
+  h.runUntil(1.5);
+  EXPECT_TRUE(h.fc.externalActive());
+  h.fc.setRcSwitch(false);  // the pilot takes over
+  EXPECT_FALSE(h.fc.externalActive());
+  h.send('b', e.pack());  // still commanding: ignored
+  h.runUntil(3.0);
+  EXPECT_NEAR(h.fc.pitchRad(), 0.0, 1e-3);  // the pilot's centred sticks
+  EXPECT_EQ(lastStatus(h), 0x00);
+  h.fc.setRcSwitch(true);  // given back: the last ExternControl applies at once
+  EXPECT_TRUE(h.fc.externalActive());
+  h.runUntil(4.5);
+  EXPECT_NEAR(h.fc.pitchRad(), 0.35, 2e-3);
+  EXPECT_EQ(lastStatus(h), 0x01);
 }
 
 TEST(MikroKopterSimulatedFc, ConfigZeroHandsBackAtOnce) {

@@ -2,8 +2,10 @@
 // computer sends and produces the bytes the FlightCtrl would put on the wire by a given
 // simulated time. Streams 'D' at the requested interval but never faster than the baud rate
 // allows (so the IMU rate is set by the link budget, Sec. VI-A), answers 'v' and 'a', applies
-// ExternControl to the eq. 23 attitude model, falls back to the RC input on Config = 0 or 5 s
-// without 'b', and injects faults on request (garbage, bad CRCs, truncated frames, a hang,
+// ExternControl to the eq. 23 attitude model with the stock firmware's semantics (added to the
+// RC sticks, gas at most the stick throttle, only while the RC switch allows it; see
+// simulated_flight_ctrl_params.h), falls back to the RC input on Config = 0 or 5.1 s without
+// any frame, and injects faults on request (garbage, bad CRCs, truncated frames, a hang,
 // corrupted bytes). A sample source (the software-in-the-loop world) may supply what the D
 // frames report; without one the FC's own eq. 23 model of a hovering vehicle does.
 #pragma once
@@ -55,8 +57,16 @@ class SimulatedFlightCtrl {
   // finished putting on the wire by then.
   void step(double t_s, std::string& out);
 
-  // The RC pilot's sticks (used whenever external control is not active).
+  // The RC pilot's sticks (nick, roll, yaw, gas in ExternControl units): alone whenever
+  // external control is not active, else mixed with the computer's (params).
   void setRcInput(const mikrokopter::ExternControl& rc) { rc_ = rc; }
+  // The RC channel the firmware reads as Parameter_ExternalControl: external control is applied
+  // only while it is on (> 128). Turning it off is the pilot's takeover; turning it on again
+  // applies the last ExternControl at once if its Config still says so. Default on.
+  void setRcSwitch(bool on);
+  bool rcSwitch() const { return rc_switch_; }
+  // What the attitude model is driven with now (RC alone, or RC and external mixed).
+  mikrokopter::ExternControl appliedInput() const;
   void setCommandHandler(CommandHandler h) { on_command_ = std::move(h); }
   // With a source set, D frames report its samples instead of the FC's own attitude model.
   void setSampleSource(SampleSource s) { sample_source_ = std::move(s); }
@@ -74,7 +84,11 @@ class SimulatedFlightCtrl {
   void setByteCorruption(double probability);
   double byteCorruption() const { return corrupt_probability_; }
 
-  bool externalActive() const { return external_active_; }
+  // ExternControl is applied: its Config says so, the watchdog has not expired, the RC switch
+  // is on.
+  bool externalActive() const { return external_active_ && rc_switch_; }
+  // Seconds since the last frame that reset the watchdog (any frame, or 'b' only).
+  double watchdogAgeS(double t_s) const { return t_s - last_watchdog_t_; }
   bool streaming() const { return debug_interval_s_ > 0.0; }
   double debugIntervalS() const { return debug_interval_s_; }
   const mikrokopter::ExternControl& lastExternControl() const { return last_extern_; }
@@ -104,6 +118,8 @@ class SimulatedFlightCtrl {
   mikrokopter::ExternControl last_extern_;
   bool external_active_ = false;
   double last_b_t_ = -1e9;
+  double last_watchdog_t_ = -1e9;
+  bool rc_switch_ = true;
   double debug_interval_s_ = 0.0;
   double last_d_t_ = -1e9;
   double next_debug_t_ = 0.0;

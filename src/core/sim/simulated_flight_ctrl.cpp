@@ -27,6 +27,7 @@ SimulatedFlightCtrl::SimulatedFlightCtrl(const SimulatedFlightCtrlParams& params
       roll_(params.attitude),
       pitch_(params.attitude),
       rng_(params.seed) {
+  rc_.gas = params.rc_throttle_stick;
   decoder_.setFrameHandler([this](const mk::Frame& f, std::size_t) { onFrame(f, rx_t_); });
 }
 
@@ -68,12 +69,26 @@ void SimulatedFlightCtrl::advanceModel(double t) {
   }
   const double dt = t - model_t_;
   if (!(dt > 0.0)) return;
-  if (external_active_ && t - last_b_t_ > params_.extern_timeout_s) external_active_ = false;
-  const mk::ExternControl& in = external_active_ ? last_extern_ : rc_;
+  if (external_active_ && t - last_watchdog_t_ > params_.extern_timeout_s) external_active_ = false;
+  const mk::ExternControl in = appliedInput();
   pitch_.step(dt, in.nick * params_.stick_gain);
   roll_.step(dt, in.roll * params_.stick_gain);
   yaw_rad_ = std::remainder(yaw_rad_ + in.yaw * params_.yaw_rate_radps_per_unit * dt, 2.0 * kPi);
   model_t_ = t;
+}
+
+void SimulatedFlightCtrl::setRcSwitch(bool on) { rc_switch_ = on; }
+
+mk::ExternControl SimulatedFlightCtrl::appliedInput() const {
+  if (!externalActive()) return rc_;
+  if (!params_.external_adds_to_sticks) return last_extern_;
+  mk::ExternControl m = rc_;
+  auto sat8 = [](int v) { return static_cast<int8_t>(std::max(-128, std::min(127, v))); };
+  m.nick = sat8(rc_.nick + last_extern_.nick);
+  m.roll = sat8(rc_.roll + last_extern_.roll);
+  m.yaw = sat8(rc_.yaw + last_extern_.yaw);
+  m.gas = std::min(rc_.gas, last_extern_.gas);
+  return m;
 }
 
 void SimulatedFlightCtrl::receive(const uint8_t* data, std::size_t n, double t) {
@@ -107,6 +122,7 @@ std::string SimulatedFlightCtrl::labelFor(int i) const {
 }
 
 void SimulatedFlightCtrl::onFrame(const mk::Frame& f, double t) {
+  if (params_.extern_timeout_any_frame) last_watchdog_t_ = t;
   switch (f.command) {
     case mk::cmd::kExternControl: {
       mk::ExternControl e;
@@ -114,6 +130,7 @@ void SimulatedFlightCtrl::onFrame(const mk::Frame& f, double t) {
       ++stats_.commands_received;
       last_extern_ = e;
       last_b_t_ = t;
+      last_watchdog_t_ = t;
       external_active_ = e.valid();
       if (e.frame != 0) {
         replies_.emplace_back(t, mk::encodeFrame(params_.address, mk::cmd::kExternControlConfirm,
@@ -154,7 +171,7 @@ void SimulatedFlightCtrl::onFrame(const mk::Frame& f, double t) {
 std::string SimulatedFlightCtrl::debugFrame(double t) {
   if (sample_source_) {
     mk::DebugOut d = mk::debugFromSample(sample_source_(t), params_.analog);
-    d.status[0] = external_active_ ? 0x01 : 0x00;
+    d.status[0] = externalActive() ? 0x01 : 0x00;
     return mk::encodeFrame(params_.address, mk::cmd::kDebug, d.pack());
   }
   mk::FlightCtrlSample s;
@@ -164,7 +181,7 @@ std::string SimulatedFlightCtrl::debugFrame(double t) {
   s.pitch_rad = p.angle_rad;
   s.roll_rate_radps = r.rate_radps;
   s.pitch_rate_radps = p.rate_radps;
-  const mk::ExternControl& in = external_active_ ? last_extern_ : rc_;
+  const mk::ExternControl in = appliedInput();
   s.yaw_rate_radps = in.yaw * params_.yaw_rate_radps_per_unit;
   // The compass reports heading in 0..360 deg.
   s.yaw_rad = yaw_rad_ < 0.0 ? yaw_rad_ + 2.0 * kPi : yaw_rad_;
@@ -177,7 +194,7 @@ std::string SimulatedFlightCtrl::debugFrame(double t) {
   s.voltage_v = params_.voltage_v;
   s.gas = in.gas;
   mk::DebugOut d = mk::debugFromSample(s, params_.analog);
-  d.status[0] = external_active_ ? 0x01 : 0x00;
+  d.status[0] = externalActive() ? 0x01 : 0x00;
   return mk::encodeFrame(params_.address, mk::cmd::kDebug, d.pack());
 }
 
