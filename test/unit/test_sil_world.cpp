@@ -267,3 +267,97 @@ TEST(SilWorld, TheGroundStopsAFallingVehicle) {
   EXPECT_FALSE(w.onGround());
   EXPECT_NEAR(w.truth().position_m.z(), w.params().start_position_m.z(), 0.1);
 }
+
+TEST(SilWorld, StockMixingCapsTheThrustAtThePilotsThrottleStick) {
+  SilWorld w(SilWorldParams(), 12);
+  mikrokopter::AttitudeThrust c;
+  c.thrust = 0.9;  // far above hover
+  c.valid = true;
+  w.setExternControl(mikrokopter::externControlFromCommand(c, w.params().command, 0));
+  for (int k = 1; k <= 200; ++k) w.step(k * 0.001, true);
+  // The pilot's stick rests extern_throttle_margin (0.1) above his hover throttle (~0.43 at
+  // the full battery): min(0.9, ~0.53).
+  const double stick = w.pilot().sticks().thrust;
+  EXPECT_NEAR(stick, 0.53, 0.03);
+  EXPECT_DOUBLE_EQ(w.appliedSticks().thrust, stick);
+  c.thrust = 0.3;  // below the stick: the computer's
+  w.setExternControl(mikrokopter::externControlFromCommand(c, w.params().command, 0));
+  w.step(0.3, true);
+  EXPECT_NEAR(w.appliedSticks().thrust, 0.3, 0.005);  // 1/255 quantum
+  // The option: the external command replaces the sticks.
+  SilWorldParams p;
+  p.external_adds_to_sticks = false;
+  SilWorld r(p, 12);
+  c.thrust = 0.9;
+  r.setExternControl(mikrokopter::externControlFromCommand(c, r.params().command, 0));
+  r.step(0.1, true);
+  EXPECT_NEAR(r.appliedSticks().thrust, 0.9, 0.005);
+}
+
+TEST(SilWorld, RcTakeoverGivesThePilotTheVehicleAndTheSwitchGivesItBack) {
+  SilWorld w(SilWorldParams(), 13);
+  mikrokopter::AttitudeThrust c;
+  c.pitch_rad = -0.05;  // towards the pole
+  c.thrust = 0.45;
+  c.valid = true;
+  w.setExternControl(mikrokopter::externControlFromCommand(c, w.params().command, 0));
+  int k = 1;
+  for (; k <= 1000; ++k) w.step(k * 0.001, true);
+  ASSERT_TRUE(w.externalActive());
+  const Eigen::Vector3d taken = w.truth().position_m;
+  w.rcTakeover(14.0);
+  EXPECT_FALSE(w.rcSwitchOn());
+  for (; k <= 15000; ++k) w.step(k * 0.001, true);  // the FlightCtrl still has ExternControl
+  EXPECT_FALSE(w.externalActive());
+  EXPECT_EQ(w.stats().hand_backs, 1u);
+  EXPECT_EQ(w.stats().rc_takeovers, 1u);
+  // He stopped it and brought it back to where he took it (it kept moving ~0.5 s meanwhile).
+  EXPECT_LT((w.truth().position_m - taken).norm(), 0.15);
+  EXPECT_LT(w.truth().velocity_mps.norm(), 0.1);
+  w.step(15.01, true);  // the switch is on again: the computer's command at once
+  EXPECT_TRUE(w.rcSwitchOn());
+  EXPECT_TRUE(w.externalActive());
+  EXPECT_NEAR(w.appliedSticks().pitch_stick, -0.05 * w.stickPerRadian(), 0.02 * w.stickPerRadian());
+}
+
+TEST(SilWorld, FrozenCameraAndImuRepeatTheirLastOutputAndTheDistractorDarkensBesideThePole) {
+  SilWorld w(SilWorldParams(), 14);
+  w.step(0.01, false);
+  const sim::SilImage a = w.renderImage();
+  const mikrokopter::FlightCtrlSample sa = w.flightCtrlSample();
+  w.freezeCamera(0.5);
+  w.freezeImu(0.5);
+  w.step(0.2, false);
+  const sim::SilImage b = w.renderImage();
+  EXPECT_TRUE(b.frozen);
+  EXPECT_DOUBLE_EQ(b.stamp_s, 0.2);                          // a fresh stamp
+  EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);  // the same picture
+  const mikrokopter::FlightCtrlSample sb = w.flightCtrlSample();
+  EXPECT_EQ(sb.roll_rad, sa.roll_rad);
+  EXPECT_EQ(sb.acc_z_mps2, sa.acc_z_mps2);
+  EXPECT_EQ(sb.altitude_m, sa.altitude_m);
+  EXPECT_EQ(w.stats().images_frozen, 1u);
+  EXPECT_EQ(w.stats().imu_frozen_samples, 1u);
+  w.step(0.6, false);  // both over
+  const sim::SilImage c = w.renderImage();
+  EXPECT_FALSE(c.frozen);
+  EXPECT_GT(cv::norm(a.image, c.image, cv::NORM_INF), 0.0);  // new noise at least
+  EXPECT_NE(w.flightCtrlSample().roll_rad, sa.roll_rad);
+
+  w.showDistractor(1.0);
+  const sim::SilImage d = w.renderImage();
+  ASSERT_TRUE(d.distractor);
+  EXPECT_EQ(w.stats().images_distracted, 1u);
+  // The band [edge - 16, edge - 6] px at the centre row is ~70 grey darker than without it.
+  const int v = 120;
+  const int u_edge = static_cast<int>(d.truth[0].columnAt(v, w.params().camera.v0));
+  double with = 0.0, without = 0.0;
+  for (int u = u_edge - 14; u <= u_edge - 8; ++u) {
+    with += d.image.at<std::uint8_t>(v, u);
+    without += c.image.at<std::uint8_t>(v, u);
+  }
+  EXPECT_NEAR((without - with) / 7.0, 70.0, 15.0);
+  // The pole itself is untouched.
+  EXPECT_NEAR(d.image.at<std::uint8_t>(v, u_edge + 5), c.image.at<std::uint8_t>(v, u_edge + 5),
+              20.0);
+}

@@ -26,6 +26,14 @@ struct RenderedFrame {
   bool pole_in_view = false;   // both edges cross the image's principal-point row
 };
 
+// A near-side distractor (the SIL fault "distractor_edge"): a dark vertical band, band_px wide,
+// whose right edge runs parallel to the pole's left (near-side) edge offset_px outside it, so
+// both of its edges fall inside a tracker's search window around the pole's edge; its left
+// edge has the pole edge's sign. Drawn over an already rendered frame (edges: its truth, v0
+// the principal point's row); a band outside the image is clipped.
+void drawDistractorBand(const std::array<geometry::ImageLine, 2>& edges, double v0,
+                        double offset_px, double band_px, double darker_grey, cv::Mat* image);
+
 class PoleRenderer {
  public:
   // The background panorama is generated once here from seed (deterministic).

@@ -28,6 +28,11 @@ struct SilPilotParams {
   double height_kd_per_s = 2.0;     // [m/s^2 per m/s]
   double reaction_time_s = 0.3;     // [s] after a hand-back, sticks centred (hover) this long
   double hand_lag_s = 0.15;         // [s] first-order lag of the sticks behind the PD output
+  // While the computer flies, the pilot's hands are off the nick/roll sticks (centred) and his
+  // throttle stick rests this far above the hover throttle [normalised thrust]: the stock
+  // firmware applies min(external gas, stick), so this is the computer's climb headroom, and
+  // what the vehicle gets at a hand-back until the pilot reacts.
+  double extern_throttle_margin = 0.1;
 };
 
 // Vicon motion capture as the vicon_bridge driver publishes it: the pose of the marker frame
@@ -66,6 +71,10 @@ struct SilWorldParams {
   mikrokopter::CommandScaling command;
   SilPilotParams pilot;
   ViconParams vicon;
+  // The FlightCtrl's stick mixing (simulated_flight_ctrl_params.h): true, the stock firmware
+  // (external nick/roll added to the pilot's sticks, thrust = min(external, stick throttle));
+  // false, the external command replaces the sticks.
+  bool external_adds_to_sticks = true;
 
   static RenderParams fastRender() {
     RenderParams r;

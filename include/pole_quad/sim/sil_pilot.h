@@ -18,10 +18,14 @@ class SilPilot {
   void setTarget(const Eigen::Vector3d& position_m) { target_ = position_m; }
   const Eigen::Vector3d& target() const { return target_; }
   // Called when the pilot gets the vehicle back (and at start): he needs reaction_time_s before
-  // he acts; until then the sticks are centred at the hover throttle.
+  // he acts; until then nick/roll are centred and the throttle stick stays where it was.
   void takeOver(double t_s);
-  // One step at t_s from the truth; dt_s > 0. Returns the pilot's sticks.
+  // One step at t_s from the truth; dt_s > 0. Returns the pilot's sticks. During his reaction
+  // time after takeOver the sticks stay where they were.
   StickCommand step(double t_s, double dt_s, const PlantState& truth, double stick_per_rad);
+  // His sticks while the computer flies: nick/roll centred, throttle extern_throttle_margin
+  // above hover (sil_params.h). Also where takeOver starts from.
+  StickCommand handsOff(const PlantState& truth);
   const StickCommand& sticks() const { return sticks_; }
 
  private:

@@ -34,6 +34,8 @@ struct SilImage {
   bool pole_visible = false;                 // the pole was rendered and both edges cross the image
   bool blanked = false;                      // a black frame (fault "blank_camera")
   bool occluded = false;                     // rendered without the pole (fault "occlude")
+  bool frozen = false;      // the previous picture again, fresh stamp (fault "freeze_camera")
+  bool distractor = false;  // a near-side distractor band drawn in (fault "distractor_edge")
 };
 
 struct SilWorldStats {
@@ -41,10 +43,14 @@ struct SilWorldStats {
   std::uint64_t images = 0, images_blanked = 0, images_occluded = 0;
   std::uint64_t frames_dropped = 0, frames_delayed = 0;  // decisions taken by the caller's asks
   std::uint64_t samples = 0, absurd_samples = 0;
-  std::uint64_t spike_samples = 0;      // fault "imu_spike": plausible-looking corrupted samples
-  std::uint64_t hand_backs = 0;         // external -> pilot transitions
-  std::uint64_t non_finite_inputs = 0;  // ExternControl values refused (none expected)
-  std::uint64_t ground_contacts = 0;    // steps ending at or below the ground (a crash)
+  std::uint64_t spike_samples = 0;       // fault "imu_spike": plausible-looking corrupted samples
+  std::uint64_t hand_backs = 0;          // external -> pilot transitions
+  std::uint64_t non_finite_inputs = 0;   // ExternControl values refused (none expected)
+  std::uint64_t ground_contacts = 0;     // steps ending at or below the ground (a crash)
+  std::uint64_t images_frozen = 0;       // fault "freeze_camera": stale pictures, fresh stamps
+  std::uint64_t images_distracted = 0;   // fault "distractor_edge"
+  std::uint64_t imu_frozen_samples = 0;  // fault "freeze_imu": the last sample repeated
+  std::uint64_t rc_takeovers = 0;        // fault "rc_takeover": the pilot's switch turned off
 };
 
 class SilWorld {
@@ -57,7 +63,9 @@ class SilWorld {
   // The FlightCtrl's latest ExternControl frame (applied while external control is active).
   void setExternControl(const mikrokopter::ExternControl& e);
   // Advances to t_s (non-decreasing) in steps of at most params.step_s. external_active: the
-  // FlightCtrl applies the ExternControl (else the pilot's sticks).
+  // FlightCtrl applies the ExternControl (mixed with the pilot's sticks as the stock firmware
+  // does, params.external_adds_to_sticks) while the pilot's RC switch is on; else the pilot's
+  // sticks alone.
   void step(double t_s, bool external_active);
 
   // What the FlightCtrl reports in its D frame now: the IMU model's attitude, rates and
@@ -79,6 +87,23 @@ class SilWorld {
   // like: +3 g on acc nick and +256 counts (0.45 rad) on the nick angle, inside the bridge's
   // 4 g / 80 deg limits (fault_imu_spike).
   void injectImuSpike(int n_samples) { spike_pending_ += n_samples > 0 ? n_samples : 0; }
+  // The camera keeps delivering its last picture (a hung USB transfer re-sent by the driver)
+  // with fresh stamps, for duration_s.
+  void freezeCamera(double duration_s) { freeze_camera_until_s_ = t_ + duration_s; }
+  // The FlightCtrl's sample stops changing (a frozen sensor board or filter): every D frame
+  // repeats the last sample, for duration_s.
+  void freezeImu(double duration_s) { freeze_imu_until_s_ = t_ + duration_s; }
+  // A dark band beside the pole's near-side edge in every frame for duration_s
+  // (drawDistractorBand, pole_renderer.h).
+  void showDistractor(double duration_s) { distractor_until_s_ = t_ + duration_s; }
+  // The RC pilot takes over: he turns the external-control switch off (the FlightCtrl then
+  // ignores ExternControl), flies the vehicle to where it was when he took it, and after
+  // duration_s turns the switch on again (the computer gets it back if it still commands).
+  void rcTakeover(double duration_s);
+  bool rcSwitchOn() const { return t_ >= rc_off_until_s_; }
+  bool cameraFrozen() const { return t_ < freeze_camera_until_s_; }
+  bool imuFrozen() const { return t_ < freeze_imu_until_s_; }
+  bool distractorShown() const { return t_ < distractor_until_s_; }
   // Draws whether the next frame is dropped, and its delivery delay [s] (0 when off).
   bool drawFrameDropped();
   double drawFrameDelayS();
@@ -131,6 +156,13 @@ class SilWorld {
   int absurd_pending_ = 0;
   int spike_pending_ = 0;
   double ground_contact_t_ = -1e9;
+  double freeze_camera_until_s_ = -1e9, freeze_imu_until_s_ = -1e9;
+  double distractor_until_s_ = -1e9, rc_off_until_s_ = -1e9;
+  cv::Mat last_image_;
+  std::array<geometry::ImageLine, 2> last_truth_;
+  bool last_visible_ = false;
+  mikrokopter::FlightCtrlSample last_sample_;
+  bool have_sample_ = false;
   SilWorldStats stats_;
 };
 

@@ -332,5 +332,27 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
   return true;
 }
 
+void drawDistractorBand(const std::array<geometry::ImageLine, 2>& edges, double v0,
+                        double offset_px, double band_px, double darker_grey, cv::Mat* image) {
+  if (image == nullptr || image->empty() || image->type() != CV_8UC1) return;
+  if (!(band_px > 0.0) || !std::isfinite(offset_px) || !std::isfinite(darker_grey)) return;
+  // The pole's near-side edge is the one further left in the image.
+  const int left = edges[0].beta <= edges[1].beta ? 0 : 1;
+  for (int v = 0; v < image->rows; ++v) {
+    const double right = edges[left].columnAt(v, v0) - offset_px;
+    const double lo = right - band_px;
+    if (!std::isfinite(right)) return;
+    std::uint8_t* o = image->ptr<std::uint8_t>(v);
+    const int u0 = std::max(0, static_cast<int>(std::floor(lo)));
+    const int u1 = std::min(image->cols - 1, static_cast<int>(std::ceil(right)));
+    for (int u = u0; u <= u1; ++u) {
+      // Area coverage of the pixel [u - 0.5, u + 0.5] by [lo, right]: anti-aliased edges.
+      const double cov = std::max(0.0, std::min(u + 0.5, right) - std::max(u - 0.5, lo));
+      if (cov > 0.0)
+        o[u] = cv::saturate_cast<std::uint8_t>(o[u] - darker_grey * std::min(1.0, cov));
+    }
+  }
+}
+
 }  // namespace sim
 }  // namespace pole_quad

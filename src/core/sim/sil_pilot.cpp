@@ -18,12 +18,21 @@ double SilPilot::hoverThrottle(double battery_v) const {
 
 void SilPilot::takeOver(double t_s) {
   active_from_s_ = t_s + p_.reaction_time_s;
-  roll_rad_ = pitch_rad_ = throttle_offset_ = 0.0;
+  roll_rad_ = pitch_rad_ = 0.0;
+  // The throttle stays where his hand rested while the computer flew (handsOff).
+}
+
+StickCommand SilPilot::handsOff(const PlantState& s) {
+  roll_rad_ = pitch_rad_ = 0.0;
+  throttle_offset_ = p_.extern_throttle_margin;
+  sticks_.roll_stick = sticks_.pitch_stick = 0.0;
+  sticks_.thrust = std::max(0.0, std::min(1.0, hoverThrottle(s.battery_v) + throttle_offset_));
+  return sticks_;
 }
 
 StickCommand SilPilot::step(double t_s, double dt_s, const PlantState& s, double stick_per_rad) {
   const double hover = hoverThrottle(s.battery_v);
-  double roll = 0.0, pitch = 0.0, offset = 0.0;
+  double roll = roll_rad_, pitch = pitch_rad_, offset = throttle_offset_;
   if (t_s >= active_from_s_) {
     const Eigen::Vector3d e = target_ - s.position_m;
     const Eigen::Vector3d a =

@@ -35,8 +35,10 @@ SilWorld::SilWorld(const SilWorldParams& params, std::uint32_t seed)
 void SilWorld::reset(const Eigen::Vector3d& position_m, double t_s) {
   plant_.reset(position_m, t_s);
   t_ = t_s;
+  pilot_ = SilPilot(p_.pilot, p_.plant);
   pilot_.setTarget(position_m);
   pilot_.takeOver(t_s);
+  rc_off_until_s_ = -1e9;
   external_active_ = false;
   applied_ = StickCommand();
   applied_.thrust = pilot_.step(t_s, p_.step_s, plant_.state(), plant_.stickPerRadian()).thrust;
@@ -49,6 +51,12 @@ void SilWorld::reset(const Eigen::Vector3d& position_m, double t_s) {
                         : Eigen::Vector3d::Zero();
   next_sonar_s_ = t_s;
   sonar_raw_m_ = 0.0;
+}
+
+void SilWorld::rcTakeover(double duration_s) {
+  rc_off_until_s_ = t_ + std::max(0.0, duration_s);
+  pilot_.setTarget(plant_.state().position_m);
+  ++stats_.rc_takeovers;
 }
 
 void SilWorld::setExternControl(const mk::ExternControl& e) { extern_ = e; }
@@ -66,6 +74,7 @@ StickCommand SilWorld::externSticks() const {
 
 void SilWorld::step(double t_s, bool external_active) {
   if (!std::isfinite(t_s)) return;
+  external_active = external_active && rcSwitchOn();
   if (external_active_ && !external_active) {
     ++stats_.hand_backs;
     pilot_.takeOver(t_);
@@ -79,8 +88,21 @@ void SilWorld::step(double t_s, bool external_active) {
   const long n = std::max(1L, static_cast<long>(std::ceil(span / h - 1e-9)));
   const double dt = span / n;
   for (long i = 0; i < n; ++i) {
-    const StickCommand pilot = pilot_.step(t_, dt, plant_.state(), plant_.stickPerRadian());
-    StickCommand cmd = external_active_ ? externSticks() : pilot;
+    const StickCommand pilot = external_active_
+                                   ? pilot_.handsOff(plant_.state())
+                                   : pilot_.step(t_, dt, plant_.state(), plant_.stickPerRadian());
+    StickCommand cmd = pilot;
+    if (external_active_) {
+      const StickCommand ext = externSticks();
+      cmd = ext;
+      if (p_.external_adds_to_sticks) {
+        // fc.c: StickNick += ExternControl.Nick * Stick_P (likewise roll); StickGas =
+        // min(ExternControl.Gas, StickGas).
+        cmd.roll_stick = pilot.roll_stick + ext.roll_stick;
+        cmd.pitch_stick = pilot.pitch_stick + ext.pitch_stick;
+        cmd.thrust = std::min(ext.thrust, pilot.thrust);
+      }
+    }
     if (!std::isfinite(cmd.roll_stick) || !std::isfinite(cmd.pitch_stick) ||
         !std::isfinite(cmd.thrust)) {
       ++stats_.non_finite_inputs;
@@ -111,6 +133,11 @@ void SilWorld::step(double t_s, bool external_active) {
 }
 
 mk::FlightCtrlSample SilWorld::flightCtrlSample() {
+  if (imuFrozen() && have_sample_) {
+    ++stats_.samples;
+    ++stats_.imu_frozen_samples;
+    return last_sample_;
+  }
   PlantState averaged = plant_.state();
   if (accel_time_s_ > 0.0) averaged.accel_mps2 = accel_integral_ / accel_time_s_;
   accel_integral_.setZero();
@@ -165,6 +192,8 @@ mk::FlightCtrlSample SilWorld::flightCtrlSample() {
     s.acc_x_mps2 += 3.0 * 9.80665;
     s.pitch_rad += 256 * 0.00174532925;
   }
+  last_sample_ = s;
+  have_sample_ = true;
   return s;
 }
 
@@ -175,6 +204,14 @@ SilImage SilWorld::renderImage() {
   const PlantState& s = plant_.state();
   const geometry::CameraPose pose = PoleRenderer::cameraPoseFromVehicle(
       s.position_m.x(), s.position_m.y(), s.position_m.z(), s.roll_rad, s.pitch_rad, s.yaw_rad);
+  if (cameraFrozen() && !last_image_.empty()) {
+    out.frozen = true;
+    ++stats_.images_frozen;
+    out.image = last_image_.clone();
+    out.truth = last_truth_;
+    out.pole_visible = last_visible_;
+    return out;
+  }
   if (cameraBlanked()) {
     out.blanked = true;
     ++stats_.images_blanked;
@@ -198,6 +235,16 @@ SilImage SilWorld::renderImage() {
   out.image = f.image;
   out.truth = f.truth;
   out.pole_visible = f.pole_in_view;
+  if (distractorShown() && f.pole_in_view) {
+    out.distractor = true;
+    ++stats_.images_distracted;
+    // 6 px outside the edge, 10 px wide, 70 grey levels darker: a cable or a bracket beside
+    // the pole, well inside the tracker's search band.
+    drawDistractorBand(f.truth, p_.camera.v0, 6.0, 10.0, 70.0, &out.image);
+  }
+  last_image_ = out.image.clone();
+  last_truth_ = out.truth;
+  last_visible_ = out.pole_visible;
   return out;
 }
 
