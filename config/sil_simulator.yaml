@@ -17,15 +17,22 @@ start_height_m: 1.0
 diagnostic_period: 0.5      # [s]
 
 # The simulated FlightCtrl firmware.
-extern_timeout_s: 0.5       # [s] no ExternControl for this long -> back to the RC pilot. The
-                            # stock model's 5 s (simulated_flight_ctrl_params.h) would hold the
-                            # last attitude for the whole of a 2 s cable loss; see docs/safety.md.
+# The stock firmware (simulated_flight_ctrl_params.h cites fc.c and uart.c): 255 x 20 ms =
+# 5.1 s without ANY frame from the computer (debug requests included) -> back to the RC pilot;
+# ExternControl is added to the pilot's sticks, gas = min(external, stick throttle). The short
+# watchdog the SIL used before (0.5 s without 'b'): extern_timeout_s 0.5,
+# extern_timeout_any_frame false (launch/sim.launch args fc_timeout_s, fc_timeout_any_frame).
+extern_timeout_s: 5.1           # [s]
+extern_timeout_any_frame: true  # every decoded frame resets the watchdog
+external_adds_to_sticks: true   # false: ExternControl replaces the sticks
 debug_subscription_s: 4.0   # [s] the D stream stops without a renewed 'd'
 
 # Vehicle and camera (plant_params.h, pole_renderer_params.h defaults where not given).
 plant: {accel_noise_density: 0.05, gust_sigma_mps2: 0.0}   # [m/s^2/sqrt(Hz)], [m/s^2]
 render: {noise_sigma_grey: 3.0}
-pilot: {reaction_time_s: 0.3}   # [s] the RC pilot's delay after a hand-back
+# [s] the RC pilot's delay after a hand-back; [-] his throttle stick above hover while the
+# computer flies (its climb headroom, and what the vehicle gets at a hand-back until he reacts).
+pilot: {reaction_time_s: 0.3, extern_throttle_margin: 0.1}
 
 # Vicon (vicon_bridge convention: /vicon/<subject>/<segment>, frame vicon_world).
 vicon:

@@ -20,6 +20,14 @@
   <arg name="camera_rate" default="100.0"/>
   <arg name="seed" default="1"/>
   <arg name="tracker_backend" default="ransac"/>
+  <!-- The simulated FlightCtrl's watchdog (config/sil_simulator.yaml: the stock 5.1 s, any
+       frame resets it); 0.5 and false give the short 'b'-only watchdog. -->
+  <arg name="fc_timeout_s" default="5.1"/>
+  <arg name="fc_timeout_any_frame" default="true"/>
+  <!-- The pole's TRUE diameter in the simulator; the onboard stack keeps its configured 0.15 m
+       (config/pole_tracker.yaml, horizontal_ekf.yaml): a different value here is the fault
+       "wrong configured diameter". -->
+  <arg name="true_pole_diameter" default="0.15"/>
 
   <node pkg="pole_quad" type="sil_simulator" name="sil_simulator" output="screen" required="true">
     <rosparam file="$(find pole_quad)/config/mikrokopter.yaml" command="load"/>
@@ -30,6 +38,9 @@
     <param name="start_height_m" value="$(arg start_height)"/>
     <param name="camera_rate_hz" value="$(arg camera_rate)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="extern_timeout_s" value="$(arg fc_timeout_s)"/>
+    <param name="extern_timeout_any_frame" value="$(arg fc_timeout_any_frame)"/>
+    <param name="pole_diameter_m" value="$(arg true_pole_diameter)"/>
   </node>
 
   <include file="$(find pole_quad)/launch/onboard.launch">

@@ -13,7 +13,8 @@
 //   pub /diagnostics; sub ~inject_fault (std_msgs/String, one command per message):
 //     blank_camera S | occlude S | drop_frames FRACTION | delay_frames MAX_S |
 //     corrupt_serial FRACTION | disconnect S | imu_absurd N | garbage N | bad_crc N |
-//     truncated N | hang S | imu_spike N      (fractions and delays 0 = off)
+//     truncated N | hang S | imu_spike N | freeze_camera S | freeze_imu S |
+//     distractor_edge S | rc_takeover S      (fractions and delays 0 = off)
 #include <camera_info_manager/camera_info_manager.h>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -132,6 +133,8 @@ class SilSimulator {
                wp.plant.accel_noise_density);
     pnh_.param("plant/gust_sigma_mps2", wp.plant.gust_sigma_mps2, wp.plant.gust_sigma_mps2);
     pnh_.param("pilot/reaction_time_s", wp.pilot.reaction_time_s, wp.pilot.reaction_time_s);
+    pnh_.param("pilot/extern_throttle_margin", wp.pilot.extern_throttle_margin,
+               wp.pilot.extern_throttle_margin);
 
     // Vicon.
     sim::ViconParams& v = wp.vicon;
@@ -161,15 +164,24 @@ class SilSimulator {
     pnh_.param("baud", fp.baud, fp.baud);
     pnh_.param("extern_timeout_s", fp.extern_timeout_s, fp.extern_timeout_s);
     pnh_.param("debug_subscription_s", fp.debug_subscription_s, fp.debug_subscription_s);
+    pnh_.param("extern_timeout_any_frame", fp.extern_timeout_any_frame,
+               fp.extern_timeout_any_frame);
+    pnh_.param("external_adds_to_sticks", fp.external_adds_to_sticks, fp.external_adds_to_sticks);
+    wp.external_adds_to_sticks = fp.external_adds_to_sticks;
+    if (!(fp.extern_timeout_s > 0.0)) {
+      ROS_FATAL("sil_simulator: ~extern_timeout_s = %g, must be > 0", fp.extern_timeout_s);
+      return false;
+    }
     fp.seed = static_cast<uint64_t>(seed);
     fp.analog = pole_quad::mikrokopter_ros::loadAnalogMap(pnh_);
     wp.command = pole_quad::mikrokopter_ros::loadCommandScaling(pnh_);
 
     world_ = std::make_unique<sim::SilWorld>(wp, static_cast<std::uint32_t>(seed));
     fc_ = std::make_unique<sim::SimulatedFlightCtrl>(fp);
-    fc_->setCommandHandler([this](const mk::ExternControl& e, double) {
+    fc_->setCommandHandler([this](const mk::ExternControl& e, double t) {
       world_->setExternControl(e);
       ++commands_;
+      if (e.valid()) last_command_t_ = t;
     });
     fc_->setSampleSource([this](double) { return world_->flightCtrlSample(); });
     std::string link_path;
@@ -242,7 +254,14 @@ class SilSimulator {
         }
         const std::size_t n = pty_->read(rx.data(), rx.size());
         if (n > 0) fc_->receive(rx.data(), n, t);
+        // The firmware reads the pilot's external-control switch from the RC receiver.
+        fc_->setRcSwitch(world_->rcSwitchOn());
+        const std::uint64_t hand_backs = world_->stats().hand_backs;
         world_->step(t, fc_->externalActive());
+        if (world_->stats().hand_backs != hand_backs) {
+          last_hand_back_t_ = t;
+          hand_back_latency_s_ = last_command_t_ >= 0.0 ? t - last_command_t_ : -1.0;
+        }
         tx.clear();
         fc_->step(t, tx);
         pty_->write(tx);
@@ -384,6 +403,18 @@ class SilSimulator {
       case sim::FaultKind::kHang:
         fc_->hang(t_ + value);
         break;
+      case sim::FaultKind::kFreezeCamera:
+        world_->freezeCamera(value);
+        break;
+      case sim::FaultKind::kFreezeImu:
+        world_->freezeImu(value);
+        break;
+      case sim::FaultKind::kDistractor:
+        world_->showDistractor(value);
+        break;
+      case sim::FaultKind::kRcTakeover:
+        world_->rcTakeover(value);
+        break;
     }
     ++faults_injected_;
     last_fault_ = msg->data;
@@ -408,6 +439,18 @@ class SilSimulator {
     st.add("commands_received", f.commands_received);
     st.add("external_control_active", fc_->externalActive());
     st.add("hand_backs_to_pilot", w.hand_backs);
+    // The firmware's own state, for tests that assert what the FlightCtrl did, not only what
+    // the stack believed.
+    st.add("fc_rc_switch", fc_->rcSwitch());
+    st.add("fc_watchdog_age_s", fc_->watchdogAgeS(t_));
+    st.add("fc_extern_timeout_s", fc_->params().extern_timeout_s);
+    st.add("fc_last_command_t_s", last_command_t_);
+    st.add("fc_last_hand_back_t_s", last_hand_back_t_);
+    st.add("fc_hand_back_after_last_command_s", hand_back_latency_s_);
+    st.add("rc_takeovers", w.rc_takeovers);
+    st.add("images_frozen", w.images_frozen);
+    st.add("images_distracted", w.images_distracted);
+    st.add("imu_frozen_samples", w.imu_frozen_samples);
     st.add("serial_link", pty_->isOpen() ? (pty_->peerSeen() ? "open, bridge talking"
                                                              : "open, "
                                                                "silent")
@@ -441,6 +484,10 @@ class SilSimulator {
     if (!pty_->isOpen()) active += "disconnect ";
     if (world_->absurdImuPending() > 0) active += "imu_absurd ";
     if (world_->imuSpikePending() > 0) active += "imu_spike ";
+    if (world_->cameraFrozen()) active += "freeze_camera ";
+    if (world_->imuFrozen()) active += "freeze_imu ";
+    if (world_->distractorShown()) active += "distractor_edge ";
+    if (!world_->rcSwitchOn()) active += "rc_takeover ";
     st.add("faults_active", active.empty() ? "none" : active);
     st.add("ground_contacts", w.ground_contacts);
     if (world_->onGround()) {
@@ -474,6 +521,9 @@ class SilSimulator {
   std::string frame_id_, vicon_child_, last_fault_;
   double tick_s_ = 0.001, camera_rate_hz_ = 100.0, truth_rate_hz_ = 100.0;
   double t_ = 0.0, reopen_at_s_ = -1.0, last_fault_t_ = 0.0, diag_t_ = 0.0;
+  // Simulator seconds of the last valid ExternControl and of the last hand-back (-1 = none).
+  double last_command_t_ = -1.0, last_hand_back_t_ = -1.0;
+  double hand_back_latency_s_ = -1.0;  // the last hand-back minus the valid command before it
   Clock::time_point start_;
   ros::Time ros_start_;
   uint64_t commands_ = 0, late_ticks_ = 0, images_published_ = 0, vicon_published_ = 0;

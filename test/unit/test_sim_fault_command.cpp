@@ -41,6 +41,30 @@ TEST(FaultCommand, ParsesEveryKindWithItsValue) {
   EXPECT_STREQ(faultKindName(FaultKind::kHang), "hang");
 }
 
+TEST(FaultCommand, ParsesTheStaleSensorDistractorAndTakeoverFaults) {
+  const struct {
+    const char* text;
+    FaultKind kind;
+    const char* name;
+  } cases[] = {
+      {"freeze_camera 0.5", FaultKind::kFreezeCamera, "freeze_camera"},
+      {"freeze_imu 0.5", FaultKind::kFreezeImu, "freeze_imu"},
+      {"distractor_edge 0.5", FaultKind::kDistractor, "distractor_edge"},
+      {"rc_takeover 0.5", FaultKind::kRcTakeover, "rc_takeover"},
+  };
+  for (const auto& c : cases) {
+    const FaultParse p = parseFaultCommand(c.text);
+    ASSERT_TRUE(p.ok) << c.text << ": " << p.error;
+    EXPECT_EQ(p.command.kind, c.kind) << c.text;
+    EXPECT_DOUBLE_EQ(p.command.value, 0.5) << c.text;
+    EXPECT_EQ(p.command.count, 0) << c.text;
+    EXPECT_STREQ(faultKindName(c.kind), c.name);
+  }
+  // Durations take any non-negative number (not capped at 1 like the fractions).
+  EXPECT_TRUE(parseFaultCommand("rc_takeover 30").ok);
+  EXPECT_FALSE(parseFaultCommand("freeze_imu -0.1").ok);
+}
+
 TEST(FaultCommand, MalformedCommandsAreRefusedWithTheGrammar) {
   const std::string grammar = "' refused: want '<name> <non-negative number>'";
   // Bad inputs: no number, a word for the number, nothing, a negative value, NaN and infinity.

@@ -18,6 +18,10 @@ enum class FaultKind : std::uint8_t {
   kDisconnect,     // disconnect S: close the serial link for S seconds
   kImuAbsurd,      // imu_absurd N: the next N samples absurd
   kImuSpike,       // imu_spike N: the next N samples with a spike
+  kFreezeCamera,   // freeze_camera S: the last picture again, freshly stamped, for S seconds
+  kFreezeImu,      // freeze_imu S: the FlightCtrl repeats its last sample for S seconds
+  kDistractor,     // distractor_edge S: a dark band beside the pole's near edge, S seconds
+  kRcTakeover,     // rc_takeover S: the pilot's switch off (he flies) for S seconds
   kGarbage,        // garbage N: N random bytes on the link
   kBadCrc,         // bad_crc N: the next N frames with a wrong checksum
   kTruncated,      // truncated N: the next N frames cut short
