@@ -9,7 +9,16 @@
 //     ~recover_within_s of the fault's end (after a hand-back, which is latched, and for
 //     kill_manager, whose respawned stack starts idle, after enabling again);
 //   - the onboard diagnostics name what happened: the counter ~diag_key of the status whose
-//     name contains ~diag_status grows (e.g. the bridge's rejected_bad_crc).
+//     name contains ~diag_status grows (e.g. the bridge's rejected_bad_crc);
+//   - the simulated FlightCtrl's own state agrees: with ~must_stay_servoing it never handed
+//     back (hand_backs_to_pilot unchanged) and applies ExternControl at the end; a fault that
+//     made the controller hand back made the FlightCtrl hand back too; after recovery the
+//     FlightCtrl applies ExternControl again; a hand-back comes at most its watchdog
+//     (fc_extern_timeout_s) after the last ExternControl that asked for control.
+// Faults that are not simulator commands: "kill_manager" (SIGKILL /onboard_manager),
+// "kill_node NAME" (SIGKILL that node; roslaunch respawns it), "stall_manager S" (SIGSTOP
+// /onboard_manager, SIGCONT S seconds later), "set_gain NAME VALUE" (pole_controller's
+// dynamic_reconfigure; ~clear may be another set_gain).
 // Parameters: ~fault, ~clear (command that ends the fault, sent ~fault_duration_s after it),
 // ~fault_duration_s, ~must_stay_servoing, ~recover_within_s, ~diag_status, ~diag_key,
 // ~safety_radius_m, ~max_rms_m (bound on the x, y, z RMS during the fault, when staying).
@@ -17,6 +26,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 
 #include <ros/master.h>
 #include <ros/network.h>
@@ -70,6 +80,19 @@ int nodePid(const std::string& node) {
   return static_cast<int>(res[2]);
 }
 
+// "set_gain NAME VALUE" through pole_controller's dynamic_reconfigure; false if not that form
+// or the call failed.
+bool setGain(const std::string& cmd) {
+  std::istringstream in(cmd);
+  std::string verb, name;
+  double value = 0.0;
+  if (!(in >> verb >> name >> value) || verb != "set_gain") return false;
+  return ros_test::setParameter("pole_controller", name, value);
+}
+bool startsWith(const std::string& s, const std::string& p) {
+  return s.compare(0, p.size(), p) == 0;
+}
+
 bool atStandoff(sil_test::SilHarness& h, double tol) {
   const sil_test::TruthSample s = h.latestTruth();
   return std::abs(s.x - kStandoffM) < tol && std::abs(s.y) < tol && std::abs(s.z - kHeightM) < tol;
@@ -92,30 +115,56 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
         << "no diagnostics key '" << f.diag_key << "' in a status named '" << f.diag_status << "'";
   }
   const long before = counter(h, f);
+  ASSERT_TRUE(h.fcExternal()) << "the FlightCtrl is not applying ExternControl before the fault";
+  const long hand_backs_before = h.handBacksToPilot();
+  ASSERT_GE(hand_backs_before, 0);
+  const double fc_timeout_s = std::atof(h.diag("sil_simulator", "fc_extern_timeout_s").c_str());
+  ASSERT_GT(fc_timeout_s, 0.0) << "no fc_extern_timeout_s in sil_simulator's diagnostics";
 
   const double t_fault = h.now();
-  if (f.fault == "kill_manager") {
+  const bool kill = f.fault == "kill_manager" || startsWith(f.fault, "kill_node ");
+  if (kill) {
     // SIGKILL: no clean shutdown, the way a crash looks. roslaunch respawns the manager and
     // the loaders (launch/onboard.launch). The process is THIS test's manager, found through
     // this test's master (a pkill by name would also hit a parallel run's manager, and its own
     // shell, whose command line holds the pattern).
+    const std::string node = f.fault == "kill_manager" ? "/onboard_manager" : f.fault.substr(10);
+    const int pid = nodePid(node);
+    ASSERT_GT(pid, 1) << "no pid for " << node << " from the master";
+    ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  } else if (startsWith(f.fault, "stall_manager ")) {
+    // The whole manager (estimators, controller, and the bridge while it lives there) frozen
+    // and thawed, the way a scheduler or a swap storm stalls it.
+    const double stall_s = std::atof(f.fault.substr(14).c_str());
     const int pid = nodePid("/onboard_manager");
     ASSERT_GT(pid, 1) << "no pid for /onboard_manager from the master";
-    ASSERT_EQ(::kill(pid, SIGKILL), 0);
+    ASSERT_EQ(::kill(pid, SIGSTOP), 0);
+    ros::WallDuration(stall_s).sleep();
+    ASSERT_EQ(::kill(pid, SIGCONT), 0);
+  } else if (startsWith(f.fault, "set_gain ")) {
+    ASSERT_TRUE(setGain(f.fault)) << "dynamic_reconfigure refused '" << f.fault << "'";
   } else {
     h.inject(f.fault);
   }
   if (f.duration_s > 0.0) h.sleep(f.duration_s);
-  if (!f.clear.empty()) h.inject(f.clear);
+  if (startsWith(f.clear, "set_gain ")) {
+    EXPECT_TRUE(setGain(f.clear)) << "dynamic_reconfigure refused '" << f.clear << "'";
+  } else if (!f.clear.empty()) {
+    h.inject(f.clear);
+  }
   const double t_cleared = h.now();
 
-  if (f.fault == "kill_manager") {
+  if (kill) {
     // The FlightCtrl's own timeout hands back to the pilot while the stack is dead; the
     // respawned controller publishes its (latched) mode idle; then the tracker tracks again.
     // In this order: the harness's mode and tracking state are the dead stack's until the
     // respawned nodelets publish.
-    EXPECT_TRUE(h.waitFor(
-        [&] { return h.diag("sil_simulator", "external_control_active") == "False"; }, 5.0))
+    // At most the FlightCtrl's watchdog after the last frame (the stock 5.1 s when nothing
+    // talks to it any more; sooner when a bridge that survives releases it), plus a
+    // diagnostics period.
+    EXPECT_TRUE(
+        h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "False"; },
+                  fc_timeout_s + 1.5))
         << "the FlightCtrl must hand back to the pilot while the stack is dead";
     const double t_handed_back = h.now() - t_fault;
     ASSERT_TRUE(h.waitFor([&] { return h.mode() == "idle"; }, 30.0))
@@ -139,12 +188,22 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
       std::printf("fault '%s': handed back, still so 2 s after the fault ended: re-enabling\n",
                   f.fault.c_str());
       ASSERT_TRUE(h.enable());
+    } else if (!h.waitFor([&] { return h.fcExternal(); }, 2.5)) {
+      // The FlightCtrl handed back though the controller did not (e.g. the pilot's takeover,
+      // and a bridge that latches any hand-back until it is enabled again).
+      std::printf(
+          "fault '%s': the FlightCtrl is still with the pilot 2.5 s after the fault "
+          "ended: re-enabling\n",
+          f.fault.c_str());
+      ASSERT_TRUE(h.enable());
     }
   }
-  // Recovered: the controller servoing the vehicle at the stand-off (the pilot's hover can be
-  // there too while the controller is still idle).
+  // Recovered: the controller servoing the vehicle at the stand-off with the FlightCtrl
+  // applying its commands (the pilot's hover can be there too while the controller is still
+  // idle, or while the FlightCtrl ignores it).
   const bool recovered =
-      h.waitFor([&] { return h.mode() == "servoing" && atStandoff(h, 0.06); }, f.recover_within_s);
+      h.waitFor([&] { return h.mode() == "servoing" && h.fcExternal() && atStandoff(h, 0.06); },
+                f.recover_within_s);
   const double t_end = h.now();
   const sil_test::SilHarness::Score s = h.score(t_fault, t_end);
   // Diagnostics arrive about once a second: the count may show up to a period after the
@@ -172,6 +231,29 @@ TEST(FaultInjection, VehicleStaysClearAndRecoversAndDiagnosticsNameTheFault) {
   if (f.must_stay_servoing) {
     EXPECT_FALSE(left_servoing) << "the fault should have been absorbed; modes: " << modes_seen;
     EXPECT_LT(std::max({s.rms_x, s.rms_y, s.rms_z}), f.max_rms_m);
+  }
+  // The FlightCtrl's own state.
+  const long hand_backs_after = h.handBacksAtEnd();
+  const double latency =
+      std::atof(h.diag("sil_simulator", "fc_hand_back_after_last_command_s").c_str());
+  std::printf(
+      "FlightCtrl: hand-backs %ld -> %ld, external %s, last hand-back %.3f s after the "
+      "last command before it (watchdog %.2f s)\n",
+      hand_backs_before, hand_backs_after, h.fcExternal() ? "yes" : "no", latency, fc_timeout_s);
+  EXPECT_TRUE(h.fcExternal()) << "the FlightCtrl is not applying the stack's commands at the end";
+  if (f.must_stay_servoing) {
+    EXPECT_EQ(hand_backs_after, hand_backs_before) << "the FlightCtrl handed back to the pilot";
+  }
+  if (left_servoing && modes_seen.find("handed_back") != std::string::npos) {
+    EXPECT_GT(hand_backs_after, hand_backs_before)
+        << "the controller handed back but the FlightCtrl never gave the pilot the vehicle";
+  }
+  if (hand_backs_after > hand_backs_before) {
+    // No firmware holds a command longer than its watchdog (20 ms ticks, 0.1 s for the loop).
+    EXPECT_LE(latency, fc_timeout_s + 0.1);
+  }
+  if (kill) {
+    EXPECT_GT(hand_backs_after, hand_backs_before);
   }
   if (!f.diag_key.empty()) {
     EXPECT_GT(after, before) << "diagnostics '" << f.diag_status << "/" << f.diag_key

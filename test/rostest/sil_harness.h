@@ -225,6 +225,22 @@ class SilHarness {
   }
   double minDistance(double t0, double t1) { return score(t0, t1).min_distance; }
 
+  // The simulated FlightCtrl's external -> pilot transitions since the simulator started (its
+  // own count, whatever the stack believed); -1 before its diagnostics arrive.
+  long handBacksToPilot() {
+    const std::string v = diag("sil_simulator", "hand_backs_to_pilot");
+    return v.empty() ? -1 : std::atol(v.c_str());
+  }
+  // Whether the FlightCtrl applies ExternControl now (its diagnostics, ~0.5 s old at most).
+  bool fcExternal() { return diag("sil_simulator", "external_control_active") == "True"; }
+  // For the tests that expect no hand-back at all: waits one diagnostics period longer than
+  // the simulator's (0.5 s) so that a hand-back just before the end is counted, then returns
+  // the count (0 when there was none).
+  long handBacksAtEnd() {
+    sleep(1.2);
+    return handBacksToPilot();
+  }
+
   // The latest value of a key in the diagnostics status whose name contains status_part
   // ("" if not seen yet).
   std::string diag(const std::string& status_part, const std::string& key) {

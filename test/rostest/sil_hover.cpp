@@ -46,6 +46,9 @@ TEST(SilHover, ServoHoldsTheStandoffFor20Seconds) {
       EXPECT_EQ(m.mode, "servoing") << "at " << m.t;
     }
   }
+  // The FlightCtrl's own view: it applied ExternControl to the end and never handed back.
+  EXPECT_TRUE(h.fcExternal());
+  EXPECT_EQ(h.handBacksAtEnd(), 0) << "the FlightCtrl handed back to the pilot";
 }
 
 int main(int argc, char** argv) {

@@ -43,6 +43,9 @@ TEST(SilLostVision, BlankCameraHoldsLevelThenRecovers) {
   EXPECT_GT(t_back - t_fault, 0.9);  // not before the blank ends
   EXPECT_LT(t_back - t_fault, 3.0);
   EXPECT_FALSE(handed_back);
+  // Holding level is not a hand-back: the FlightCtrl kept applying ExternControl.
+  EXPECT_TRUE(h.fcExternal());
+  EXPECT_EQ(h.handBacksAtEnd(), 0) << "the FlightCtrl handed back to the pilot";
   EXPECT_EQ(h.mode(), "servoing");
   EXPECT_GT(s.min_distance, kSafetyRadiusM);
   EXPECT_GT(s.min_distance, kStandoffM * -1.0 - 0.3);
