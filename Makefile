@@ -34,7 +34,7 @@ CATKIN_MAKE := cd $(WS_ABS) && catkin_make -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DPY
 DEVEL := source $(WS_ABS)/devel/setup.bash
 SIM := $(WS_ABS)/devel/lib/pole_quad/pole_quad_sim
 
-.PHONY: all deps workspace build test bench demo lint format clean sanitize
+.PHONY: all deps workspace build test bench demo lint format clean sanitize fault_campaign
 
 all: build
 
@@ -64,6 +64,15 @@ bench: build
 	$(CATKIN_MAKE) -j$(JOBS) bench
 	@for b in $(WS_ABS)/devel/lib/pole_quad/bench_*; do \
 	  echo "=== $$(basename $$b)"; $$b --benchmark_min_time=0.2 || exit 1; done
+
+# Every fault of scripts/fault_campaign injected during each phase of the demo mission, SEEDS
+# seeds each (about a minute per run: 12 faults x 4 phases x 30 seeds is a day); runs.csv and
+# table.md in fault_campaign_output/. Resumes: runs already in runs.csv are not flown again.
+# FAULTS=a,b and PHASES=servo_in,hold narrow it. Not part of make test.
+SEEDS ?= 30
+fault_campaign: build
+	$(DEVEL) && /usr/bin/python3 $(ROOT)/scripts/fault_campaign $(WS_ABS) $(ROOT)/fault_campaign_output \
+	  --seeds $(SEEDS) $(if $(FAULTS),--faults $(FAULTS)) $(if $(PHASES),--phases $(PHASES))
 
 # The main job: the demo mission in the software-in-the-loop simulator through the real
 # nodelets (launch/demo.launch: servo in from 2 m to 1.2 m, side-step, climb, hand back),
