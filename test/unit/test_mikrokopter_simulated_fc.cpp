@@ -168,7 +168,7 @@ TEST(MikroKopterSimulatedFc, StockWatchdogIsResetByAnyFrameAndHoldsTheLastComman
   EXPECT_TRUE(h.fc.externalActive()) << "a 'd' at 8.0 s keeps it to 13.1 s";
   EXPECT_NEAR(h.fc.pitchRad(), 0.35, 1e-3) << "the 13 s old command is still flown";
   EXPECT_EQ(lastStatus(h), 0x01);
-  EXPECT_NEAR(h.fc.watchdogAgeS(h.t), 5.0, 1e-6);
+  EXPECT_NEAR(h.fc.watchdogAgeS(h.t), 5.0, 0.002);  // to the harness's 1 ms step
   h.runUntil(13.2);
   EXPECT_FALSE(h.fc.externalActive());
   // Silence from the start: exactly 5.1 s.

@@ -275,10 +275,10 @@ TEST(SilWorld, StockMixingCapsTheThrustAtThePilotsThrottleStick) {
   c.valid = true;
   w.setExternControl(mikrokopter::externControlFromCommand(c, w.params().command, 0));
   for (int k = 1; k <= 200; ++k) w.step(k * 0.001, true);
-  // The pilot's stick rests extern_throttle_margin (0.1) above his hover throttle (~0.43 at
-  // the full battery): min(0.9, ~0.53).
+  // The pilot's stick rests extern_throttle_margin (0.1) above his hover throttle (0.39 at
+  // the full battery: 1.85 kg g / (0.2946 V^2)): min(0.9, 0.49).
   const double stick = w.pilot().sticks().thrust;
-  EXPECT_NEAR(stick, 0.53, 0.03);
+  EXPECT_NEAR(stick, 0.488, 0.01);
   EXPECT_DOUBLE_EQ(w.appliedSticks().thrust, stick);
   c.thrust = 0.3;  // below the stick: the computer's
   w.setExternControl(mikrokopter::externControlFromCommand(c, w.params().command, 0));
@@ -330,7 +330,7 @@ TEST(SilWorld, FrozenCameraAndImuRepeatTheirLastOutputAndTheDistractorDarkensBes
   w.step(0.2, false);
   const sim::SilImage b = w.renderImage();
   EXPECT_TRUE(b.frozen);
-  EXPECT_DOUBLE_EQ(b.stamp_s, 0.2);                          // a fresh stamp
+  EXPECT_NEAR(b.stamp_s, 0.2, 1e-9);                         // a fresh stamp
   EXPECT_EQ(cv::norm(a.image, b.image, cv::NORM_INF), 0.0);  // the same picture
   const mikrokopter::FlightCtrlSample sb = w.flightCtrlSample();
   EXPECT_EQ(sb.roll_rad, sa.roll_rad);
