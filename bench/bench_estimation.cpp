@@ -14,7 +14,7 @@ namespace {
 HorizontalEkf filter() {
   HorizontalEkf ekf;
   HorizontalEkf::State x0;
-  x0 << -1.2, 0.02, 0, 0, 0.01, -0.01;
+  x0 << -1.2, 0.02, 0, 0, 0.01, -0.01, 0, 0;
   ekf.initialize(0.0, x0, HorizontalEkf::Covariance::Identity() * 1e-4);
   return ekf;
 }

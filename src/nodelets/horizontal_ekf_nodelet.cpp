@@ -136,8 +136,7 @@ class HorizontalEkfNodelet
     pose.velocity_cov(2, 2) = 1e6;
     pose.attitude_var << P(4, 4), P(5, 5), cycle_params_.use_imu_yaw ? 0.01 : 1e6;
     const nav_msgs::OdometryConstPtr o =
-        output_.publish(stamp, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"}, x, P,
-                        ekf.lineCounters(), pose);
+        output_.publish(stamp, est::HorizontalEkf::stateNames(), x, P, ekf.lineCounters(), pose);
     if (tf_broadcaster_) {
       geometry_msgs::TransformStamped tf;
       tf.header = o->header;

@@ -53,12 +53,13 @@ namespace detail {
 template <int N>
 bool fillState(const FilterState& m, Eigen::Matrix<double, N, 1>* x,
                Eigen::Matrix<double, N, N>* P) {
-  if (m.state.size() != static_cast<std::size_t>(N) ||
-      m.covariance.size() != static_cast<std::size_t>(N * N))
-    return false;
+  // A filter with more states than the N read (the horizontal EKF's b after its six) gives
+  // its first N and their block of the covariance.
+  const std::size_t n = m.state.size();
+  if (n < static_cast<std::size_t>(N) || m.covariance.size() != n * n) return false;
   for (int i = 0; i < N; ++i) {
     (*x)[i] = m.state[i];
-    for (int j = 0; j < N; ++j) (*P)(i, j) = m.covariance[N * i + j];
+    for (int j = 0; j < N; ++j) (*P)(i, j) = m.covariance[n * i + j];
   }
   return true;
 }

@@ -41,6 +41,7 @@ namespace po = boost::program_options;
 namespace ev = pole_quad::evaluation;
 namespace fs = boost::filesystem;
 namespace tools = pole_quad::tools;
+using Ekf = pole_quad::estimation::HorizontalEkf;
 using pole_quad::tools::bareTopic;
 
 namespace {
@@ -161,9 +162,9 @@ int main(int argc, char** argv) {
   // Outputs are written at the record time of the message that produced them.
   ros::Time now;
   replayer->on_horizontal = [&](const ev::ReplayHorizontal& h) {
-    bag_out.write("/estimation/horizontal", now,
-                  filterState<6>(h.t, {"x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad"},
-                                 h.x, h.P, h.updates, h.rejections));
+    bag_out.write(
+        "/estimation/horizontal", now,
+        filterState<Ekf::kStateSize>(h.t, Ekf::stateNames(), h.x, h.P, h.updates, h.rejections));
   };
   replayer->on_altitude = [&](const ev::ReplayAltitude& a) {
     bag_out.write("/estimation/altitude", now,
@@ -240,14 +241,24 @@ int main(int argc, char** argv) {
         const pole_quad::FilterState::ConstPtr m = mi.instantiate<pole_quad::FilterState>();
         const bool horizontal = topic == "estimation/horizontal";
         bool& joined = horizontal ? joined_horizontal : joined_altitude;
-        const std::size_t n = horizontal ? 6 : 2;
+        // Bags from before the bias states carry the six states of eq. 10.
+        const std::size_t n = !horizontal                               ? 2
+                              : m && m->state.size() == Ekf::kStateSize ? Ekf::kStateSize
+                                                                        : 6;
         if (m && !joined && m->state.size() == n && m->covariance.size() == n * n) {
           const double t = m->header.stamp.toSec();
-          if (horizontal) {
+          if (horizontal && n == Ekf::kStateSize) {
             replayer->startHorizontalFrom(
-                t, Eigen::Map<const Eigen::Matrix<double, 6, 1>>(m->state.data()),
-                Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(
+                t, Eigen::Map<const Ekf::State>(m->state.data()),
+                Eigen::Map<
+                    const Eigen::Matrix<double, Ekf::kStateSize, Ekf::kStateSize, Eigen::RowMajor>>(
                     m->covariance.data()));
+          } else if (horizontal) {
+            Ekf seed(replayer->horizontalEstimator().ekfParams());
+            seed.initializePhysical(t, Eigen::Map<const Ekf::PhysicalState>(m->state.data()),
+                                    Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(
+                                        m->covariance.data()));
+            replayer->startHorizontalFrom(t, seed.state(), seed.covariance());
           } else {
             replayer->startAltitudeFrom(
                 t, Eigen::Map<const Eigen::Vector2d>(m->state.data()),

@@ -28,7 +28,7 @@ HorizontalEkf hoveringFilter(double x = -1.2, double y = 0.0) {
   p.line_beta_sigma_px = kBetaSigma;
   HorizontalEkf ekf(p);
   HorizontalEkf::State x0;
-  x0 << x, y, 0, 0, 0, 0;
+  x0 << x, y, 0, 0, 0, 0, 0, 0;
   HorizontalEkf::Covariance P0 = HorizontalEkf::Covariance::Identity() * 1e-4;
   ekf.initialize(0.0, x0, P0);
   return ekf;
@@ -67,7 +67,7 @@ TEST(HorizontalEkf, InitialisationRefusesImpossibleLinePairs) {
 TEST(HorizontalEkf, ConvergesToTheTruePositionFromAWrongStart) {
   HorizontalEkf ekf = hoveringFilter(-1.1, 0.05);
   HorizontalEkf::Covariance P0 = HorizontalEkf::Covariance::Zero();
-  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-3, 1e-3;
+  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-3, 1e-3, 1e-4, 1e-4;
   ekf.initialize(0.0, ekf.state(), P0);
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0, 1);
@@ -184,7 +184,14 @@ TEST(HorizontalEkf, TooLongAGapIsRefusedAndTooFarBehindThePoleIsNoView) {
 }
 
 TEST(HorizontalEkf, ImuAttitudeUpdateCorrectsRollAndPitch) {
+  // Eq. 20 as printed: the FC's attitude error white (no bias states).
   HorizontalEkf ekf = hoveringFilter();
+  estimation::HorizontalEkfParams white = ekf.params();
+  white.fc_attitude_bias_sigma_rad = 0.0;
+  ekf.setParams(white);
+  HorizontalEkf::Covariance P0 = HorizontalEkf::Covariance::Identity() * 1e-4;
+  P0.bottomRightCorner<2, 2>().setZero();
+  ekf.initialize(0.0, ekf.state(), P0);
   ASSERT_EQ(ekf.updateAttitude(0.0, 0.02, -0.01), Outcome::kAccepted);
   // Prior sigma 0.01 rad, IMU sigma 0.0087 rad: the estimate moves more than halfway.
   EXPECT_GT(ekf.state()[HorizontalEkf::kRoll], 0.011);
@@ -242,9 +249,9 @@ HorizontalEkf afterOneFrame(double yaw_sigma_rad, const estimation::LineMeasurem
   p.yaw_sigma_rad = yaw_sigma_rad;
   HorizontalEkf ekf(p);
   HorizontalEkf::State x0;
-  x0 << -1.5, 0.0, 0, 0, 0, 0;
+  x0 << -1.5, 0.0, 0, 0, 0, 0, 0, 0;
   HorizontalEkf::Covariance P0 = HorizontalEkf::Covariance::Zero();
-  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-4, 1e-4;
+  P0.diagonal() << 0.01, 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4, 1e-4;
   ekf.initialize(z.stamp_s, x0, P0);
   const auto out = ekf.updateLines(z, 0.0);
   EXPECT_EQ(out[0], Outcome::kAccepted);
@@ -326,4 +333,232 @@ TEST(HorizontalEkf, TwoEdgeUpdateEqualsOneJointUpdateWithCorrelatedYawNoise) {
                 1e-3 * std::sqrt(P_joint(i, i)))
         << "state " << i;
   }
+}
+
+// The FlightCtrl's attitude error b as filter states.
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// A hover at (-1.2, 0), level and still, seen through noisy edges; the FC reports its angles
+// with a constant error (roll_err, pitch_err) on the 61 Hz stamps, frames at 100 Hz.
+struct OffsetRun {
+  HorizontalEkf ekf;
+  double max_abs_vx = 0.0;
+};
+OffsetRun hoverWithFcOffset(const estimation::HorizontalEkfParams& p, double roll_err,
+                            double pitch_err, double seconds) {
+  OffsetRun run{HorizontalEkf(p)};
+  auto z0 = linesAt(0.0, -1.2, 0.0);
+  estimation::ImuSample imu0 = hoverImu(0.0);
+  imu0.attitude_rad = Eigen::Vector3d(roll_err, pitch_err, 0.0);
+  EXPECT_TRUE(run.ekf.initializeFromLines(z0, imu0));
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0, 1);
+  for (int k = 1; k <= static_cast<int>(seconds * 100); ++k) {
+    const double t = 0.01 * k;
+    estimation::ImuSample imu = hoverImu(std::floor(t * 61.0) / 61.0);
+    imu.attitude_rad = Eigen::Vector3d(roll_err, pitch_err, 0.0);
+    auto z = linesAt(t, -1.2, 0.0);
+    for (auto& l : z.lines) {
+      l.alpha += 0.002 * n(rng);
+      l.beta += 0.2 * n(rng);
+    }
+    run.ekf.step(t, imu, &z);
+    run.max_abs_vx = std::max(run.max_abs_vx, std::abs(run.ekf.state()[HorizontalEkf::kVx]));
+  }
+  return run;
+}
+
+estimation::HorizontalEkfParams trackerNoiseParams() {
+  estimation::HorizontalEkfParams p;
+  p.line_alpha_sigma_rad = 0.002;
+  p.line_beta_sigma_px = 0.2;
+  return p;
+}
+
+}  // namespace
+
+TEST(HorizontalEkfBias, ConvergesUnderAConstantFcOffsetAndKeepsTheTrueAttitude) {
+  // 1 deg roll and -1 deg pitch of FC error on a level vehicle. The edges hold roll tightly and
+  // pitch weakly; what they cannot see the dynamics do (a pitch error is g*sin(error) of false
+  // acceleration that the edges' positions contradict). With b the filter must put the offset
+  // in b and keep the angles at the truth; the white model pulls pitch towards the FC's.
+  // A constant offset is not the Gauss-Markov error the model expects: with rates from FC
+  // angle differences every predicted decay of b moves the angle instead (1 deg / tau = 0.5
+  // deg/s of push that only the edges and the dynamics resist), so that case settles further off.
+  estimation::HorizontalEkfParams white = trackerNoiseParams();
+  white.fc_attitude_bias_sigma_rad = 0.0;
+  const OffsetRun w = hoverWithFcOffset(white, 1.0 * kDeg, -1.0 * kDeg, 15.0);
+  const double white_pitch = w.ekf.state()[HorizontalEkf::kPitch];
+  EXPECT_LT(white_pitch, -0.4 * kDeg) << "the white model's failure";
+  for (bool coupled : {true, false}) {
+    estimation::HorizontalEkfParams p = trackerNoiseParams();
+    p.euler_rates_from_fc_angles = coupled;
+    const OffsetRun run = hoverWithFcOffset(p, 1.0 * kDeg, -1.0 * kDeg, 15.0);
+    const HorizontalEkf::State& x = run.ekf.state();
+    std::printf(
+        "coupled %d: b_roll %.3f b_pitch %.3f roll %.3f pitch %.3f deg (white: pitch %.3f)\n",
+        coupled, x[HorizontalEkf::kBiasRoll] / kDeg, x[HorizontalEkf::kBiasPitch] / kDeg,
+        x[HorizontalEkf::kRoll] / kDeg, x[HorizontalEkf::kPitch] / kDeg, white_pitch / kDeg);
+    const double tol = coupled ? 0.4 * kDeg : 0.25 * kDeg;
+    EXPECT_NEAR(x[HorizontalEkf::kBiasRoll], 1.0 * kDeg, 0.1 * kDeg) << "coupled " << coupled;
+    EXPECT_NEAR(x[HorizontalEkf::kBiasPitch], -1.0 * kDeg, tol) << "coupled " << coupled;
+    EXPECT_NEAR(x[HorizontalEkf::kRoll], 0.0, 0.1 * kDeg) << "coupled " << coupled;
+    EXPECT_NEAR(x[HorizontalEkf::kPitch], 0.0, tol) << "coupled " << coupled;
+    EXPECT_LT(std::abs(x[HorizontalEkf::kPitch]), 0.6 * std::abs(white_pitch));
+    EXPECT_LT(std::abs(x[HorizontalEkf::kVx]), 0.01) << "coupled " << coupled;
+  }
+}
+
+TEST(HorizontalEkfBias, RestartsAndReanchorsPutBAtItsPrior) {
+  estimation::HorizontalEkfParams p = trackerNoiseParams();
+  OffsetRun run = hoverWithFcOffset(p, 1.0 * kDeg, -1.0 * kDeg, 5.0);
+  ASSERT_GT(run.ekf.state()[HorizontalEkf::kBiasRoll], 0.5 * kDeg);
+  const double sb2 = p.fc_attitude_bias_sigma_rad * p.fc_attitude_bias_sigma_rad;
+  const double sa2 = p.initial_attitude_sigma_rad * p.initial_attitude_sigma_rad;
+  // A restart from the lines: b zero with its prior, anti-correlated with the FC's angles taken
+  // for roll and pitch.
+  estimation::ImuSample imu = hoverImu(10.0);
+  imu.attitude_rad = Eigen::Vector3d(0.01, -0.02, 0.0);
+  ASSERT_TRUE(run.ekf.initializeFromLines(linesAt(10.0, -1.2, 0.0), imu));
+  const HorizontalEkf::Covariance& P = run.ekf.covariance();
+  for (int axis = 0; axis < 2; ++axis) {
+    const int a = HorizontalEkf::kRoll + axis, b = HorizontalEkf::kBiasRoll + axis;
+    EXPECT_EQ(run.ekf.state()[b], 0.0);
+    EXPECT_DOUBLE_EQ(P(b, b), sb2);
+    EXPECT_DOUBLE_EQ(P(a, b), -sb2);
+    EXPECT_DOUBLE_EQ(P(a, a), sa2 + sb2);
+    EXPECT_EQ(P(b, HorizontalEkf::kX), 0.0);
+  }
+  // Joining with the six states of eq. 10: b at its prior, uncorrelated.
+  HorizontalEkf joined(p);
+  joined.initializePhysical(0.0, HorizontalEkf::PhysicalState::Zero(),
+                            HorizontalEkf::PhysicalCovariance::Identity() * 1e-4);
+  EXPECT_DOUBLE_EQ(joined.covariance()(HorizontalEkf::kBiasPitch, HorizontalEkf::kBiasPitch), sb2);
+  EXPECT_EQ(joined.covariance()(HorizontalEkf::kPitch, HorizontalEkf::kBiasPitch), 0.0);
+  // A re-anchor to the FC's attitude after the attitude update stayed gated.
+  p.reanchor_attitude_after_gated_s = 0.05;
+  HorizontalEkf ekf(p);
+  HorizontalEkf::State x0 = HorizontalEkf::State::Zero();
+  x0 << -1.2, 0, 0, 0, 0, -0.27, 0.005, 0.005;
+  ekf.initialize(0.0, x0, HorizontalEkf::Covariance::Identity() * 1e-6);
+  bool reanchored = false;
+  for (int k = 1; k <= 20 && !reanchored; ++k) {
+    reanchored = ekf.step(0.01 * k, hoverImu(0.01 * k), nullptr).attitude_reanchored;
+  }
+  ASSERT_TRUE(reanchored);
+  EXPECT_EQ(ekf.state()[HorizontalEkf::kBiasPitch], 0.0);
+  EXPECT_DOUBLE_EQ(ekf.covariance()(HorizontalEkf::kBiasPitch, HorizontalEkf::kBiasPitch), sb2);
+  EXPECT_DOUBLE_EQ(ekf.covariance()(HorizontalEkf::kPitch, HorizontalEkf::kBiasPitch), -sb2);
+}
+
+TEST(HorizontalEkfBias, TransitionJacobianMatchesFiniteDifferences) {
+  // The prediction's mean against its Jacobian, with the coupling of b into the angles when the
+  // rates are FC angle differences and without it for gyro rates: d roll'/d b_roll = 1 - phi.
+  for (bool coupled : {true, false}) {
+    estimation::HorizontalEkfParams p;
+    p.euler_rates_from_fc_angles = coupled;
+    HorizontalEkf::State x0;
+    x0 << -1.3, 0.1, 0.2, -0.1, 0.05, -0.08, 0.01, -0.012;
+    estimation::ImuSample imu = hoverImu(0.02);
+    imu.body_rates_radps = Eigen::Vector3d(0.3, -0.2, 0.1);
+    imu.specific_force_mps2 = Eigen::Vector3d(0.8, -0.5, -9.7);
+    const double dt = 0.02;
+    auto predicted = [&](const HorizontalEkf::State& x) {
+      HorizontalEkf e(p);
+      e.initialize(0.0, x, HorizontalEkf::Covariance::Identity() * 1e-4);
+      EXPECT_EQ(e.predict(dt, imu), Outcome::kAccepted);
+      return std::make_pair(e.state(), e.lastTransition());
+    };
+    const HorizontalEkf::Covariance F = predicted(x0).second;
+    constexpr double h = 1e-6;
+    for (int j = 0; j < HorizontalEkf::kStateSize; ++j) {
+      HorizontalEkf::State xp = x0, xm = x0;
+      xp[j] += h;
+      xm[j] -= h;
+      const HorizontalEkf::State col = (predicted(xp).first - predicted(xm).first) / (2 * h);
+      for (int i = 0; i < HorizontalEkf::kStateSize; ++i) {
+        EXPECT_NEAR(F(i, j), col[i], 1e-6) << "dF(" << i << "," << j << ") coupled " << coupled;
+      }
+    }
+    const double phi = std::exp(-dt / p.fc_attitude_bias_tau_s);
+    EXPECT_NEAR(F(HorizontalEkf::kRoll, HorizontalEkf::kBiasRoll), coupled ? 1.0 - phi : 0.0,
+                1e-15);
+    EXPECT_NEAR(F(HorizontalEkf::kBiasPitch, HorizontalEkf::kBiasPitch), phi, 1e-15);
+    // The shared noise: from a known state, b's noise enters the angle with the opposite sign.
+    HorizontalEkf e(p);
+    e.initialize(0.0, x0, HorizontalEkf::Covariance::Zero());
+    ASSERT_EQ(e.predict(dt, imu), Outcome::kAccepted);
+    const double sb = p.fc_attitude_bias_sigma_rad, qb = sb * sb * (1.0 - phi * phi);
+    EXPECT_NEAR(e.covariance()(HorizontalEkf::kPitch, HorizontalEkf::kBiasPitch),
+                coupled ? -qb : 0.0, 1e-12 * qb);
+    EXPECT_NEAR(e.covariance()(HorizontalEkf::kBiasPitch, HorizontalEkf::kBiasPitch), qb,
+                1e-12 * qb);
+  }
+}
+
+TEST(HorizontalEkfBias, EachFcSampleIsFusedOnce) {
+  // 100 Hz frames, a 61 Hz FC: a frame whose sample was fused at the frame before must not fuse
+  // it again. Checked against the same filter driven by hand with one attitude update.
+  HorizontalEkf a = hoveringFilter(), b = hoveringFilter();
+  estimation::ImuSample imu = hoverImu(0.005);
+  imu.attitude_rad = Eigen::Vector3d(0.01, -0.01, 0.0);
+  auto z1 = linesAt(0.01, -1.2, 0.0), z2 = linesAt(0.02, -1.2, 0.0);
+  const auto r1 = a.step(0.01, imu, &z1);
+  const auto r2 = a.step(0.02, imu, &z2);
+  EXPECT_EQ(r1.attitude, Outcome::kAccepted);
+  EXPECT_FALSE(r1.attitude_already_fused);
+  EXPECT_TRUE(r2.attitude_already_fused);
+  EXPECT_EQ(r2.attitude, Outcome::kNotInitialized);  // nothing offered
+  EXPECT_EQ(a.attitudeCounters().count(Outcome::kAccepted), 1u);
+  EXPECT_EQ(a.attitudeRepeats(), 1u);
+  b.predict(0.01, imu);
+  b.updateLines(z1, 0.0);
+  b.updateAttitude(0.01, 0.01, -0.01);
+  b.predict(0.02, imu);
+  b.updateLines(z2, 0.0);
+  EXPECT_LT((a.state() - b.state()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((a.covariance() - b.covariance()).cwiseAbs().maxCoeff(), 1e-18);
+  // The next sample is fused.
+  auto z3 = linesAt(0.03, -1.2, 0.0);
+  EXPECT_EQ(a.step(0.03, hoverImu(0.021), &z3).attitude, Outcome::kAccepted);
+  EXPECT_EQ(a.attitudeCounters().count(Outcome::kAccepted), 2u);
+}
+
+TEST(HorizontalEkfBias, BIsHeldWhileNoEdgeIsFused) {
+  // Without the lines nothing tells b from the angle: the attitude update must leave b alone
+  // (PX4's EKF2 pauses an unobservable bias the same way), and learn it again with the lines.
+  HorizontalEkf ekf = hoveringFilter();
+  for (int k = 1; k <= 50; ++k) {
+    estimation::ImuSample imu = hoverImu(0.01 * k);
+    imu.attitude_rad = Eigen::Vector3d(0.02, 0.0, 0.0);
+    ekf.step(0.01 * k, imu, nullptr);
+  }
+  EXPECT_GT(ekf.biasHeldUpdates(), 25u);
+  // Before the hold (0.2 s) b took part; since, it only decays (phi over the remaining 0.3 s).
+  const double b_held = ekf.state()[HorizontalEkf::kBiasRoll];
+  for (int k = 51; k <= 60; ++k) {
+    estimation::ImuSample imu = hoverImu(0.01 * k);
+    imu.attitude_rad = Eigen::Vector3d(0.02, 0.0, 0.0);
+    ekf.step(0.01 * k, imu, nullptr);
+  }
+  EXPECT_LE(std::abs(ekf.state()[HorizontalEkf::kBiasRoll]), std::abs(b_held) + 1e-12);
+  // Lines back: the roll the edges see (0) and the FC's 0.02 rad put the difference in b.
+  for (int k = 61; k <= 400; ++k) {
+    estimation::ImuSample imu = hoverImu(0.01 * k);
+    imu.attitude_rad = Eigen::Vector3d(0.02, 0.0, 0.0);
+    auto z = linesAt(0.01 * k, -1.2, 0.0);
+    ekf.step(0.01 * k, imu, &z);
+  }
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kBiasRoll], 0.02, 0.002);
+  EXPECT_NEAR(ekf.state()[HorizontalEkf::kRoll], 0.0, 0.002);
+}
+
+TEST(HorizontalEkfBias, StateNamesCarryUnitsInIndexOrder) {
+  const auto& n = HorizontalEkf::stateNames();
+  ASSERT_EQ(n.size(), static_cast<std::size_t>(HorizontalEkf::kStateSize));
+  EXPECT_EQ(n[HorizontalEkf::kPitch], "pitch_rad");
+  EXPECT_EQ(n[HorizontalEkf::kBiasRoll], "b_roll_rad");
+  EXPECT_EQ(n[HorizontalEkf::kBiasPitch], "b_pitch_rad");
 }

@@ -25,7 +25,7 @@ namespace {
 HorizontalEkf hoveringFilter(const estimation::HorizontalEkfParams& p, double x, double y) {
   HorizontalEkf ekf(p);
   HorizontalEkf::State x0;
-  x0 << x, y, 0, 0, 0, 0;
+  x0 << x, y, 0, 0, 0, 0, 0, 0;
   ekf.initialize(0.0, x0, HorizontalEkf::Covariance::Identity() * 1e-4);
   return ekf;
 }
@@ -236,7 +236,7 @@ TEST(HorizontalEkfReinit, PersistentlyGatedImuAttitudeIsReanchoredToTheImu) {
     p.reanchor_attitude_after_gated_s = reanchor_s;
     HorizontalEkf ekf(p);
     HorizontalEkf::State x0;
-    x0 << -1.2, 0, 0, 0, 0, -0.27;
+    x0 << -1.2, 0, 0, 0, 0, -0.27, 0, 0;
     ekf.initialize(0.0, x0, HorizontalEkf::Covariance::Identity() * 1e-6);
     for (int k = 1; k <= 60; ++k) ekf.step(0.01 * k, hoverImu(0.01 * k), nullptr);
     if (reanchor_s > 0.0) {

@@ -53,7 +53,20 @@ struct HorizontalEkfParams {
   // scaled by line_sigma_floor_fraction.
   bool use_tracker_covariance = false;
   double line_sigma_floor_fraction = 0.05;
-  double imu_attitude_sigma_rad = 0.0087;  // IMU roll/pitch (eq. 19) [rad]
+  double imu_attitude_sigma_rad = 0.0087;  // IMU roll/pitch (eq. 19), white part [rad]
+  // The FlightCtrl's angle error is not white: its angles are gyro-integrated with a slow
+  // accelerometer correction, so the error wanders (the SIL's model: 0.5 deg, 2 s, per-flight
+  // means to -0.46 deg). The filter carries it as the states b_roll, b_pitch, first-order
+  // Gauss-Markov with this stationary sigma [rad] (0: no bias states, the white model of eq. 19)
+  double fc_attitude_bias_sigma_rad = 0.0087;
+  double fc_attitude_bias_tau_s = 2.0;  // ... and this correlation time [s]
+  // true: the input's Euler rates are differences of the FlightCtrl's own angles (the FC 0.8x
+  // debug map has no gyro channels), so a change of b moves them too and the prediction takes
+  // it out; false: real gyro channels, independent of b.
+  bool euler_rates_from_fc_angles = true;
+  // b is learned only while the lines hold roll and pitch: with no edge accepted for this long
+  // the attitude update leaves b as it is (nothing then tells b from the angle) [s].
+  double bias_learning_without_lines_s = 0.2;
   // Uncertainty of the yaw the line update is given (not estimated, eq. 16): it moves both
   // edges by about fx * error, so it is added to each edge's beta variance [rad]: a yaw loop
   // holding the heading within ~0.3 deg ...

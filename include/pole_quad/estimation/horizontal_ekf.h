@@ -3,6 +3,14 @@
 // Euler rates (eq. 11-13), measurements the two tracked pole edges through the Plucker
 // projection (eq. 14-18, analytic Jacobian) and the IMU attitude (eq. 19-20).
 //
+// Beyond the paper: the FlightCtrl's angle error b = [b_roll, b_pitch] is two more states
+// (first-order Gauss-Markov, fc_attitude_bias_*). roll and pitch are the true angles, the ones
+// eq. 12 rotates the accelerometer with and the line model sees; the FC reports angle + b +
+// white noise. Eq. 19 treated the FC error as white and fused the same sample at every frame,
+// so pitch, which the edges pin only weakly at 1.2 m, followed the FC error and g*sin(error)
+// of false acceleration went into the velocity. The lines pin roll and pitch, the FC sample
+// their sum, so b is learned while the edges are fused and held (not learned) without them.
+//
 // Time policy (time_policy.h, shared with the altitude KF): the filter holds the time of
 // its state. predict(t) moves it forward; an update stamped later than the state first
 // predicts with the last input; a measurement or prediction stamped earlier than the
@@ -16,6 +24,8 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "pole_quad/estimation/estimation_params.h"
 #include "pole_quad/estimation/imu_gate.h"
@@ -39,10 +49,16 @@ struct LineMeasurement {
 
 class HorizontalEkf {
  public:
-  enum Index { kX = 0, kY, kVx, kVy, kRoll, kPitch };
-  static constexpr int kStateSize = 6;
-  using State = Eigen::Matrix<double, 6, 1>;
-  using Covariance = Eigen::Matrix<double, 6, 6>;
+  enum Index { kX = 0, kY, kVx, kVy, kRoll, kPitch, kBiasRoll, kBiasPitch };
+  static constexpr int kStateSize = 8;
+  // The six of eq. 10 (what a FilterState from before the bias states carries).
+  static constexpr int kPhysicalStateSize = 6;
+  using State = Eigen::Matrix<double, kStateSize, 1>;
+  using Covariance = Eigen::Matrix<double, kStateSize, kStateSize>;
+  using PhysicalState = Eigen::Matrix<double, kPhysicalStateSize, 1>;
+  using PhysicalCovariance = Eigen::Matrix<double, kPhysicalStateSize, kPhysicalStateSize>;
+  // The states' names with their units, in Index order (FilterState.names).
+  static const std::vector<std::string>& stateNames();
   // b_k of eq. 10: [ax_W, ay_W, roll_rate, pitch_rate].
   using Input = Eigen::Vector4d;
 
@@ -53,6 +69,8 @@ class HorizontalEkf {
   const HorizontalEkfParams& params() const { return params_; }
 
   void initialize(double t, const State& x, const Covariance& P);
+  // From the six states of eq. 10; b starts at its prior (zero, fc_attitude_bias_sigma_rad).
+  void initializePhysical(double t, const PhysicalState& x, const PhysicalCovariance& P);
   // Initial x, y from the two edges by Gauss-Newton on h_cam (the bootstrap's "pinhole
   // model" step), attitude from the IMU, velocity zero. False if the lines admit no pose.
   bool initializeFromLines(const LineMeasurement& z, const ImuSample& imu);
@@ -69,12 +87,14 @@ class HorizontalEkf {
   // Eq. 14-18, each edge its own 2-D update with its own gate. yaw_rad: heading, which
   // the filter does not estimate (the paper's assumption: controlled independently).
   std::array<Outcome, 2> updateLines(const LineMeasurement& z, double yaw_rad);
-  // Eq. 19-20.
+  // Eq. 19-20 with the FC's error: z = angle + b + white (imu_attitude_sigma_rad). b is held
+  // (zero gain) when no edge has been accepted for bias_learning_without_lines_s.
   Outcome updateAttitude(double t, double roll_rad, double pitch_rad);
 
   // The paper's synchronous cycle at a camera frame: predict to the frame's stamp with
   // the most recent IMU sample, fuse the lines (none when the frame is missing: an
-  // IMU-only step) and the IMU attitude.
+  // IMU-only step) and the IMU attitude, each FC sample's once (by its stamp): at 100 Hz
+  // frames and a 61 Hz FlightCtrl the same sample would otherwise be fused ~1.6 times.
   struct CycleResult {
     Outcome predict = Outcome::kAccepted;
     std::array<Outcome, 2> lines = {Outcome::kNotInitialized, Outcome::kNotInitialized};
@@ -82,6 +102,7 @@ class HorizontalEkf {
     Outcome imu = Outcome::kAccepted;  // the IMU gate's verdict on latest_imu
     bool reinitialized = false;        // restarted from these lines (both edges gated too long)
     bool attitude_reanchored = false;  // roll, pitch reset to the IMU's (attitude gated too long)
+    bool attitude_already_fused = false;  // latest_imu's attitude was fused at an earlier frame
   };
   CycleResult step(double t, const ImuSample& latest_imu, const LineMeasurement* lines,
                    bool fuse_imu_attitude = true);
@@ -98,6 +119,12 @@ class HorizontalEkf {
   std::uint64_t reinitializations() const { return reinitializations_; }
   // Roll and pitch reset to the IMU's after the attitude update stayed gated (step()).
   std::uint64_t attitudeReanchors() const { return attitude_reanchors_; }
+  // Frames whose IMU sample's attitude had been fused already (not fused again).
+  std::uint64_t attitudeRepeats() const { return attitude_repeats_; }
+  // Attitude updates that left b as it was (no edge accepted for bias_learning_without_lines_s).
+  std::uint64_t biasHeldUpdates() const { return bias_held_updates_; }
+  // The last prediction's transition Jacobian (identity before the first).
+  const Covariance& lastTransition() const { return last_transition_; }
   // NIS of the last accepted update of each edge (for consistency checks).
   const std::array<double, 2>& lastLineNis() const { return last_line_nis_; }
 
@@ -106,6 +133,8 @@ class HorizontalEkf {
   Input input(const ImuSample& imu, Eigen::Matrix<double, 4, 6>* db_dx) const;
   Outcome bringTo(double t);
   void updateGates();
+  // b at its prior, correlated with roll and pitch as after taking the FC's angles for them.
+  void resetBias(bool correlate_with_attitude);
 
   HorizontalEkfParams params_;
   bool initialized_ = false;
@@ -124,6 +153,11 @@ class HorizontalEkf {
   bool attitude_gating_ = false;  // the attitude update gated since attitude_gated_since_s_
   double attitude_gated_since_s_ = 0.0;
   std::uint64_t attitude_reanchors_ = 0;
+  double last_attitude_sample_s_ = -1e300;  // stamp of the FC sample fused last (step())
+  double last_lines_accepted_s_ = 0.0;
+  std::uint64_t attitude_repeats_ = 0;
+  std::uint64_t bias_held_updates_ = 0;
+  Covariance last_transition_ = Covariance::Identity();
 };
 
 }  // namespace estimation

@@ -65,6 +65,15 @@ const params::Table<HorizontalEkfParams>& horizontalEkfParamTable() {
           closed(0.0, 1.0), "-", kS, "Floor of the tracker covariance, fraction of the sigmas");
     t.add("imu_attitude_sigma_rad", POLE_QUAD_MEMBER(H, imu_attitude_sigma_rad), closed(1e-5, 1.0),
           "rad", kR, "IMU roll/pitch noise (eq. 19)");
+    t.add("fc_attitude_bias_sigma_rad", POLE_QUAD_MEMBER(H, fc_attitude_bias_sigma_rad),
+          closed(0.0, 0.2), "rad", kR,
+          "Stationary sigma of the FlightCtrl's attitude error b (0 = white attitude, eq. 19)");
+    t.add("fc_attitude_bias_tau_s", POLE_QUAD_MEMBER(H, fc_attitude_bias_tau_s),
+          closed(0.05, 600.0), "s", kR, "Correlation time of the FlightCtrl's attitude error b");
+    t.add("euler_rates_from_fc_angles", POLE_QUAD_MEMBER(H, euler_rates_from_fc_angles), {}, "", kS,
+          "The input's Euler rates are differences of the FC's angles (no gyro channels)");
+    t.add("bias_learning_without_lines_s", POLE_QUAD_MEMBER(H, bias_learning_without_lines_s),
+          closed(0.0, 60.0), "s", kS, "No edge accepted this long: b is held, not learned");
     t.add("yaw_sigma_rad", POLE_QUAD_MEMBER(H, yaw_sigma_rad), closed(0.0, 1.0), "rad", kR,
           "Uncertainty of the yaw given to the line update (added to each edge's beta)");
     t.add("yaw_error_shared_by_edges", POLE_QUAD_MEMBER(H, yaw_error_shared_by_edges), {}, "", kS,

@@ -20,7 +20,49 @@ double wrapHalfPi(double a) {
   return a;
 }
 
+// A Kalman update that leaves the states in hold unchanged (zero gain rows), Joseph form, which
+// stays exact for a gain that is not the optimal one. PX4's EKF2 pauses its bias states the same
+// way while they are unobservable (their gain rows cleared, the variance kept), rather than
+// letting an update move a state nothing distinguishes from another.
+template <int N, int M>
+UpdateResult<N, M> kalmanUpdateHolding(Eigen::Matrix<double, N, 1>* x,
+                                       Eigen::Matrix<double, N, N>* P,
+                                       const Eigen::Matrix<double, M, 1>& innovation,
+                                       const Eigen::Matrix<double, M, N>& H,
+                                       const Eigen::Matrix<double, M, M>& R, double gate,
+                                       const Eigen::Matrix<double, N, 1>& keep) {
+  UpdateResult<N, M> result;
+  if (!innovation.allFinite() || !H.allFinite() || !R.allFinite()) {
+    result.outcome = Outcome::kNonFinite;
+    return result;
+  }
+  const Eigen::Matrix<double, N, M> PHt = (*P) * H.transpose();
+  const Eigen::Matrix<double, M, M> S = H * PHt + R;
+  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
+  if (llt.info() != Eigen::Success) {
+    result.outcome = Outcome::kNonFinite;
+    return result;
+  }
+  result.nis = innovation.dot(llt.solve(innovation));
+  if (gate > 0.0 && !(result.nis <= gate)) {
+    result.outcome = Outcome::kGated;
+    return result;
+  }
+  const Eigen::Matrix<double, N, M> K = keep.asDiagonal() * llt.solve(PHt.transpose()).transpose();
+  *x += K * innovation;
+  const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
+  *P = IKH * (*P) * IKH.transpose() + K * R * K.transpose();
+  *P = 0.5 * (*P + P->transpose());
+  return result;
+}
+
 }  // namespace
+
+const std::vector<std::string>& HorizontalEkf::stateNames() {
+  static const std::vector<std::string> names = {
+      "x_m", "y_m", "vx_mps", "vy_mps", "roll_rad", "pitch_rad", "b_roll_rad", "b_pitch_rad"};
+  return names;
+}
 
 HorizontalEkf::HorizontalEkf(const HorizontalEkfParams& params) { setParams(params); }
 
@@ -39,7 +81,37 @@ void HorizontalEkf::initialize(double t, const State& x, const Covariance& P) {
   last_input_.setZero();
   gating_ = false;
   attitude_gating_ = false;
+  last_attitude_sample_s_ = -1e300;
+  last_lines_accepted_s_ = t;
+  last_transition_.setIdentity();
   initialized_ = true;
+}
+
+void HorizontalEkf::initializePhysical(double t, const PhysicalState& x,
+                                       const PhysicalCovariance& P) {
+  State x8 = State::Zero();
+  x8.head<kPhysicalStateSize>() = x;
+  Covariance P8 = Covariance::Zero();
+  P8.topLeftCorner<kPhysicalStateSize, kPhysicalStateSize>() = P;
+  initialize(t, x8, P8);
+  resetBias(false);
+}
+
+void HorizontalEkf::resetBias(bool correlate_with_attitude) {
+  const double sb2 = params_.fc_attitude_bias_sigma_rad * params_.fc_attitude_bias_sigma_rad;
+  for (int axis = 0; axis < 2; ++axis) {
+    const int a = kRoll + axis, b = kBiasRoll + axis;
+    x_[b] = 0.0;
+    P_.row(b).setZero();
+    P_.col(b).setZero();
+    P_(b, b) = sb2;
+    if (correlate_with_attitude) {
+      // The angle was set to the FC's, m = angle + b + v: its error is b + v, so it carries b's
+      // variance on top of the white part and is anti-correlated with b's error.
+      P_(a, a) += sb2;
+      P_(a, b) = P_(b, a) = -sb2;
+    }
+  }
 }
 
 void HorizontalEkf::reset() {
@@ -87,12 +159,15 @@ bool HorizontalEkf::initializeFromLines(const LineMeasurement& z, const ImuSampl
   if (!p.allFinite() || p.norm() <= r) return false;
 
   State x0;
-  x0 << p.x(), p.y(), 0.0, 0.0, roll, pitch;
+  x0 << p.x(), p.y(), 0.0, 0.0, roll, pitch, 0.0, 0.0;
   Covariance P0 = Covariance::Zero();
   const double sp = params_.initial_position_sigma_m, sv = params_.initial_velocity_sigma_mps,
                sa = params_.initial_attitude_sigma_rad;
-  P0.diagonal() << sp * sp, sp * sp, sv * sv, sv * sv, sa * sa, sa * sa;
+  P0.diagonal() << sp * sp, sp * sp, sv * sv, sv * sv, sa * sa, sa * sa, 0.0, 0.0;
   initialize(z.stamp_s, x0, P0);
+  resetBias(true);
+  // The sample's attitude is in the state now: fusing it again would count it twice.
+  last_attitude_sample_s_ = imu.stamp_s;
   return true;
 }
 
@@ -164,7 +239,7 @@ Outcome HorizontalEkf::propagate(double t, const Input& b,
 
   // Eq. 11: A and B.
   const double dt2 = 0.5 * dt * dt;
-  Eigen::Matrix<double, 6, 4> B = Eigen::Matrix<double, 6, 4>::Zero();
+  Eigen::Matrix<double, kStateSize, 4> B = Eigen::Matrix<double, kStateSize, 4>::Zero();
   B(kX, 0) = dt2;
   B(kY, 1) = dt2;
   B(kVx, 0) = dt;
@@ -174,8 +249,20 @@ Outcome HorizontalEkf::propagate(double t, const Input& b,
   Covariance F = Covariance::Identity();
   F(kX, kVx) = dt;
   F(kY, kVy) = dt;
+  // b: first-order Gauss-Markov, b' = phi b + w_b, stationary sigma_b.
+  const double sb = params_.fc_attitude_bias_sigma_rad;
+  const double phi = std::exp(-dt / params_.fc_attitude_bias_tau_s);
+  const double qb = sb * sb * (1.0 - phi * phi);
+  F(kBiasRoll, kBiasRoll) = F(kBiasPitch, kBiasPitch) = phi;
+  // Rates that are differences of the FC's angles carry b's change: the true angle moves by the
+  // FC's change minus b's, -(phi - 1) b - w_b, so it shares w_b with b (correlated noise).
+  const bool coupled = params_.euler_rates_from_fc_angles;
+  if (coupled) F(kRoll, kBiasRoll) = F(kPitch, kBiasPitch) = 1.0 - phi;
   x_ = F * x_ + B * b;  // eq. 10
-  F += B * db_dx;
+  Eigen::Matrix<double, 4, kStateSize> db_dx8 = Eigen::Matrix<double, 4, kStateSize>::Zero();
+  db_dx8.leftCols<6>() = db_dx;
+  F += B * db_dx8;
+  last_transition_ = F;
 
   // Eq. 13 from densities: white acceleration (integrated twice) and Euler-rate noise.
   const double qa = params_.accel_noise_density * params_.accel_noise_density;
@@ -190,8 +277,16 @@ Outcome HorizontalEkf::propagate(double t, const Input& b,
   const double pw = params_.position_random_walk, vw = params_.velocity_random_walk,
                aw = params_.attitude_random_walk;
   Q.diagonal() +=
-      dt * (Eigen::Matrix<double, 6, 1>() << pw * pw, pw * pw, vw * vw, vw * vw, aw * aw, aw * aw)
-               .finished();
+      dt * (State() << pw * pw, pw * pw, vw * vw, vw * vw, aw * aw, aw * aw, 0.0, 0.0).finished();
+  for (int axis = 0; axis < 2; ++axis) {
+    const int a = kRoll + axis, bi = kBiasRoll + axis;
+    Q(bi, bi) += qb;
+    if (coupled) {
+      Q(a, a) += qb;
+      Q(a, bi) -= qb;
+      Q(bi, a) -= qb;
+    }
+  }
   P_ = F * P_ * F.transpose() + Q;
   P_ = 0.5 * (P_ + P_.transpose());
   time_ = t;
@@ -296,6 +391,7 @@ std::array<Outcome, 2> HorizontalEkf::updateLines(const LineMeasurement& z, doub
   if (changed) {
     x_ = xa.head<kStateSize>();
     P_ = Pa.topLeftCorner<kStateSize, kStateSize>();
+    last_lines_accepted_s_ = time_;
   }
   return out;
 }
@@ -308,13 +404,22 @@ Outcome HorizontalEkf::updateAttitude(double t, double roll, double pitch) {
   if (o == Outcome::kAccepted) {
     // Eq. 20 (the printed H_IMU has its ones one column early; roll and pitch are the
     // fifth and sixth states of eq. 10).
-    Eigen::Matrix<double, 2, 6> H = Eigen::Matrix<double, 2, 6>::Zero();
-    H(0, kRoll) = 1.0;
-    H(1, kPitch) = 1.0;
+    // The FC's angle is the true one plus its error b (the attitude-offset states of
+    // ethzasl_msf's pose sensor enter its measurement the same way, additively in the
+    // measurement model with a flag that stops them being corrected).
+    Eigen::Matrix<double, 2, kStateSize> H = Eigen::Matrix<double, 2, kStateSize>::Zero();
+    H(0, kRoll) = H(0, kBiasRoll) = 1.0;
+    H(1, kPitch) = H(1, kBiasPitch) = 1.0;
     const double s2 = params_.imu_attitude_sigma_rad * params_.imu_attitude_sigma_rad;
     const Eigen::Matrix2d R = Eigen::Vector2d(s2, s2).asDiagonal();
-    const Eigen::Vector2d innovation(roll - x_[kRoll], pitch - x_[kPitch]);
-    o = kalmanUpdate<6, 2>(&x_, &P_, innovation, H, R, gate2_).outcome;
+    const Eigen::Vector2d innovation(roll - x_[kRoll] - x_[kBiasRoll],
+                                     pitch - x_[kPitch] - x_[kBiasPitch]);
+    const bool hold = params_.bias_learning_without_lines_s > 0.0 &&
+                      time_ - last_lines_accepted_s_ > params_.bias_learning_without_lines_s;
+    State keep = State::Ones();
+    if (hold) keep[kBiasRoll] = keep[kBiasPitch] = 0.0;
+    o = kalmanUpdateHolding<kStateSize, 2>(&x_, &P_, innovation, H, R, gate2_, keep).outcome;
+    if (hold && o == Outcome::kAccepted) ++bias_held_updates_;
   }
   attitude_counters_.add(o);
   return o;
@@ -354,7 +459,15 @@ HorizontalEkf::CycleResult HorizontalEkf::step(double t, const ImuSample& imu,
       gating_ = false;
     }
   }
-  if (fuse_imu_attitude) {
+  // NaN stamps compare false: such a sample is offered, and refused as non-finite.
+  const bool repeated = imu.stamp_s <= last_attitude_sample_s_;
+  if (fuse_imu_attitude && repeated) {
+    r.attitude_already_fused = true;
+    ++attitude_repeats_;
+  } else if (fuse_imu_attitude) {
+    // Offered once, whatever the outcome: a refused sample is counted once too. (A restart
+    // from these lines has marked the sample it took its attitude from.)
+    if (std::isfinite(imu.stamp_s)) last_attitude_sample_s_ = imu.stamp_s;
     if (imu_ok || !imu.finite()) {
       r.attitude = updateAttitude(t, imu.attitude_rad[0], imu.attitude_rad[1]);
       if (r.attitude == Outcome::kGated) {
@@ -373,6 +486,7 @@ HorizontalEkf::CycleResult HorizontalEkf::step(double t, const ImuSample& imu,
           P_.row(kPitch).setZero();
           P_.col(kPitch).setZero();
           P_(kRoll, kRoll) = P_(kPitch, kPitch) = sa * sa;
+          resetBias(true);
           ++attitude_reanchors_;
           r.attitude_reanchored = true;
           attitude_gating_ = false;

@@ -68,6 +68,7 @@ estimation::HorizontalEkfParams ClosedLoopConfig::defaultEkfParams() {
   p.line_alpha_sigma_rad = 0.002;  // tracker: ~0.02 deg RMS, margin for blur and bias
   p.line_beta_sigma_px = 0.2;      // tracker: ~0.09 px RMS, -0.11 px edge bias
   p.imu_attitude_sigma_rad = 0.0087;
+  p.euler_rates_from_fc_angles = false;  // SensorModels gives gyro rates, not angle differences
   p.yaw_sigma_rad = 0.001;
   p.gate_probability = 0.9999;
   return p;

@@ -57,6 +57,7 @@ Fig6Summary runFig6(const Fig6Config& c, int runs, std::uint32_t seed, Fig6Trace
   // The simulated truth has no unmodelled random walk; keep the filter's at zero too so
   // the NEES measures the model, not a safety margin.
   p.position_random_walk = p.velocity_random_walk = p.attitude_random_walk = 0.0;
+  p.fc_attitude_bias_sigma_rad = 0.0;  // its IMU attitude error is white, as in the paper
 
   std::array<double, 6> sq{}, inside{};
   std::vector<double> nees_sum(steps, 0.0);
@@ -77,7 +78,7 @@ Fig6Summary runFig6(const Fig6Config& c, int runs, std::uint32_t seed, Fig6Trace
         p.initial_velocity_sigma_mps, p.initial_attitude_sigma_rad, p.initial_attitude_sigma_rad;
     Vec6 x0 = truth0;
     for (int i = 0; i < 6; ++i) x0[i] += sigma0[i] * n01(rng);
-    ekf.initialize(0.0, x0, sigma0.cwiseAbs2().asDiagonal());
+    ekf.initializePhysical(0.0, x0, sigma0.cwiseAbs2().asDiagonal());
 
     for (int k = 1; k <= steps; ++k) {
       const double t_prev = (k - 1) * dt, t = k * dt;
@@ -116,8 +117,8 @@ Fig6Summary runFig6(const Fig6Config& c, int runs, std::uint32_t seed, Fig6Trace
                            truth[5] + c.attitude_sigma_rad * n01(rng));
       }
 
-      const Vec6 e = ekf.state() - truth;
-      const HorizontalEkf::Covariance& P = ekf.covariance();
+      const Vec6 e = ekf.state().head<6>() - truth;
+      const HorizontalEkf::PhysicalCovariance P = ekf.covariance().topLeftCorner<6, 6>();
       const double nees = e.dot(P.ldlt().solve(e));
       nees_sum[k - 1] += nees;
       nees_total += nees;
@@ -128,7 +129,7 @@ Fig6Summary runFig6(const Fig6Config& c, int runs, std::uint32_t seed, Fig6Trace
       if (run == 0 && first_trace != nullptr) {
         first_trace->t.push_back(t);
         first_trace->truth.push_back(truth);
-        first_trace->estimate.push_back(ekf.state());
+        first_trace->estimate.push_back(ekf.state().head<6>());
         first_trace->sigma.push_back(P.diagonal().cwiseSqrt());
       }
     }
