@@ -384,6 +384,9 @@ class SilSimulator {
       case sim::FaultKind::kHang:
         fc_->hang(t_ + value);
         break;
+      case sim::FaultKind::kFcAttitudeBias:
+        world_->setFcAttitudeBias(value * M_PI / 180.0, p.command.value2 * M_PI / 180.0);
+        break;
     }
     ++faults_injected_;
     last_fault_ = msg->data;
@@ -441,6 +444,7 @@ class SilSimulator {
     if (!pty_->isOpen()) active += "disconnect ";
     if (world_->absurdImuPending() > 0) active += "imu_absurd ";
     if (world_->imuSpikePending() > 0) active += "imu_spike ";
+    if (!world_->fcAttitudeBias().isZero()) active += "fc_attitude_bias ";
     st.add("faults_active", active.empty() ? "none" : active);
     st.add("ground_contacts", w.ground_contacts);
     if (world_->onGround()) {

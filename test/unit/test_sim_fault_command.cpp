@@ -41,6 +41,25 @@ TEST(FaultCommand, ParsesEveryKindWithItsValue) {
   EXPECT_STREQ(faultKindName(FaultKind::kHang), "hang");
 }
 
+TEST(FaultCommand, FcAttitudeBiasTakesTwoSignedDegrees) {
+  FaultParse p = parseFaultCommand("fc_attitude_bias 1 -1.5");
+  ASSERT_TRUE(p.ok) << p.error;
+  EXPECT_EQ(p.command.kind, FaultKind::kFcAttitudeBias);
+  EXPECT_DOUBLE_EQ(p.command.value, 1.0);
+  EXPECT_DOUBLE_EQ(p.command.value2, -1.5);
+  EXPECT_STREQ(faultKindName(FaultKind::kFcAttitudeBias), "fc_attitude_bias");
+  // Bad inputs: one number, a word, beyond 10 deg, NaN.
+  for (const char* text : {"fc_attitude_bias 1", "fc_attitude_bias 1 x", "fc_attitude_bias 0 12",
+                           "fc_attitude_bias nan 0"}) {
+    p = parseFaultCommand(text);
+    EXPECT_FALSE(p.ok) << text;
+    EXPECT_EQ(p.error, "fault '" + std::string(text) +
+                           "' refused: want 'fc_attitude_bias <roll_deg> <pitch_deg>', each "
+                           "within +-10")
+        << text;
+  }
+}
+
 TEST(FaultCommand, MalformedCommandsAreRefusedWithTheGrammar) {
   const std::string grammar = "' refused: want '<name> <non-negative number>'";
   // Bad inputs: no number, a word for the number, nothing, a negative value, NaN and infinity.

@@ -22,6 +22,9 @@ enum class FaultKind : std::uint8_t {
   kBadCrc,         // bad_crc N: the next N frames with a wrong checksum
   kTruncated,      // truncated N: the next N frames cut short
   kHang,           // hang S: the FlightCtrl stops sending for S seconds
+  // fc_attitude_bias ROLL_DEG PITCH_DEG: a constant error added to the FlightCtrl's reported
+  // roll and pitch from now on, signed, each within +-10 deg (0 0 = off)
+  kFcAttitudeBias,
 };
 const char* faultKindName(FaultKind k);
 
@@ -29,6 +32,7 @@ struct FaultCommand {
   FaultKind kind = FaultKind::kBlankCamera;
   double value = 0.0;      // seconds or fraction, as the kind says
   std::int64_t count = 0;  // the value truncated, for the kinds that take N
+  double value2 = 0.0;     // the second number (fc_attitude_bias: value roll, value2 pitch)
 };
 
 // A parsed command, or the reason it was refused (a message naming the text and the grammar).

@@ -79,6 +79,12 @@ class SilWorld {
   // like: +3 g on acc nick and +256 counts (0.45 rad) on the nick angle, inside the bridge's
   // 4 g / 80 deg limits (fault_imu_spike).
   void injectImuSpike(int n_samples) { spike_pending_ += n_samples > 0 ? n_samples : 0; }
+  // Fault "fc_attitude_bias": a constant error on the FlightCtrl's reported roll and pitch
+  // (a mis-trimmed or mis-calibrated FC), on top of its wandering error [rad].
+  void setFcAttitudeBias(double roll_rad, double pitch_rad) {
+    fc_attitude_bias_ = Eigen::Vector2d(roll_rad, pitch_rad);
+  }
+  const Eigen::Vector2d& fcAttitudeBias() const { return fc_attitude_bias_; }
   // Draws whether the next frame is dropped, and its delivery delay [s] (0 when off).
   bool drawFrameDropped();
   double drawFrameDelayS();
@@ -130,6 +136,7 @@ class SilWorld {
   double drop_fraction_ = 0.0, delay_max_s_ = 0.0;
   int absurd_pending_ = 0;
   int spike_pending_ = 0;
+  Eigen::Vector2d fc_attitude_bias_ = Eigen::Vector2d::Zero();
   double ground_contact_t_ = -1e9;
   SilWorldStats stats_;
 };

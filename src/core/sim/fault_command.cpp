@@ -28,6 +28,7 @@ const Entry kEntries[] = {
     {"bad_crc", FaultKind::kBadCrc, false, true},
     {"truncated", FaultKind::kTruncated, false, true},
     {"hang", FaultKind::kHang, false, false},
+    {"fc_attitude_bias", FaultKind::kFcAttitudeBias, false, false},  // parsed apart: two numbers
 };
 
 }  // namespace
@@ -44,6 +45,23 @@ FaultParse parseFaultCommand(const std::string& text) {
   std::istringstream in(text);
   std::string what;
   double value = 0.0;
+  {
+    // The one fault with two signed numbers: a constant FlightCtrl attitude error [deg].
+    std::istringstream two(text);
+    double roll = 0.0, pitch = 0.0;
+    if ((two >> what) && what == "fc_attitude_bias") {
+      if (!(two >> roll >> pitch) || !(std::abs(roll) <= 10.0) || !(std::abs(pitch) <= 10.0)) {
+        p.error = "fault '" + text + "' refused: want 'fc_attitude_bias <roll_deg> <pitch_deg>'" +
+                  ", each within +-10";
+        return p;
+      }
+      p.ok = true;
+      p.command.kind = FaultKind::kFcAttitudeBias;
+      p.command.value = roll;
+      p.command.value2 = pitch;
+      return p;
+    }
+  }
   if (!(in >> what >> value) || !std::isfinite(value) || value < 0.0) {
     p.error = "fault '" + text + "' refused: want '<name> <non-negative number>'";
     return p;

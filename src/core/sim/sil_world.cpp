@@ -127,6 +127,7 @@ mk::FlightCtrlSample SilWorld::flightCtrlSample() {
     attitude_error_t_ = t_;
     m.attitude_rad += attitude_error_;
   }
+  m.attitude_rad.head<2>() += fc_attitude_bias_;
   mk::FlightCtrlSample s;
   s.roll_rad = m.attitude_rad[0];
   s.pitch_rad = m.attitude_rad[1];
