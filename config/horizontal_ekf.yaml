@@ -30,8 +30,9 @@ line_alpha_sigma_rad: 0.002
 line_beta_sigma_px: 0.2
 use_tracker_covariance: false
 imu_attitude_sigma_rad: 0.0087       # white part of the FC's angle error
-# The FC's angle error b as two filter states (Gauss-Markov; the SIL's FC: 0.5 deg, 2 s).
-fc_attitude_bias_sigma_rad: 0.0087   # 0: white attitude (eq. 19 as printed)
+# The FC's angle error b as two filter states (Gauss-Markov; the SIL's FC: 0.5 deg, 2 s, plus
+# per-flight means: 1 deg covers those and a trim offset, estimation_params.h).
+fc_attitude_bias_sigma_rad: 0.017    # 0: white attitude (eq. 19 as printed)
 fc_attitude_bias_tau_s: 2.0
 euler_rates_from_fc_angles: true     # the FC 0.8x map has no gyro channels (mikrokopter.yaml)
 bias_learning_without_lines_s: 0.2   # no edge accepted this long: b held, not learned

@@ -57,8 +57,11 @@ struct HorizontalEkfParams {
   // The FlightCtrl's angle error is not white: its angles are gyro-integrated with a slow
   // accelerometer correction, so the error wanders (the SIL's model: 0.5 deg, 2 s, per-flight
   // means to -0.46 deg). The filter carries it as the states b_roll, b_pitch, first-order
-  // Gauss-Markov with this stationary sigma [rad] (0: no bias states, the white model of eq. 19)
-  double fc_attitude_bias_sigma_rad = 0.0087;
+  // Gauss-Markov with this stationary sigma [rad] (0: no bias states, the white model of eq. 19).
+  // 1 deg rather than the SIL's 0.5: it also covers the per-flight mean and a trim offset;
+  // replays of the regression bags (30/60 Hz, demo) with 0.5 / 0.7 / 1 deg: NEES 6.8-7.8 /
+  // 5.4-7.2 / 4.4-6.5, pitch RMS 0.28-0.36 / 0.25-0.35 / 0.23-0.35 deg.
+  double fc_attitude_bias_sigma_rad = 0.017;
   double fc_attitude_bias_tau_s = 2.0;  // ... and this correlation time [s]
   // true: the input's Euler rates are differences of the FlightCtrl's own angles (the FC 0.8x
   // debug map has no gyro channels), so a change of b moves them too and the prediction takes
