@@ -62,7 +62,7 @@ TEST(ReplayNodelets, LiveNodeletsReproduceTheRecordedEstimates) {
   const double settled = c.recorded.begin()->first + 2.0;
   for (const auto& r : c.recorded) {
     const auto it = c.live.find(r.first);
-    if (it == c.live.end() || it->second.size() != 6 || r.second.size() != 6) continue;
+    if (it == c.live.end() || it->second.size() < 6 || r.second.size() < 6) continue;
     ++matched;
     if (r.first < settled) continue;
     ++compared;
