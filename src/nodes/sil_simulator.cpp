@@ -415,6 +415,9 @@ class SilSimulator {
       case sim::FaultKind::kRcTakeover:
         world_->rcTakeover(value);
         break;
+      case sim::FaultKind::kFcAttitudeBias:
+        world_->setFcAttitudeBias(value * M_PI / 180.0, p.command.value2 * M_PI / 180.0);
+        break;
     }
     ++faults_injected_;
     last_fault_ = msg->data;
@@ -488,6 +491,7 @@ class SilSimulator {
     if (world_->imuFrozen()) active += "freeze_imu ";
     if (world_->distractorShown()) active += "distractor_edge ";
     if (!world_->rcSwitchOn()) active += "rc_takeover ";
+    if (!world_->fcAttitudeBias().isZero()) active += "fc_attitude_bias ";
     st.add("faults_active", active.empty() ? "none" : active);
     st.add("ground_contacts", w.ground_contacts);
     if (world_->onGround()) {

@@ -46,6 +46,7 @@ namespace po = boost::program_options;
 namespace ev = pole_quad::evaluation;
 namespace fs = boost::filesystem;
 namespace tools = pole_quad::tools;
+using Ekf = pole_quad::estimation::HorizontalEkf;
 using pole_quad::tools::bareTopic;
 
 namespace {
@@ -171,17 +172,12 @@ int main(int argc, char** argv) {
   ros::Time now;
   std::vector<double> nis[2];
   constexpr int kH = pole_quad::estimation::HorizontalEkf::kStateSize;
-  std::vector<std::string> horizontal_names = {"x_m",    "y_m",      "vx_mps",
-                                               "vy_mps", "roll_rad", "pitch_rad"};
-  for (int i = static_cast<int>(horizontal_names.size()); i < kH; ++i) {
-    horizontal_names.push_back("state_" + std::to_string(i));
-  }
-  horizontal_names.resize(kH);
 
   replayer->on_horizontal = [&](const ev::ReplayHorizontal& h) {
     for (int i = 0; i < 2; ++i) nis[i].push_back(h.line_nis[i]);
-    bag_out.write("/estimation/horizontal", now,
-                  filterState<kH>(h.t, horizontal_names, h.x, h.P, h.updates, h.rejections));
+    bag_out.write(
+        "/estimation/horizontal", now,
+        filterState<Ekf::kStateSize>(h.t, Ekf::stateNames(), h.x, h.P, h.updates, h.rejections));
   };
   replayer->on_altitude = [&](const ev::ReplayAltitude& a) {
     bag_out.write("/estimation/altitude", now,
@@ -189,7 +185,7 @@ int main(int argc, char** argv) {
   };
   replayer->on_horizontal_delayed = [&](const ev::ReplayHorizontal& h) {
     bag_out.write("/estimation/horizontal_delayed", now,
-                  filterState<kH>(h.t, horizontal_names, h.x, h.P, h.updates, h.rejections));
+                  filterState<kH>(h.t, Ekf::stateNames(), h.x, h.P, h.updates, h.rejections));
   };
   replayer->on_altitude_delayed = [&](const ev::ReplayAltitude& a) {
     bag_out.write("/estimation/altitude_delayed", now,

@@ -105,6 +105,12 @@ class SilWorld {
   bool cameraFrozen() const { return t_ < freeze_camera_until_s_; }
   bool imuFrozen() const { return t_ < freeze_imu_until_s_; }
   bool distractorShown() const { return t_ < distractor_until_s_; }
+  // Fault "fc_attitude_bias": a constant error on the FlightCtrl's reported roll and pitch
+  // (a mis-trimmed or mis-calibrated FC), on top of its wandering error [rad].
+  void setFcAttitudeBias(double roll_rad, double pitch_rad) {
+    fc_attitude_bias_ = Eigen::Vector2d(roll_rad, pitch_rad);
+  }
+  const Eigen::Vector2d& fcAttitudeBias() const { return fc_attitude_bias_; }
   // Draws whether the next frame is dropped, and its delivery delay [s] (0 when off).
   bool drawFrameDropped();
   double drawFrameDelayS();
@@ -157,6 +163,7 @@ class SilWorld {
   double drop_fraction_ = 0.0, delay_max_s_ = 0.0;
   int absurd_pending_ = 0;
   int spike_pending_ = 0;
+  Eigen::Vector2d fc_attitude_bias_ = Eigen::Vector2d::Zero();
   double ground_contact_t_ = -1e9;
   double freeze_camera_until_s_ = -1e9, freeze_imu_until_s_ = -1e9;
   double distractor_until_s_ = -1e9, rc_off_until_s_ = -1e9;
