@@ -43,7 +43,7 @@ foreach(lib cv_bridge rosbag_storage roscpp_serialization rostime cpp_common con
 endforeach()
 
 # The core areas the targets reach, instrumented for coverage (only these: a short build).
-file(GLOB FUZZ_CORE_SRCS
+file(GLOB FUZZ_CORE_SRCS CONFIGURE_DEPENDS
   ${POLE_QUAD_ROOT}/src/core/geometry/*.cpp ${POLE_QUAD_ROOT}/src/core/vision/*.cpp
   ${POLE_QUAD_ROOT}/src/core/mikrokopter/*.cpp ${POLE_QUAD_ROOT}/src/core/estimation/*.cpp
   ${POLE_QUAD_ROOT}/src/core/camera/pixel_conversion.cpp

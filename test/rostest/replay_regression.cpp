@@ -69,9 +69,9 @@ TEST(ReplayRegression, BagsStayWithinTheirTolerances) {
     const std::string interval = " --interval " + std::to_string(static_cast<double>(b["t0"])) +
                                  " " + std::to_string(static_cast<double>(b["t1"]));
     const std::string replayed = work + "/" + name + "_replay.bag";
-    // bags/expected_metrics.yaml was measured against Vicon with a free 3-D rotation fit:
-    // compared like with like (the default, the exact truth, judges the filter itself).
-    const std::string judge = " --truth vicon --free-rotation";
+    // Judged against the simulated Vicon, as a user judges a real flight (level Vicon world:
+    // yaw and translation fitted), so the alignment and its time offset are regressed too.
+    const std::string judge = " --truth vicon";
     int rc = run(
         tools + "/evaluate_flight " + replayed + interval + judge + " --out " + work + "/" + name,
         &out);

@@ -170,8 +170,11 @@ TEST(ClosedLoop, SameSeedSameNumbers) {
 }
 
 TEST(ClosedLoop, ThirtyHertzVisionIsWorseThanAHundred) {
-  // The paper's Tables I and II: control and velocity estimation improve with the visual
-  // sampling rate (fixed gains, two frames of processing delay at each rate).
+  // The paper's Tables I and II: control and the visual states' estimation improve with the
+  // visual sampling rate (fixed gains, two frames of processing delay at each rate). The
+  // velocity no longer does by much: between frames the filter fuses each IMU sample (61 Hz)
+  // at its own stamp, so vx at 30 Hz is within ~10 % of 100 Hz (0.0216 vs 0.0231 m/s, seed 4),
+  // where the paper's filter, fusing the IMU at the frames only, lost a factor of 1.3 or more.
   sim::ClosedLoopResult r[2];
   const double rates[2] = {30.0, 100.0};
   for (int i = 0; i < 2; ++i) {
@@ -183,7 +186,8 @@ TEST(ClosedLoop, ThirtyHertzVisionIsWorseThanAHundred) {
     r[i] = sim::runClosedLoop(c, 4);
   }
   EXPECT_GT(r[0].control_rms[0], r[1].control_rms[0]);              // x
-  EXPECT_GT(r[0].estimation_rms[3], 1.3 * r[1].estimation_rms[3]);  // vx
+  EXPECT_GT(r[0].estimation_rms[0], r[1].estimation_rms[0]);        // x, from the lines
+  EXPECT_LT(r[0].estimation_rms[3], 1.3 * r[1].estimation_rms[3]);  // vx: carried by the IMU
 }
 
 TEST(ClosedLoopTool, HoverWritesTheTablesAndTheirConsistency) {

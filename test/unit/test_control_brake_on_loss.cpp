@@ -83,9 +83,11 @@ TEST(BrakeOnLoss, ABlackoutWhileClosingBrakesAndHalvesTheApproach) {
     // Braked to (near) rest while the coasted velocity is still good ...
     EXPECT_LT(b.speed_after_mps, 0.07) << "seed " << seed;
     EXPECT_LT(b.speed_after_mps, l.speed_after_mps + 0.01) << "seed " << seed;
-    // ... and never nearer than levelling at once.
+    // After the brake both level and drift under the plant's disturbance (about 0.08 m, 1
+    // sigma, in 2 s), so one seed's closest approach is not the brake's alone (seed 4 braked to
+    // rest in 0.6 s and still drifted 0.19 m nearer later); the distance is judged over the
+    // seeds, below.
     const double bn = b.onset_distance_m - b.closest_m, ln = l.onset_distance_m - l.closest_m;
-    EXPECT_LE(bn, ln + 0.01) << "seed " << seed;
     braked_sum += bn;
     level_sum += ln;
     within += bn < 0.15;
