@@ -15,8 +15,10 @@
        compression  none | lz4 | bz2 (rosbag's per-chunk compression; lz4 is cheap)
        split_mb     split into files of this size [MB] (rosbag record split -size)
        vicon_topic  the vicon_bridge subject/segment topic
-       minimal      true: only what replay_flight and evaluate_flight read (no camera_info,
-                    tf, diagnostics) - the regression bags of bags/ use it
+       minimal      true: only what replay_flight, evaluate_flight and the live nodelets of
+                    replay.launch read (camera_info kept: the tracker, EKF and controller
+                    need the calibration; no tf, diagnostics) - the regression bags of bags/
+                    use it
        extra        more topics, space separated
      Topic names are relative: included inside a namespace, they follow it. -->
 <launch>
@@ -33,8 +35,9 @@
   <arg name="topics" value="mikrokopter/imu mikrokopter/sonar mikrokopter/battery
     pole/lines estimation/horizontal estimation/altitude estimation/horizontal_delayed
     estimation/altitude_delayed control/setpoint control/mode
-    mikrokopter/attitude_thrust_command control/desired_velocity sim/ground_truth $(arg vicon_topic)"/>
-  <arg name="context" value="$(eval '' if minimal else 'camera/camera_info /diagnostics /tf /tf_static')"/>
+    mikrokopter/attitude_thrust_command control/desired_velocity sim/ground_truth camera/camera_info
+    $(arg vicon_topic)"/>
+  <arg name="context" value="$(eval '' if minimal else '/diagnostics /tf /tf_static')"/>
 
   <node pkg="rosbag" type="record" name="flight_recorder" output="screen"
         args="-o $(arg prefix) --split --size=$(arg split_mb) $(arg compression_flag)

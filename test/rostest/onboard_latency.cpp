@@ -40,6 +40,7 @@ class Harness {
     ext_sub_ = nh_.subscribe("/simulated_flight_ctrl/extern_control", 2000, &Harness::onExt, this);
     diag_sub_ = nh_.subscribe("/diagnostics", 100, &Harness::onDiag, this);
     image_pub_ = nh_.advertise<sensor_msgs::Image>("/camera/image_raw", 10);
+    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("/camera/camera_info", 10);
   }
 
   void stream(const std::vector<cv::Mat>& frames, double duration_s) {
@@ -54,6 +55,9 @@ class Harness {
       img.header.frame_id = "camera_optical";
       img.encoding = sensor_msgs::image_encodings::MONO8;
       img.image = frames[i % frames.size()];
+      sensor_msgs::CameraInfo info = ros_test::nominalCameraInfo();
+      info.header = img.header;
+      info_pub_.publish(info);
       image_pub_.publish(img.toImageMsg());
       ++images_;
     }
@@ -63,7 +67,7 @@ class Harness {
   std::vector<double> latency_s_;
   int commands_written_ = 0;  // Config = 1 frames the FC received
   std::map<std::string, std::map<std::string, std::string>> diag_;
-  ros::Publisher image_pub_;
+  ros::Publisher image_pub_, info_pub_;
   int images_ = 0;
 
  private:

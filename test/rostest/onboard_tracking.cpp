@@ -34,6 +34,7 @@
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleLines.h"
+#include "pole_quad/estimation/horizontal_ekf.h"
 #include "pole_quad/sim/lens_distortion.h"
 #include "ros_test_helpers.h"
 
@@ -106,18 +107,7 @@ class Harness {
     ros::WallDuration(0.2).sleep();  // let the last messages arrive
   }
 
-  // The nominal calibration of config/camera_ps3eye_320x240.yaml (the renderer's default camera).
-  static sensor_msgs::CameraInfo nominalInfo() {
-    sensor_msgs::CameraInfo c;
-    c.width = 320;
-    c.height = 240;
-    c.distortion_model = "plumb_bob";
-    c.D = {0, 0, 0, 0, 0};
-    c.K = {270, 0, 160, 0, 270, 120, 0, 0, 1};
-    c.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    c.P = {270, 0, 160, 0, 0, 270, 120, 0, 0, 0, 1, 0};
-    return c;
-  }
+  static sensor_msgs::CameraInfo nominalInfo() { return ros_test::nominalCameraInfo(); }
 
   void publishInfo() {
     sensor_msgs::CameraInfo info = cinfo_->getCameraInfo();
@@ -288,7 +278,8 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
     EXPECT_TRUE(h.image_stamps_.count(s.header.stamp.toSec())) << "a state stamp is no image's";
   }
   const pole_quad::FilterState& last = h.states_.back();
-  ASSERT_EQ(last.state.size(), 6u);
+  ASSERT_EQ(last.state.size(),
+            static_cast<std::size_t>(pole_quad::estimation::HorizontalEkf::kStateSize));
   EXPECT_EQ(last.header.frame_id, "pole_ned");
   EXPECT_NEAR(last.state[0], kX, 0.03);
   EXPECT_NEAR(last.state[1], kY, 0.03);

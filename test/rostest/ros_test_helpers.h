@@ -8,6 +8,7 @@
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <std_srvs/SetBool.h>
 
 #include <map>
@@ -116,6 +117,21 @@ inline void renderHoverFrames(double x, double y, double z, unsigned seed, int c
 
 // The main() of a rostest gtest node: gtest's flags, then the node, held up by a NodeHandle
 // while the tests run.
+// The nominal calibration of config/camera_ps3eye_320x240.yaml (the renderer's default camera):
+// what a test that plays the camera publishes on camera/camera_info with its images (the
+// tracker, the EKF and the controller track and fuse nothing before one arrives).
+inline sensor_msgs::CameraInfo nominalCameraInfo() {
+  sensor_msgs::CameraInfo c;
+  c.width = 320;
+  c.height = 240;
+  c.distortion_model = "plumb_bob";
+  c.D = {0, 0, 0, 0, 0};
+  c.K = {270, 0, 160, 0, 270, 120, 0, 0, 1};
+  c.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  c.P = {270, 0, 160, 0, 0, 270, 120, 0, 0, 0, 1, 0};
+  return c;
+}
+
 inline int runAllTests(int argc, char** argv, const std::string& node_name) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, node_name);

@@ -150,9 +150,20 @@ class SilHarness {
   }
 
   // Both switches (the controller's, then the bridge's external control).
-  bool enable() {
-    return ros_test::callSetBool("pole_controller/enable", true) &&
-           ros_test::callSetBool("mikrokopter/mikrokopter_bridge/enable_external_control", true);
+  // Enables as an operator does: the controller's and the bridge's pre-flight checks may refuse
+  // while the stack is still coming up (no fresh estimate yet after a respawn) or a frame was
+  // just dropped (no edges within lines_timeout_s); the operator asks again. Only a refusal that
+  // lasts retry_s fails.
+  bool enable(double retry_s = 5.0) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(retry_s);
+    for (;;) {
+      if (ros_test::callSetBool("pole_controller/enable", true) &&
+          ros_test::callSetBool("mikrokopter/mikrokopter_bridge/enable_external_control", true)) {
+        return true;
+      }
+      if (ros::WallTime::now() > end) return false;
+      ros::WallDuration(0.2).sleep();
+    }
   }
 
   void inject(const std::string& fault) {

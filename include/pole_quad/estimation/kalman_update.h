@@ -19,11 +19,16 @@ struct UpdateResult {
 // x, P: state and covariance, updated in place when accepted.
 // innovation: z - h(x); H: dh/dx; R: measurement covariance; gate: chi-square threshold
 // (<= 0 disables gating).
+// keep (optional): a 0/1 mask of the states the update may move; a 0 clears that state's gain
+// row (the state held, its variance kept), and the Joseph form stays exact for such a gain,
+// which is not the optimal one. PX4's EKF2 pauses its bias states the same way while they are
+// unobservable, rather than letting an update move a state nothing distinguishes from another.
 template <int N, int M>
 UpdateResult<N, M> kalmanUpdate(Eigen::Matrix<double, N, 1>* x, Eigen::Matrix<double, N, N>* P,
                                 const Eigen::Matrix<double, M, 1>& innovation,
                                 const Eigen::Matrix<double, M, N>& H,
-                                const Eigen::Matrix<double, M, M>& R, double gate) {
+                                const Eigen::Matrix<double, M, M>& R, double gate,
+                                const Eigen::Matrix<double, N, 1>* keep = nullptr) {
   UpdateResult<N, M> result;
   if (!innovation.allFinite() || !H.allFinite() || !R.allFinite()) {
     result.outcome = Outcome::kNonFinite;
@@ -41,7 +46,8 @@ UpdateResult<N, M> kalmanUpdate(Eigen::Matrix<double, N, 1>* x, Eigen::Matrix<do
     result.outcome = Outcome::kGated;
     return result;
   }
-  const Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
+  Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
+  if (keep != nullptr) K = keep->asDiagonal() * K;
   *x += K * innovation;
   const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
   *P = IKH * (*P) * IKH.transpose() + K * R * K.transpose();

@@ -20,42 +20,6 @@ double wrapHalfPi(double a) {
   return a;
 }
 
-// A Kalman update that leaves the states in hold unchanged (zero gain rows), Joseph form, which
-// stays exact for a gain that is not the optimal one. PX4's EKF2 pauses its bias states the same
-// way while they are unobservable (their gain rows cleared, the variance kept), rather than
-// letting an update move a state nothing distinguishes from another.
-template <int N, int M>
-UpdateResult<N, M> kalmanUpdateHolding(Eigen::Matrix<double, N, 1>* x,
-                                       Eigen::Matrix<double, N, N>* P,
-                                       const Eigen::Matrix<double, M, 1>& innovation,
-                                       const Eigen::Matrix<double, M, N>& H,
-                                       const Eigen::Matrix<double, M, M>& R, double gate,
-                                       const Eigen::Matrix<double, N, 1>& keep) {
-  UpdateResult<N, M> result;
-  if (!innovation.allFinite() || !H.allFinite() || !R.allFinite()) {
-    result.outcome = Outcome::kNonFinite;
-    return result;
-  }
-  const Eigen::Matrix<double, N, M> PHt = (*P) * H.transpose();
-  const Eigen::Matrix<double, M, M> S = H * PHt + R;
-  const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
-  if (llt.info() != Eigen::Success) {
-    result.outcome = Outcome::kNonFinite;
-    return result;
-  }
-  result.nis = innovation.dot(llt.solve(innovation));
-  if (gate > 0.0 && !(result.nis <= gate)) {
-    result.outcome = Outcome::kGated;
-    return result;
-  }
-  const Eigen::Matrix<double, N, M> K = keep.asDiagonal() * llt.solve(PHt.transpose()).transpose();
-  *x += K * innovation;
-  const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
-  *P = IKH * (*P) * IKH.transpose() + K * R * K.transpose();
-  *P = 0.5 * (*P + P->transpose());
-  return result;
-}
-
 }  // namespace
 
 const std::vector<std::string>& HorizontalEkf::stateNames() {
@@ -418,7 +382,7 @@ Outcome HorizontalEkf::updateAttitude(double t, double roll, double pitch) {
                       time_ - last_lines_accepted_s_ > params_.bias_learning_without_lines_s;
     State keep = State::Ones();
     if (hold) keep[kBiasRoll] = keep[kBiasPitch] = 0.0;
-    o = kalmanUpdateHolding<kStateSize, 2>(&x_, &P_, innovation, H, R, gate2_, keep).outcome;
+    o = kalmanUpdate<kStateSize, 2>(&x_, &P_, innovation, H, R, gate2_, &keep).outcome;
     if (hold && o == Outcome::kAccepted) ++bias_held_updates_;
   }
   attitude_counters_.add(o);
