@@ -102,10 +102,11 @@ install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINAT
 install(DIRECTORY test/data/camera DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/data)
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The demo, the long flight and their reports (docs/simulators.md), and the regression-bag recorder.
-install(PROGRAMS bags/record_bags.sh scripts/long_flight scripts/run_demo
+install(PROGRAMS bags/record_bags.sh scripts/long_flight scripts/measure_kill_hand_back scripts/run_demo
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/demo_report scripts/long_flight_summary
-  scripts/process_monitor scripts/replay_agreement DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  scripts/process_monitor scripts/replay_agreement scripts/approach_campaign scripts/fault_campaign
+  bags/refresh_expected_metrics DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------- tests (make test)
 if(CATKIN_ENABLE_TESTING)

@@ -20,20 +20,10 @@ struct Outcome {
   std::string output;
 };
 
-// The directory of this test binary: devel/lib/pole_quad, where the shells are too (rosrun
-// is avoided: it searches the source tree, which may hold other workspaces).
-std::string toolDir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) return ".";
-  const std::string exe(buf, static_cast<std::size_t>(n));
-  return exe.substr(0, exe.rfind('/'));
-}
-
 // Runs one of the package's executables with a time limit, stdout and stderr together.
 Outcome run(const std::string& command) {
   Outcome r;
-  FILE* p = ::popen(("timeout 20 " + toolDir() + "/" + command + " 2>&1").c_str(), "r");
+  FILE* p = ::popen(("timeout 20 " + ros_test::toolDir() + "/" + command + " 2>&1").c_str(), "r");
   if (!p) return r;
   std::array<char, 512> buf;
   while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();

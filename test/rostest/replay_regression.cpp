@@ -13,17 +13,9 @@
 #include <sstream>
 #include <string>
 
-namespace {
+#include "ros_test_helpers.h"
 
-std::string toolDir() {
-  // The tools sit beside this test binary (devel/lib/pole_quad); rosrun would be ambiguous
-  // where several workspaces link the same source tree.
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) return "";
-  std::string p(buf, static_cast<std::size_t>(n));
-  return p.substr(0, p.find_last_of('/'));
-}
+namespace {
 
 int run(const std::string& cmd, std::string* output) {
   const std::string log = ::testing::TempDir() + "/replay_regression.log";
@@ -48,7 +40,7 @@ double value(const cv::FileNode& f, const std::string& path) {
 TEST(ReplayRegression, BagsStayWithinTheirTolerances) {
   const std::string pkg = ros::package::getPath("pole_quad");
   ASSERT_FALSE(pkg.empty());
-  const std::string tools = toolDir();
+  const std::string tools = ros_test::toolDir();
   cv::FileStorage expected(pkg + "/bags/expected_metrics.yaml", cv::FileStorage::READ);
   ASSERT_TRUE(expected.isOpened()) << pkg << "/bags/expected_metrics.yaml";
   const cv::FileNode bags = expected["bags"];

@@ -20,15 +20,6 @@ namespace fs = boost::filesystem;
 
 namespace {
 
-std::string toolPath(const std::string& tool) {
-  // The tools are built beside the test binaries (devel/lib/pole_quad).
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) return tool;
-  buf[n] = '\0';
-  return (fs::path(buf).parent_path() / tool).string();
-}
-
 std::vector<std::string> closedBags(const std::string& prefix, bool* active) {
   std::vector<std::string> out;
   *active = false;
@@ -120,7 +111,7 @@ TEST(ReplaySilBag, ReplayReproducesTheOnboardDelayedCoresBitForBit) {
       << "the recorder left no closed bag";
   ASSERT_EQ(bags.size(), 1u);
   const std::string out = prefix + "_replayed.bag";
-  const std::string cmd = toolPath("replay_flight") + " " + bags[0] +
+  const std::string cmd = ros_test::toolDir() + "/replay_flight" + " " + bags[0] +
                           " --start-from-recorded --out " + out + " > " + prefix +
                           "_replay.log 2>&1";
   const int rc = std::system(cmd.c_str());

@@ -11,6 +11,8 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <std_srvs/SetBool.h>
 
+#include <unistd.h>
+
 #include <map>
 #include <mutex>
 #include <random>
@@ -117,6 +119,16 @@ inline void renderHoverFrames(double x, double y, double z, unsigned seed, int c
 
 // The main() of a rostest gtest node: gtest's flags, then the node, held up by a NodeHandle
 // while the tests run.
+// The directory of the running test binary: devel/lib/pole_quad, where the package's tools are
+// built too (rosrun would be ambiguous where several workspaces link the same source tree).
+inline std::string toolDir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) return ".";
+  const std::string exe(buf, static_cast<std::size_t>(n));
+  return exe.substr(0, exe.rfind('/'));
+}
+
 // The nominal calibration of config/camera_ps3eye_320x240.yaml (the renderer's default camera):
 // what a test that plays the camera publishes on camera/camera_info with its images (the
 // tracker, the EKF and the controller track and fuse nothing before one arrives).

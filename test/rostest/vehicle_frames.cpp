@@ -16,18 +16,7 @@
 
 #include "pole_quad/camera/camera_params.h"
 #include "pole_quad/params/node_settings.h"
-
-namespace {
-
-std::string toolDir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) return ".";
-  const std::string exe(buf, static_cast<std::size_t>(n));
-  return exe.substr(0, exe.rfind('/'));
-}
-
-}  // namespace
+#include "ros_test_helpers.h"
 
 TEST(VehicleFrames, EveryStampedFrameIsConnectedToBaseLink) {
   tf2_ros::Buffer buffer;
@@ -71,7 +60,7 @@ TEST(VehicleFrames, ACalibrationFileWithACycleIsRefusedAtStart) {
   ros::NodeHandle pnh("~");
   std::string bad;
   ASSERT_TRUE(pnh.getParam("bad_file", bad));
-  const std::string cmd = "timeout 20 " + toolDir() +
+  const std::string cmd = "timeout 20 " + ros_test::toolDir() +
                           "/vehicle_frames __name:=bad_frames _frames_file:=" + bad + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
