@@ -151,6 +151,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/demo.launch)
   roslaunch_add_file_check(launch/record.launch)
   roslaunch_add_file_check(launch/frames.launch)
+  roslaunch_add_file_check(launch/mavlink_bridge.launch)
 
   file(GLOB POLE_QUAD_UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
   foreach(src ${POLE_QUAD_UNIT_TESTS})

@@ -11,6 +11,13 @@
         from the debug frame; forwards attitude_thrust_command as ExternControl once
         ~enable_external_control is called, with a 50 ms watchdog.</description>
     </class>
+    <class name="pole_quad/MavlinkBridgeNodelet" type="pole_quad::MavlinkBridgeNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>MAVLink 2 link (UDP or serial) to a PX4 (OFFBOARD) or ArduPilot
+        (GUIDED_NOGPS) autopilot: publishes imu (REP-103), sonar, battery stamped through
+        TIMESYNC; sends attitude_thrust_command as SET_ATTITUDE_TARGET once
+        ~enable_external_control is called; every hand-back latched.</description>
+    </class>
     <class name="pole_quad/PoleTrackerNodelet" type="pole_quad::PoleTrackerNodelet"
            base_class_type="nodelet::Nodelet">
       <description>Pole line tracker (Hough bootstrap + RANSAC or ViSP edge tracker): subscribes

@@ -35,7 +35,11 @@ TEST(MavlinkTimeSync, SymmetricDelaysGiveTheOffsetExactly) {
   // Local times near 1.7e9 s carry 0.24 us of double rounding.
   EXPECT_NEAR(ts.lastRttS(), 0.008, 1e-6);
   // An IMU sample taken at autopilot time 250.0 s maps to local kBootLocalS + 250.
-  EXPECT_NEAR(ts.toLocal(250.0, 0.0), kBootLocalS + 250.0, 1e-6);
+  EXPECT_NEAR(ts.toLocal(250.0, kBootLocalS + 250.01), kBootLocalS + 250.0, 1e-6);
+  // A sample that would have been taken after it arrived, or 2 s before: reception time.
+  EXPECT_DOUBLE_EQ(ts.toLocal(250.2, kBootLocalS + 250.01), kBootLocalS + 250.01);
+  EXPECT_DOUBLE_EQ(ts.toLocal(248.0, kBootLocalS + 250.01), kBootLocalS + 250.01);
+  EXPECT_EQ(ts.counters().implausible_stamps, 2u);
   EXPECT_EQ(ts.counters().samples, 5u);
 }
 

@@ -39,6 +39,8 @@ struct TimeSyncParams {
   int reset_after = 3;
   // Samples before the mapping is trusted (stamps before it use reception time and are counted).
   int min_samples = 5;
+  // A mapped stamp older than this at reception is refused (reception time used) [s].
+  double max_sample_age_s = 0.5;
 };
 
 struct EngagementParams {

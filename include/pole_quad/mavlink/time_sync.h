@@ -23,6 +23,9 @@ struct TimeSyncCounters {
   uint64_t requests_answered = 0;  // the autopilot's requests
   uint64_t resets = 0;             // estimate restarted after a jump
   uint64_t unsynced_stamps = 0;    // toLocal() before synced(): reception time used instead
+  // toLocal() gave a time after the reception (by more than max_rtt_s) or more than
+  // max_sample_age_s before it: the mapping is wrong for this sample, reception time used.
+  uint64_t implausible_stamps = 0;
 };
 
 class TimeSync {
@@ -38,7 +41,8 @@ class TimeSync {
   bool synced() const { return samples_in_estimate_ >= params_.min_samples; }
   double offsetS() const { return offset_s_; }  // autopilot - local
   double lastRttS() const { return last_rtt_s_; }
-  // An autopilot time as local time; before synced(), `received_local_s` (and counted).
+  // An autopilot time as local time; before synced(), or when the result is implausible for a
+  // sample received at `received_local_s`, that reception time (and counted).
   double toLocal(double autopilot_s, double received_local_s);
   const TimeSyncCounters& counters() const { return counters_; }
 

@@ -81,6 +81,8 @@ const params::Table<MavlinkBridgeParams>& mavlinkBridgeParamTable() {
           kS, "Disagreeing samples in a row before a restart");
     t.add("timesync_min_samples", POLE_QUAD_MEMBER(P, timesync.min_samples), closed(1, 1000), "-",
           kS, "Samples before the mapping is used for stamps");
+    t.add("timesync_max_sample_age_s", POLE_QUAD_MEMBER(P, timesync.max_sample_age_s),
+          positive(10.0), "s", kS, "A mapped stamp older than this at reception is refused");
     // Engagement.
     t.add("autopilot", POLE_QUAD_MEMBER(P, engagement.autopilot), any(), "-", kS,
           "px4 (OFFBOARD) or ardupilot (GUIDED_NOGPS)", {"px4", "ardupilot"});

@@ -62,7 +62,13 @@ double TimeSync::toLocal(double autopilot_s, double received_local_s) {
     ++counters_.unsynced_stamps;
     return received_local_s;
   }
-  return autopilot_s - offset_s_;
+  const double local_s = autopilot_s - offset_s_;
+  if (local_s > received_local_s + params_.max_rtt_s ||
+      local_s < received_local_s - params_.max_sample_age_s) {
+    ++counters_.implausible_stamps;
+    return received_local_s;
+  }
+  return local_s;
 }
 
 }  // namespace mavlink
