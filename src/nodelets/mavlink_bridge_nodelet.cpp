@@ -318,6 +318,11 @@ class MavlinkBridgeNodelet
     using K = mav::Decoded::Kind;
     switch (d.kind) {
       case K::kHeartbeat:
+        // The first HEARTBEAT after a silence: the autopilot may have rebooted, ask again.
+        if (engagement_->lastHeartbeatS() < 0.0 ||
+            t - engagement_->lastHeartbeatS() > p_.engagement.link_timeout_s) {
+          streams_->restart();
+        }
         engagement_->onHeartbeat(d.heartbeat, t);
         logHandBacks();
         break;

@@ -24,6 +24,7 @@ TEST(MavlinkStreamRequests, AskedAtStartAndAgainOnlyWhileMissing) {
   MavlinkLinkParams p;
   p.range_rate_hz = 0.0;  // not wanted: never asked for
   StreamRequests s(p);
+  s.onMessage(ids::kHighresImu, 0.0);  // flowing at the autopilot's default rate: asked anyway
   const auto first = s.due(0.0);
   EXPECT_EQ(first.size(), 4u);
   EXPECT_TRUE(has(first, ids::kAttitudeQuaternion, 100.0));
@@ -41,6 +42,11 @@ TEST(MavlinkStreamRequests, AskedAtStartAndAgainOnlyWhileMissing) {
   EXPECT_TRUE(has(again, ids::kBatteryStatus, 2.0));
   EXPECT_TRUE(has(again, ids::kSysStatus, 2.0));
   EXPECT_EQ(s.requestsSent(), 6u);
+  // The link came back: all four again, though two are flowing.
+  s.onMessage(ids::kAttitude, 2.6);
+  s.onMessage(ids::kHighresImu, 2.6);
+  s.restart();
+  EXPECT_EQ(s.due(2.7).size(), 4u);
 }
 
 TEST(MavlinkParamTable, DefaultsAreValidAndRulesAreEnforced) {

@@ -22,12 +22,17 @@ void StreamRequests::onMessage(uint32_t id, double t_s) {
   }
 }
 
+void StreamRequests::restart() {
+  for (Stream& s : streams_) s.asked_once = false;
+}
+
 std::vector<StreamRequest> StreamRequests::due(double t_s) {
   std::vector<StreamRequest> out;
   for (Stream& s : streams_) {
     const bool missing = s.seen_t < 0.0 || t_s - s.seen_t > retry_s_;
     const bool may_ask = s.asked_t < 0.0 || t_s - s.asked_t >= retry_s_;
-    if (missing && may_ask) {
+    if (!s.asked_once || (missing && may_ask)) {
+      s.asked_once = true;
       s.asked_t = t_s;
       out.push_back(StreamRequest{s.id, s.rate_hz});
       ++requests_sent_;
