@@ -99,7 +99,7 @@ class MavlinkBridgeNodelet
     parser_->setFrameObserver([this](uint32_t id) { streams_->onMessage(id, mono()); });
     timesync_ = mav::TimeSync(p_.timesync);
     engagement_ = std::make_unique<mav::Engagement>(p_.engagement);
-    streams_ = std::make_unique<mav::StreamRequests>(p_.link);
+    streams_ = std::make_unique<mav::StreamRequests>(p_.link, p_.engagement.autopilot);
 
     imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu", 10);
     range_pub_ = nh.advertise<sensor_msgs::Range>("sonar", 10);

@@ -49,6 +49,14 @@ TEST(MavlinkStreamRequests, AskedAtStartAndAgainOnlyWhileMissing) {
   EXPECT_EQ(s.due(2.7).size(), 4u);
 }
 
+TEST(MavlinkStreamRequests, ArduPilotIsAskedForScaledImu) {
+  StreamRequests s(MavlinkLinkParams(), Autopilot::kArduPilot);
+  const auto first = s.due(0.0);
+  EXPECT_EQ(first.size(), 5u);
+  EXPECT_TRUE(has(first, ids::kScaledImu, 100.0));
+  EXPECT_FALSE(has(first, ids::kHighresImu, 100.0));
+}
+
 TEST(MavlinkParamTable, DefaultsAreValidAndRulesAreEnforced) {
   MavlinkBridgeParams p;
   EXPECT_TRUE(validate(p).empty());

@@ -22,7 +22,8 @@ struct StreamRequest {
 
 class StreamRequests {
  public:
-  explicit StreamRequests(const MavlinkLinkParams& p);
+  // ArduPilot sends no HIGHRES_IMU: SCALED_IMU (1 mG, 1 mrad/s) is asked for instead.
+  explicit StreamRequests(const MavlinkLinkParams& p, Autopilot autopilot = Autopilot::kPx4);
   void onMessage(uint32_t message_id, double t_s);
   // Every stream is asked for again at the next due().
   void restart();

@@ -61,7 +61,7 @@ const params::Table<MavlinkBridgeParams>& mavlinkBridgeParamTable() {
     t.add("attitude_rate_hz", POLE_QUAD_MEMBER(P, link.attitude_rate_hz), closed(0.0, 500.0), "Hz",
           kS, "ATTITUDE_QUATERNION requested (0: not requested)");
     t.add("imu_rate_hz", POLE_QUAD_MEMBER(P, link.imu_rate_hz), closed(0.0, 500.0), "Hz", kS,
-          "HIGHRES_IMU requested (0: not requested)");
+          "HIGHRES_IMU (ArduPilot: SCALED_IMU) requested (0: not requested)");
     t.add("range_rate_hz", POLE_QUAD_MEMBER(P, link.range_rate_hz), closed(0.0, 100.0), "Hz", kS,
           "DISTANCE_SENSOR requested (0: not requested)");
     t.add("battery_rate_hz", POLE_QUAD_MEMBER(P, link.battery_rate_hz), closed(0.0, 10.0), "Hz", kS,

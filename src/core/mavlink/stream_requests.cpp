@@ -5,12 +5,17 @@
 namespace pole_quad {
 namespace mavlink {
 
-StreamRequests::StreamRequests(const MavlinkLinkParams& p) : retry_s_(p.stream_request_retry_s) {
+StreamRequests::StreamRequests(const MavlinkLinkParams& p, Autopilot autopilot)
+    : retry_s_(p.stream_request_retry_s) {
   auto add = [this](uint32_t id, uint32_t stand_in, double rate) {
     if (rate > 0.0) streams_.push_back(Stream{id, stand_in, rate});
   };
   add(ids::kAttitudeQuaternion, ids::kAttitude, p.attitude_rate_hz);
-  add(ids::kHighresImu, ids::kScaledImu, p.imu_rate_hz);
+  if (autopilot == Autopilot::kArduPilot) {
+    add(ids::kScaledImu, ids::kHighresImu, p.imu_rate_hz);
+  } else {
+    add(ids::kHighresImu, ids::kScaledImu, p.imu_rate_hz);
+  }
   add(ids::kDistanceSensor, ids::kDistanceSensor, p.range_rate_hz);
   add(ids::kBatteryStatus, ids::kSysStatus, p.battery_rate_hz);
   add(ids::kSysStatus, ids::kSysStatus, p.battery_rate_hz);
