@@ -77,7 +77,7 @@ execute_process(
   COMMAND /usr/bin/python3 -c "import os, pymavlink; print(os.path.dirname(pymavlink.__file__))"
   OUTPUT_VARIABLE POLE_QUAD_PYMAVLINK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE
   RESULT_VARIABLE POLE_QUAD_PYMAVLINK_RC ERROR_QUIET)
-if(NOT POLE_QUAD_PYMAVLINK_RC EQUAL 0 OR NOT EXISTS ${POLE_QUAD_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml)
+if(NOT POLE_QUAD_PYMAVLINK_RC EQUAL 0 OR NOT EXISTS "${POLE_QUAD_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml")
   message(FATAL_ERROR "pymavlink not found for /usr/bin/python3 (needed to generate the MAVLink "
     "headers): run scripts/install_deps (make deps)")
 endif()
@@ -95,7 +95,10 @@ add_custom_command(
 add_custom_target(${PROJECT_NAME}_mavlink_headers
   DEPENDS ${POLE_QUAD_MAVLINK_DIR}/mavlink_c/ardupilotmega/mavlink.h)
 add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
-# SYSTEM: the generated code's own warnings (packed members, casts) are not pole_quad's.
+# SYSTEM: the generated code's own warnings (packed members, casts) are not pole_quad's. PUBLIC
+# in the build tree only, for the tests that read the wire with the generated library; the
+# installed headers never include it. catkin_lint cannot see a directory made at build time.
+#catkin_lint: ignore_once missing_directory external_interface_path
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC
   $<BUILD_INTERFACE:${POLE_QUAD_MAVLINK_DIR}>)
 
