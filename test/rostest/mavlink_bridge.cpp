@@ -24,6 +24,7 @@
 
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/mavlink/codec.h"
+#include "pole_quad/sim/sil_pty_link.h"
 #include "ros_test_helpers.h"
 
 namespace pm = pole_quad::mavlink;
@@ -42,6 +43,7 @@ class FakePx4 {
   static constexpr double kSampleAgeS = 0.030;
   static constexpr double kBootAgoS = 1000.0;
 
+  // Over UDP: we own own_port, the bridge listens on bridge_port.
   FakePx4(int own_port, int bridge_port) : boot_wall_(wallNow() - kBootAgoS) {
     fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in a{};
@@ -54,14 +56,20 @@ class FakePx4 {
     bridge_.sin_family = AF_INET;
     bridge_.sin_port = htons(static_cast<uint16_t>(bridge_port));
     bridge_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    std::memset(&rx_, 0, sizeof(rx_));
-    std::memset(&status_, 0, sizeof(status_));
-    thread_ = std::thread([this] { run(); });
+    start();
+  }
+  // Over a pseudo-terminal linked at pty_path (the bridge's serial_device; it retries the open
+  // until the link exists).
+  explicit FakePx4(const std::string& pty_path)
+      : boot_wall_(wallNow() - kBootAgoS),
+        pty_(std::make_unique<pole_quad::sim::SilPtyLink>(pty_path)) {
+    ok_ = pty_->open();
+    start();
   }
   ~FakePx4() {
     stop_ = true;
     thread_.join();
-    ::close(fd_);
+    if (fd_ >= 0) ::close(fd_);
   }
   bool ok() const { return ok_; }
 
@@ -79,9 +87,23 @@ class FakePx4 {
 
  private:
   double apTime(double wall) const { return wall - boot_wall_; }
+  void start() {
+    std::memset(&rx_, 0, sizeof(rx_));
+    std::memset(&status_, 0, sizeof(status_));
+    thread_ = std::thread([this] { run(); });
+  }
   void send(const pm::Bytes& b) {
-    ::sendto(fd_, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&bridge_),
-             sizeof(bridge_));
+    if (pty_) {
+      pty_->write(std::string(b.begin(), b.end()));  // only once the bridge has written
+    } else {
+      ::sendto(fd_, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&bridge_),
+               sizeof(bridge_));
+    }
+  }
+  ssize_t receive(uint8_t* buf, std::size_t capacity) {
+    if (!pty_) return ::recv(fd_, buf, capacity, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return static_cast<ssize_t>(pty_->read(buf, capacity));
   }
 
   void run() {
@@ -116,7 +138,7 @@ class FakePx4 {
         send(enc_.sysStatus(15.2, 3.0, 70));
       }
       uint8_t buf[2048];
-      const ssize_t n = ::recv(fd_, buf, sizeof(buf), 0);
+      const ssize_t n = receive(buf, sizeof(buf));
       for (ssize_t i = 0; i < n; ++i) {
         if (mavlink_frame_char_buffer(&rx_, &status_, buf[i], &msg_, &out_status_) ==
             MAVLINK_FRAMING_OK) {
@@ -173,6 +195,7 @@ class FakePx4 {
   bool ok_ = false;
   sockaddr_in bridge_{};
   const double boot_wall_;
+  std::unique_ptr<pole_quad::sim::SilPtyLink> pty_;
   pm::Encoder enc_{1, 1};
   mavlink_message_t rx_, msg_;
   mavlink_status_t status_, out_status_;
@@ -207,25 +230,24 @@ double yawOf(const float q[4]) {
 
 }  // namespace
 
-TEST(MavlinkBridge, AgainstAFakePx4) {
-  ros::NodeHandle nh, pnh("~");
-  int bridge_port = 0, autopilot_port = 0;
-  ASSERT_TRUE(pnh.getParam("bridge_port", bridge_port));
-  ASSERT_TRUE(pnh.getParam("autopilot_port", autopilot_port));
+// The whole scenario against one bridge: its namespace ns, its node name node.
+void scenario(const std::string& ns, const std::string& node, FakePx4& px4) {
+  ros::NodeHandle nh;
+  const std::string me = node + ": ";
   Received r;
   auto imu_sub = nh.subscribe<sensor_msgs::Imu>(
-      "/mikrokopter/imu", 200, [&](const sensor_msgs::Imu::ConstPtr& m) {
+      "/" + ns + "/imu", 200, [&](const sensor_msgs::Imu::ConstPtr& m) {
         std::lock_guard<std::mutex> l(r.m);
         r.imu.push_back(*m);
         r.imu_age_s.push_back((ros::Time::now() - m->header.stamp).toSec());
       });
-  auto range_sub = nh.subscribe<sensor_msgs::Range>("/mikrokopter/sonar", 50,
+  auto range_sub = nh.subscribe<sensor_msgs::Range>("/" + ns + "/sonar", 50,
                                                     [&](const sensor_msgs::Range::ConstPtr& m) {
                                                       std::lock_guard<std::mutex> l(r.m);
                                                       r.range.push_back(*m);
                                                     });
   auto bat_sub = nh.subscribe<sensor_msgs::BatteryState>(
-      "/mikrokopter/battery", 50, [&](const sensor_msgs::BatteryState::ConstPtr& m) {
+      "/" + ns + "/battery", 50, [&](const sensor_msgs::BatteryState::ConstPtr& m) {
         std::lock_guard<std::mutex> l(r.m);
         r.battery.push_back(*m);
       });
@@ -235,10 +257,9 @@ TEST(MavlinkBridge, AgainstAFakePx4) {
         ros_test::storeDiagnostics(*a, &r.diag);
       });
   auto cmd_pub =
-      nh.advertise<pole_quad::AttitudeThrustCommand>("/mikrokopter/attitude_thrust_command", 10);
+      nh.advertise<pole_quad::AttitudeThrustCommand>("/" + ns + "/attitude_thrust_command", 10);
 
-  FakePx4 px4(autopilot_port, bridge_port);
-  ASSERT_TRUE(px4.ok()) << "cannot bind UDP port " << autopilot_port;
+  ASSERT_TRUE(px4.ok());
 
   // Streams requested; TIMESYNC converges; IMU published, its stamps the sample time.
   const bool requested =
@@ -246,10 +267,12 @@ TEST(MavlinkBridge, AgainstAFakePx4) {
   ASSERT_TRUE(requested) << "heartbeats from the bridge " << px4.heartbeats
                          << ", TIMESYNC requests " << px4.timesync_requests
                          << ", frames received by the bridge "
-                         << diagValue(r, "MAVLink link", "frames_received") << ", other source "
-                         << diagValue(r, "MAVLink link", "frames_other_source") << ", bad crc "
-                         << diagValue(r, "MAVLink link", "rejected_bad_crc") << ", heartbeat age "
-                         << diagValue(r, "MAVLink link", "seconds_since_heartbeat");
+                         << diagValue(r, me + "MAVLink link", "frames_received")
+                         << ", other source "
+                         << diagValue(r, me + "MAVLink link", "frames_other_source") << ", bad crc "
+                         << diagValue(r, me + "MAVLink link", "rejected_bad_crc")
+                         << ", heartbeat age "
+                         << diagValue(r, me + "MAVLink link", "seconds_since_heartbeat");
   {
     std::lock_guard<std::mutex> l(px4.m);
     for (uint32_t id : {31u, 105u, 132u, 147u, 1u}) EXPECT_EQ(px4.interval_ids.count(id), 1u) << id;
@@ -283,7 +306,7 @@ TEST(MavlinkBridge, AgainstAFakePx4) {
   }
 
   // Disarmed: the enable is refused, naming the check; nothing is sent.
-  const std::string srv = "/mikrokopter/mavlink_bridge/enable_external_control";
+  const std::string srv = "/" + ns + "/" + node + "/enable_external_control";
   ASSERT_TRUE(ros::service::waitForService(srv, ros::Duration(5.0)));
   std_srvs::SetBool call;
   call.request.data = true;
@@ -328,7 +351,7 @@ TEST(MavlinkBridge, AgainstAFakePx4) {
     EXPECT_EQ(s.type_mask, 3);
   }
   ASSERT_TRUE(ros_test::waitFor(
-      3.0, [&] { return diagValue(r, "MAVLink external control", "engagements") == "1"; }));
+      3.0, [&] { return diagValue(r, me + "MAVLink external control", "engagements") == "1"; }));
 
   // The pilot switches to POSCTL: the set-points stop (latched) although commands continue.
   px4.main_mode = 3;
@@ -341,21 +364,41 @@ TEST(MavlinkBridge, AgainstAFakePx4) {
     EXPECT_EQ(late, 0);
   }
   EXPECT_TRUE(ros_test::waitFor(2.0, [&] {
-    return diagValue(r, "MAVLink external control", "last_hand_back_reason") == "pilot_mode";
-  })) << diagValue(r, "MAVLink external control", "last_hand_back_reason");
+    return diagValue(r, me + "MAVLink external control", "last_hand_back_reason") == "pilot_mode";
+  })) << diagValue(r, me + "MAVLink external control", "last_hand_back_reason");
   EXPECT_TRUE(ros_test::waitFor(2.0, [&] {
-    return std::atoi(diagValue(r, "MAVLink external control", "commands_refused_latched").c_str()) >
+    return std::atoi(
+               diagValue(r, me + "MAVLink external control", "commands_refused_latched").c_str()) >
            50;
-  })) << diagValue(r, "MAVLink external control", "commands_refused_latched");
+  })) << diagValue(r, me + "MAVLink external control", "commands_refused_latched");
   publishing = false;
   pub.join();
 
   // A corrupted frame is counted.
   px4.corrupt_next = true;
   EXPECT_TRUE(ros_test::waitFor(3.0, [&] {
-    return std::atoi(diagValue(r, "MAVLink link", "rejected_bad_crc").c_str()) >= 1;
+    return std::atoi(diagValue(r, me + "MAVLink link", "rejected_bad_crc").c_str()) >= 1;
   }));
-  EXPECT_EQ(diagValue(r, "MAVLink link", "timesync_synced"), "True");
+  EXPECT_EQ(diagValue(r, me + "MAVLink link", "timesync_synced"), "True");
+}
+
+TEST(MavlinkBridge, OverUdp) {
+  ros::NodeHandle pnh("~");
+  int bridge_port = 0, autopilot_port = 0;
+  ASSERT_TRUE(pnh.getParam("bridge_port", bridge_port));
+  ASSERT_TRUE(pnh.getParam("autopilot_port", autopilot_port));
+  FakePx4 px4(autopilot_port, bridge_port);
+  ASSERT_TRUE(px4.ok()) << "cannot bind UDP port " << autopilot_port;
+  scenario("mikrokopter", "mavlink_bridge", px4);
+}
+
+TEST(MavlinkBridge, OverSerial) {
+  ros::NodeHandle pnh("~");
+  std::string pty_path;
+  ASSERT_TRUE(pnh.getParam("pty_path", pty_path));
+  FakePx4 px4(pty_path);
+  ASSERT_TRUE(px4.ok()) << "cannot make the pseudo-terminal " << pty_path;
+  scenario("mav_serial", "mavlink_bridge_serial", px4);
 }
 
 int main(int argc, char** argv) {
