@@ -236,11 +236,15 @@ class MavlinkBridgeNodelet
                                       return;
                                     }
                                   } else {
-                                    if (p_.node.udp_remote_port == 0) {
+                                    from_target_ = false;
+                                    received(n);
+                                    // Learn the peer only from a datagram that carried the
+                                    // autopilot's frames, so that a ground station or a stray
+                                    // sender on the same port cannot divert the set-points.
+                                    if (p_.node.udp_remote_port == 0 && from_target_) {
                                       remote_ = sender_;
                                       have_remote_ = true;
                                     }
-                                    received(n);
                                   }
                                   if (socket_) startReceive();
                                 });
@@ -314,6 +318,7 @@ class MavlinkBridgeNodelet
   }
 
   void onMessage(const mav::Decoded& d) {
+    from_target_ = true;  // the parser delivers only the target system's frames
     const double t = mono();
     using K = mav::Decoded::Kind;
     switch (d.kind) {
@@ -685,6 +690,7 @@ class MavlinkBridgeNodelet
   std::unique_ptr<boost::asio::serial_port> serial_;
   boost::asio::ip::udp::endpoint sender_, remote_;
   bool have_remote_ = false;
+  bool from_target_ = false;  // the current datagram held a frame of the autopilot
   boost::asio::steady_timer tick_timer_, reopen_timer_;
   std::array<uint8_t, 2048> rx_buf_{};
   std::vector<mav::Bytes> replies_;  // TIMESYNC answers, filled under mutex_ in received()

@@ -389,7 +389,30 @@ TEST(MavlinkBridge, OverUdp) {
   ASSERT_TRUE(pnh.getParam("autopilot_port", autopilot_port));
   FakePx4 px4(autopilot_port, bridge_port);
   ASSERT_TRUE(px4.ok()) << "cannot bind UDP port " << autopilot_port;
+  // A ground station on another port talks to the bridge too: the bridge must keep answering
+  // the autopilot (the set-points and the mode request below reach the fake only then).
+  std::atomic<bool> gcs_on{true};
+  std::atomic<int> gcs_received{0};
+  std::thread gcs([&] {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<uint16_t>(bridge_port));
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    pm::Encoder gcs_enc(255, 190);
+    while (gcs_on) {
+      const pm::Bytes b = gcs_enc.autopilotHeartbeat(0, 0, 0);
+      ::sendto(fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      uint8_t buf[512];
+      while (::recv(fd, buf, sizeof(buf), MSG_DONTWAIT) > 0) ++gcs_received;
+    }
+    ::close(fd);
+  });
   scenario("mikrokopter", "mavlink_bridge", px4);
+  gcs_on = false;
+  gcs.join();
+  EXPECT_EQ(gcs_received.load(), 0) << "datagrams the bridge sent to the ground station";
 }
 
 TEST(MavlinkBridge, OverSerial) {

@@ -18,7 +18,8 @@ enum class Transport { kUdp = 0, kSerial = 1 };
 struct BridgeNodeParams {
   Transport transport = Transport::kUdp;
   // UDP: we listen on udp_local_port; replies go to udp_remote_host:udp_remote_port, or, with
-  // udp_remote_port 0, to wherever the autopilot's datagrams came from (PX4 SITL, mavlink-router).
+  // udp_remote_port 0, to wherever the autopilot's datagrams (those holding its frames) came from
+  // (PX4 SITL, mavlink-router).
   std::string udp_local_host = "0.0.0.0";
   int udp_local_port = 14540;  // PX4's offboard API port
   std::string udp_remote_host = "127.0.0.1";

@@ -22,7 +22,7 @@ const params::Table<MavlinkBridgeParams>& mavlinkBridgeParamTable() {
     t.add("udp_remote_host", POLE_QUAD_MEMBER(P, node.udp_remote_host), any(), "-", kS,
           "Autopilot's address (used when udp_remote_port is not 0)");
     t.add("udp_remote_port", POLE_QUAD_MEMBER(P, node.udp_remote_port), closed(0, 65535), "-", kS,
-          "Autopilot's port; 0: reply to the sender of the last datagram");
+          "Autopilot's port; 0: reply to the sender of the autopilot's last datagram");
     t.add("serial_device", POLE_QUAD_MEMBER(P, node.serial_device), any(), "-", kS,
           "Serial device of the autopilot's TELEM port");
     t.add("serial_baud", POLE_QUAD_MEMBER(P, node.serial_baud), closed(9600, 4000000), "bit/s", kS,
