@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <set>
 #include <vector>
 
 #include <mavlink_c/ardupilotmega/mavlink.h>
@@ -279,4 +281,66 @@ TEST(MavlinkCodec, TimesyncRoundTrips) {
   const auto msgs = decodeAll(enc.timesync(t));
   ASSERT_EQ(msgs.size(), 1u);
   EXPECT_EQ(mavlink_msg_timesync_get_tc1(&msgs[0]), 1234567890123LL);
+}
+
+TEST(MavlinkCodec, CorruptedAndChunkedStreamsNeverDeliverAFrameThatWasNotSent) {
+  // 2000 HEARTBEATs numbered by custom_mode, one bit flipped in every 50th, fed in random
+  // chunks: only intact frames are delivered, each at most once, and a corruption costs at most
+  // its own frame and those its damaged length byte swallows (255 bytes: 12 frames of 21).
+  std::mt19937 rng(7);
+  Encoder ap(1, 1);
+  Bytes all;
+  std::set<uint32_t> intact;
+  int corrupted = 0;
+  for (uint32_t i = 0; i < 2000; ++i) {
+    Bytes b = ap.autopilotHeartbeat(ids::kAutopilotPx4, 0x81, i);
+    if (i % 50 == 3) {
+      b[std::uniform_int_distribution<std::size_t>(0, b.size() - 1)(rng)] ^=
+          static_cast<uint8_t>(1u << std::uniform_int_distribution<int>(0, 7)(rng));
+      ++corrupted;
+    } else {
+      intact.insert(i);
+    }
+    all.insert(all.end(), b.begin(), b.end());
+  }
+  StreamParser parser;
+  Collector c(&parser);
+  for (std::size_t pos = 0; pos < all.size();) {
+    const std::size_t n =
+        std::min(all.size() - pos, std::uniform_int_distribution<std::size_t>(1, 300)(rng));
+    parser.feed(all.data() + pos, n);
+    pos += n;
+  }
+  std::set<uint32_t> got;
+  for (const Decoded& d : c.got) {
+    EXPECT_EQ(intact.count(d.heartbeat.custom_mode), 1u) << d.heartbeat.custom_mode;
+    EXPECT_TRUE(got.insert(d.heartbeat.custom_mode).second) << "twice: " << d.heartbeat.custom_mode;
+  }
+  EXPECT_GE(static_cast<int>(got.size()), static_cast<int>(intact.size()) - 12 * corrupted);
+  EXPECT_GE(parser.stats().count(Rejection::kBadCrc) + parser.stats().count(Rejection::kUnknownId),
+            static_cast<uint64_t>(corrupted) / 2);
+  std::printf(
+      "%zu of %zu intact frames delivered, %d corrupted; bad_crc %llu, unknown_id %llu, "
+      "out_of_sequence %llu, gaps %llu\n",
+      got.size(), intact.size(), corrupted,
+      static_cast<unsigned long long>(parser.stats().count(Rejection::kBadCrc)),
+      static_cast<unsigned long long>(parser.stats().count(Rejection::kUnknownId)),
+      static_cast<unsigned long long>(parser.stats().count(Rejection::kOutOfSequence)),
+      static_cast<unsigned long long>(parser.stats().sequence_gaps));
+}
+
+TEST(MavlinkCodec, RandomBytesAreSurvivedAndRarelyFramed) {
+  std::mt19937 rng(11);
+  Bytes noise(1 << 20);
+  for (uint8_t& b : noise) b = static_cast<uint8_t>(rng());
+  StreamParser parser;
+  Collector c(&parser);
+  parser.feed(noise);
+  EXPECT_EQ(parser.stats().bytes, noise.size());
+  // A random frame passes the 16-bit CRC about once in 65536 candidates.
+  EXPECT_LE(parser.stats().frames, 2u);
+  std::printf("1 MiB of noise: %llu frames, %llu bad_crc, %llu unknown_id\n",
+              static_cast<unsigned long long>(parser.stats().frames),
+              static_cast<unsigned long long>(parser.stats().count(Rejection::kBadCrc)),
+              static_cast<unsigned long long>(parser.stats().count(Rejection::kUnknownId)));
 }
