@@ -560,10 +560,12 @@ class MavlinkBridgeNodelet
     }
     engagement_->enable(t);
     res.success = true;
-    res.message = std::string("external control enabled; ") +
-                  (p_.engagement.autopilot == mav::Autopilot::kPx4
-                       ? "OFFBOARD is asked for after 1 s of set-points"
-                       : "GUIDED_NOGPS is asked for with the first set-point");
+    res.message =
+        std::string("external control enabled; ") +
+        (p_.engagement.autopilot == mav::Autopilot::kPx4
+             ? "OFFBOARD is asked for after " +
+                   params::formatNumber(p_.engagement.px4_stream_before_mode_s) + " s of set-points"
+             : "GUIDED_NOGPS is asked for with the first set-point");
     NODELET_INFO("MAVLink bridge: %s", res.message.c_str());
     return true;
   }

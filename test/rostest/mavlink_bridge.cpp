@@ -44,7 +44,11 @@ class FakePx4 {
   static constexpr double kBootAgoS = 1000.0;
 
   // Over UDP: we own own_port, the bridge listens on bridge_port.
-  FakePx4(int own_port, int bridge_port) : boot_wall_(wallNow() - kBootAgoS) {
+  // ardupilot: ArduCopter's HEARTBEAT (MAV_AUTOPILOT_ARDUPILOTMEGA, the mode number as custom
+  // mode, ALT_HOLD at start) and SCALED_IMU instead of HIGHRES_IMU.
+  FakePx4(int own_port, int bridge_port, bool ardupilot = false)
+      : ardupilot(ardupilot), boot_wall_(wallNow() - kBootAgoS) {
+    if (ardupilot) main_mode = 2;
     fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
@@ -73,6 +77,7 @@ class FakePx4 {
   }
   bool ok() const { return ok_; }
 
+  const bool ardupilot = false;
   std::mutex m;
   std::atomic<bool> armed{false};
   std::atomic<uint32_t> main_mode{3};  // POSCTL
@@ -116,13 +121,20 @@ class FakePx4 {
         const Eigen::Quaterniond east(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
         send(enc_.attitudeQuaternion(static_cast<uint32_t>(std::llround(t * 1e3)), east,
                                      Eigen::Vector3d(0.01, 0.02, 0.03)));
-        send(enc_.highresImu(static_cast<uint64_t>(std::llround(t * 1e6)),
-                             Eigen::Vector3d(0.1, 0.2, -9.81), Eigen::Vector3d(0.01, 0.02, 0.03)));
+        if (ardupilot) {
+          send(enc_.scaledImu(static_cast<uint32_t>(std::llround(t * 1e3)),
+                              Eigen::Vector3d(0.1, 0.2, -9.81), Eigen::Vector3d(0.01, 0.02, 0.03)));
+        } else {
+          send(enc_.highresImu(static_cast<uint64_t>(std::llround(t * 1e6)),
+                               Eigen::Vector3d(0.1, 0.2, -9.81),
+                               Eigen::Vector3d(0.01, 0.02, 0.03)));
+        }
       }
       if (w >= next_slow) {
         next_slow = w + 0.1;
-        pm::Bytes hb = enc_.autopilotHeartbeat(pm::ids::kAutopilotPx4, armed ? 0x81 | 0x80 : 0x01,
-                                               main_mode.load() << 16);
+        pm::Bytes hb = enc_.autopilotHeartbeat(
+            ardupilot ? pm::ids::kAutopilotArduPilot : pm::ids::kAutopilotPx4, armed ? 0x81 : 0x01,
+            ardupilot ? main_mode.load() : main_mode.load() << 16);
         if (corrupt_next.exchange(false)) {
           pm::Bytes bad = hb;
           bad[12] ^= 0x20;
@@ -275,7 +287,10 @@ void scenario(const std::string& ns, const std::string& node, FakePx4& px4) {
                          << diagValue(r, me + "MAVLink link", "seconds_since_heartbeat");
   {
     std::lock_guard<std::mutex> l(px4.m);
-    for (uint32_t id : {31u, 105u, 132u, 147u, 1u}) EXPECT_EQ(px4.interval_ids.count(id), 1u) << id;
+    const uint32_t imu_id = px4.ardupilot ? 26u : 105u;  // ArduPilot: SCALED_IMU
+    for (uint32_t id : {31u, imu_id, 132u, 147u, 1u}) {
+      EXPECT_EQ(px4.interval_ids.count(id), 1u) << id;
+    }
     EXPECT_FLOAT_EQ(px4.interval_us[31], 10000.0f);
     EXPECT_FLOAT_EQ(px4.interval_us[132], 50000.0f);
   }
@@ -294,8 +309,10 @@ void scenario(const std::string& ns, const std::string& node, FakePx4& px4) {
     EXPECT_EQ(m.header.frame_id, "base_link");
     // Level facing east: the FLU body is aligned with ENU.
     EXPECT_NEAR(std::abs(m.orientation.w), 1.0, 1e-4);
-    EXPECT_NEAR(m.linear_acceleration.z, 9.81, 1e-4);
-    EXPECT_NEAR(m.linear_acceleration.y, -0.2, 1e-5);
+    // SCALED_IMU carries 1 mG steps.
+    const double acc_tol = px4.ardupilot ? 0.01 : 1e-4;
+    EXPECT_NEAR(m.linear_acceleration.z, 9.81, acc_tol);
+    EXPECT_NEAR(m.linear_acceleration.y, -0.2, acc_tol);
     EXPECT_NEAR(m.angular_velocity.z, -0.03, 1e-6);
     EXPECT_NEAR(m.orientation_covariance[0], 1e-4, 1e-12);
     EXPECT_NEAR(m.linear_acceleration_covariance[8], 0.04, 1e-12);
@@ -339,11 +356,16 @@ void scenario(const std::string& ns, const std::string& node, FakePx4& px4) {
     std::lock_guard<std::mutex> l(px4.m);
     ASSERT_FALSE(px4.setpoints.empty());
     const double stream_s = px4.mode_requests.front() - px4.setpoints.front().first;
-    std::printf("set-points before the OFFBOARD request: %.3f s (%zu set-points)\n", stream_s,
-                px4.setpoints.size());
-    EXPECT_GE(stream_s, 1.0);
-    EXPECT_LT(stream_s, 1.3);
-    EXPECT_FLOAT_EQ(px4.mode_request_values.front(), 6.0f);
+    std::printf("set-points before the %s request: %.3f s (%zu set-points)\n",
+                px4.ardupilot ? "GUIDED_NOGPS" : "OFFBOARD", stream_s, px4.setpoints.size());
+    if (px4.ardupilot) {
+      EXPECT_LT(stream_s, 0.2);  // no 1 s rule: with the first set-point
+      EXPECT_FLOAT_EQ(px4.mode_request_values.front(), 20.0f);
+    } else {
+      EXPECT_GE(stream_s, 1.0);
+      EXPECT_LT(stream_s, 1.3);
+      EXPECT_FLOAT_EQ(px4.mode_request_values.front(), 6.0f);
+    }
     const mavlink_set_attitude_target_t& s = px4.setpoints.back().second;
     EXPECT_NEAR(yawOf(s.q), M_PI / 2, 1e-3);  // the heading kept
     EXPECT_FLOAT_EQ(s.thrust, 0.55f);
@@ -354,7 +376,7 @@ void scenario(const std::string& ns, const std::string& node, FakePx4& px4) {
       3.0, [&] { return diagValue(r, me + "MAVLink external control", "engagements") == "1"; }));
 
   // The pilot switches to POSCTL: the set-points stop (latched) although commands continue.
-  px4.main_mode = 3;
+  px4.main_mode = px4.ardupilot ? 2 : 3;  // ALT_HOLD, POSCTL
   double switched = wallNow();
   ros::WallDuration(1.0).sleep();
   {
@@ -422,6 +444,16 @@ TEST(MavlinkBridge, OverSerial) {
   FakePx4 px4(pty_path);
   ASSERT_TRUE(px4.ok()) << "cannot make the pseudo-terminal " << pty_path;
   scenario("mav_serial", "mavlink_bridge_serial", px4);
+}
+
+TEST(MavlinkBridge, ArduPilotOverUdp) {
+  ros::NodeHandle pnh("~");
+  int bridge_port = 0, autopilot_port = 0;
+  ASSERT_TRUE(pnh.getParam("ardupilot_bridge_port", bridge_port));
+  ASSERT_TRUE(pnh.getParam("ardupilot_port", autopilot_port));
+  FakePx4 ardupilot(autopilot_port, bridge_port, true);
+  ASSERT_TRUE(ardupilot.ok()) << "cannot bind UDP port " << autopilot_port;
+  scenario("mav_ardupilot", "mavlink_bridge_ardupilot", ardupilot);
 }
 
 int main(int argc, char** argv) {

@@ -46,10 +46,27 @@ double run(Engagement* e, double t0, double t1, const Heartbeat& hb, bool send_c
   return requested;
 }
 
+// PX4 at exactly its 1 s rule (the default adds a margin: below).
+EngagementParams px4Params() {
+  EngagementParams p;
+  p.px4_stream_before_mode_s = 1.0;
+  return p;
+}
+
 }  // namespace
 
+TEST(MavlinkEngagement, TheDefaultStreamsLongerThanPx4sSecond) {
+  EXPECT_EQ(EngagementParams().autopilot, Autopilot::kPx4);
+  EXPECT_GT(EngagementParams().px4_stream_before_mode_s, 1.0);
+  Engagement e;
+  e.enable(0.0);
+  const double t = run(&e, 0.0, 2.0, px4(3));
+  EXPECT_GE(t, 1.1 - 1e-9);
+  EXPECT_LE(t, 1.11 + 1e-9);
+}
+
 TEST(MavlinkEngagement, Px4AsksForOffboardOnlyAfterOneSecondOfSetpoints) {
-  Engagement e;  // PX4 by default
+  Engagement e(px4Params());
   e.onHeartbeat(px4(3), 0.0);
   e.enable(0.0);
   std::optional<ModeRequest> req;
@@ -67,7 +84,7 @@ TEST(MavlinkEngagement, Px4AsksForOffboardOnlyAfterOneSecondOfSetpoints) {
 }
 
 TEST(MavlinkEngagement, AGapInTheStreamRestartsTheSecond) {
-  Engagement e;
+  Engagement e(px4Params());
   e.enable(0.0);
   EXPECT_LT(run(&e, 0.0, 0.5, px4(3)), 0.0);
   // 0.2 s without set-points (command_timeout_s 0.1), then the stream resumes at 0.7 s.
@@ -79,7 +96,7 @@ TEST(MavlinkEngagement, AGapInTheStreamRestartsTheSecond) {
 }
 
 TEST(MavlinkEngagement, ThePilotsModeSwitchIsALatchedHandBack) {
-  Engagement e;
+  Engagement e(px4Params());
   e.enable(0.0);
   run(&e, 0.0, 1.5, px4(3));
   e.onHeartbeat(px4(6), 1.5);
@@ -102,7 +119,7 @@ TEST(MavlinkEngagement, ThePilotsModeSwitchIsALatchedHandBack) {
 }
 
 TEST(MavlinkEngagement, AStaleStreamWhileEngagedHandsBackAndAsksForTheFallbackMode) {
-  Engagement e;
+  Engagement e(px4Params());
   e.enable(0.0);
   run(&e, 0.0, 1.5, px4(3));
   e.onHeartbeat(px4(6), 1.5);
@@ -143,7 +160,7 @@ TEST(MavlinkEngagement, ArduPilotAsksForGuidedNoGpsAtOnce) {
 }
 
 TEST(MavlinkEngagement, ARefusedOrTimedOutModeIsLatched) {
-  Engagement e;
+  Engagement e(px4Params());
   e.enable(0.0);
   run(&e, 0.0, 1.1, px4(3));
   ASSERT_EQ(e.state(), EngageState::kModeRequested);
@@ -151,7 +168,7 @@ TEST(MavlinkEngagement, ARefusedOrTimedOutModeIsLatched) {
   EXPECT_EQ(e.lastReason(), HandBackReason::kModeRefused);
   EXPECT_EQ(e.state(), EngageState::kHandedBack);
 
-  Engagement f;
+  Engagement f(px4Params());
   f.enable(0.0);
   run(&f, 0.0, 5.0, px4(3));  // the HEARTBEAT never shows OFFBOARD
   EXPECT_EQ(f.lastReason(), HandBackReason::kModeRefused);
@@ -160,7 +177,7 @@ TEST(MavlinkEngagement, ARefusedOrTimedOutModeIsLatched) {
 }
 
 TEST(MavlinkEngagement, LinkLossAndDisarmHandBack) {
-  Engagement e;
+  Engagement e(px4Params());
   e.onHeartbeat(px4(3), 0.0);
   e.enable(0.0);
   e.onCommand(true, 0.1);
@@ -169,7 +186,7 @@ TEST(MavlinkEngagement, LinkLossAndDisarmHandBack) {
   e.poll(1.51);  // last HEARTBEAT 1.51 s ago, link_timeout_s 1.5
   EXPECT_EQ(e.lastReason(), HandBackReason::kLinkLost);
 
-  Engagement f;
+  Engagement f(px4Params());
   f.enable(0.0);
   run(&f, 0.0, 1.5, px4(3));
   f.onHeartbeat(px4(6), 1.5);
@@ -178,7 +195,7 @@ TEST(MavlinkEngagement, LinkLossAndDisarmHandBack) {
 }
 
 TEST(MavlinkEngagement, TheReleaseIsLatchedAndDisabledCommandsAreIgnored) {
-  Engagement e;
+  Engagement e(px4Params());
   EXPECT_FALSE(e.onCommand(true, 0.0));
   EXPECT_EQ(e.counters().commands_ignored, 1u);
   e.onHeartbeat(px4(3), 0.0);

@@ -46,8 +46,9 @@ struct TimeSyncParams {
 struct EngagementParams {
   Autopilot autopilot = Autopilot::kPx4;
   // PX4 refuses OFFBOARD without a set-point stream and demands one for a while first; its rule
-  // is 1 s, so less is refused by validate() [s].
-  double px4_stream_before_mode_s = 1.0;
+  // is 1 s, so less is refused by validate(). The default adds 0.1 s because PX4 counts from
+  // the first set-point it received: link jitter made the 1 s read 0.999 s at the far end [s].
+  double px4_stream_before_mode_s = 1.1;
   // A set-point older than this ends the stream: the 1 s count restarts, and an engaged
   // vehicle is handed back (latched) [s]. PX4's own COM_OF_LOSS_T (default 1 s) and
   // ArduPilot's GUID_TIMEOUT (default 3 s) act only if this bridge dies.
