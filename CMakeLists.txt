@@ -101,6 +101,9 @@ add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
 #catkin_lint: ignore_once missing_directory external_interface_path
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC
   $<BUILD_INTERFACE:${POLE_QUAD_MAVLINK_DIR}>)
+# Byte-wise field access: the default casts payload pointers to int64_t* and float* inside the
+# packed mavlink_message_t, a misaligned load that UBSan (make sanitize) aborts on.
+target_compile_definitions(${PROJECT_NAME}_core PUBLIC $<BUILD_INTERFACE:MAVLINK_ALIGNED_FIELDS=0>)
 
 # The core must not see ROS: catkin's include directories are given to each ROS-side target
 # (POLE_QUAD_ROS_INCLUDES), never globally, so a ROS header in src/core/ fails to compile.
