@@ -28,8 +28,9 @@ class PiController {
   void reset(double output = 0.0);
 
   // error: set-point minus measurement; rate: measured rate of the controlled quantity
-  // (for the derivative term); dt > 0 [s]. Returns the limited output.
-  double update(double error, double rate, double dt);
+  // (for the derivative term); dt > 0 [s]; feedforward: added to the output before the limit,
+  // so the integral stops winding up when the sum saturates. Returns the limited output.
+  double update(double error, double rate, double dt, double feedforward = 0.0);
 
   double integralTerm() const { return integral_term_; }
   double lastOutput() const { return last_output_; }

@@ -15,11 +15,12 @@ void PiController::reset(double output) {
   last_output_ = clampAbs(output, gains_.output_limit);
 }
 
-double PiController::update(double error, double rate, double dt) {
-  if (!std::isfinite(error) || !std::isfinite(rate) || !std::isfinite(dt) || dt <= 0.0) {
+double PiController::update(double error, double rate, double dt, double feedforward) {
+  if (!std::isfinite(error) || !std::isfinite(rate) || !std::isfinite(dt) || dt <= 0.0 ||
+      !std::isfinite(feedforward)) {
     return last_output_;
   }
-  const double p_and_d = gains_.kp * error - gains_.kd * rate;
+  const double p_and_d = feedforward + gains_.kp * error - gains_.kd * rate;
   const double candidate = clampAbs(integral_term_ + gains_.ki * error * dt, gains_.integral_limit);
   const double raw = p_and_d + candidate;
   const double out = clampAbs(raw, gains_.output_limit);
