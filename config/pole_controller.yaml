@@ -17,6 +17,8 @@ position_ki: 0.05
 position_integral_limit_mps: 0.1
 velocity_kp: 4.0
 max_velocity_mps: 0.1
+reference_speed_ratio: 0.6 # the position reference moves to a new set-point at this x max_velocity_mps (0: a step) [-]
+reference_decel_mps2: 0.1  # ... braking at this to stop on the set-point; its rate is fed forward [m/s^2]
 max_accel_mps2: 1.5
 max_tilt_rad: 0.2
 altitude_kp: 0.12

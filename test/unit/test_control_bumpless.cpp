@@ -23,6 +23,9 @@ ServoParams noIntegrators() {
   // The height reference on the set-point at once (no climb profile), so that the 10 cm
   // height error below is constant too.
   p.altitude.max_climb_rate_mps = 0.0;
+  // ... and the horizontal reference on the set-point at once (no moving reference), so that
+  // the 5 cm position error is constant.
+  p.horizontal.reference_speed_ratio = 0.0;
   return p;
 }
 
@@ -140,7 +143,8 @@ TEST(ControlBumpless, GainChangeIsBlendedInWithoutAJumpAndThenFullyInForce) {
 TEST(ControlBumpless, WithIntegratorsTheChangeIsNoBiggerThanTheRamp) {
   // Default integrators: the command drifts anyway; across the change no cycle moves more
   // than that drift plus the ramp's share.
-  const ServoParams p;  // position_ki 0.05, altitude ki 0.03
+  ServoParams p;                             // position_ki 0.05, altitude ki 0.03
+  p.horizontal.reference_speed_ratio = 0.0;  // the integrators' drift only, no moving reference
   PoleServoController c = enabled(p);
   ServoParams p0 = p;
   p0.gain_transition_s = 0.0;

@@ -19,6 +19,19 @@ struct HorizontalControlParams {
   double max_accel_mps2 = 1.5;               // acceleration command limit [m/s^2]
   double max_tilt_rad = 0.2;                 // attitude command limit [rad]
   double gravity_mps2 = 9.81;
+  // The position reference the PI loop tracks moves to a new set-point at this fraction of
+  // max_velocity_mps, and its rate is fed forward. On the set-point itself the velocity
+  // set-point sat at max_velocity_mps for the whole 0.8 m approach and only the estimated
+  // velocity was held to it: the true 1 s speed peaked at 1.13-2.18 x the limit (SIL, the EKF's
+  // vx 30-90 mm/s slow for seconds while its position was within 2 cm). Tracking a moving
+  // reference, the position error corrects the velocity estimate's slow errors; the rest of the
+  // limit is the loop's authority to do so. The estimate's faster errors (the FlightCtrl's
+  // correlated attitude error, over 1-3 s) still pass: 1 s peaks of about the cruise + 0.06 m/s
+  // in the SIL, so 0.6 (arrival about 12 s from 2 m) rather than 0.8 (9 s). Not in the paper.
+  // 0 = set-points are steps [-].
+  double reference_speed_ratio = 0.6;
+  // ... and slowing down at this deceleration to stop on the set-point [m/s^2].
+  double reference_decel_mps2 = 0.1;
 };
 
 struct AltitudeControlParams {

@@ -87,6 +87,11 @@ class PoleServoController {
   // The height eq. 24 regulates to at the last update: setpoint().height_m once reached,
   // on the way to it at AltitudeControlParams::max_climb_rate_mps [m].
   double heightReference() const { return height_ref_m_; }
+  // The horizontal position (W x, y) the PI loops tracked at the last servoing update, and its
+  // rate: on the way from where servoing started to setpoint(), each axis at most
+  // HorizontalControlParams::reference_speed_ratio x max_velocity_mps [m, m/s].
+  const Eigen::Vector2d& positionReference() const { return ref_m_; }
+  const Eigen::Vector2d& positionReferenceRate() const { return ref_rate_mps_; }
   // Handed back and staying so until enable(true) (resume_after_hand_back false).
   bool handBackLatched() const { return latched_; }
   // Hand-backs since construction (each entry into kHandedBack after having commanded).
@@ -107,6 +112,7 @@ class PoleServoController {
   static Gains gainsOf(const ServoParams& p);
   void applyGains();
   double altitudeThrust(const ServoInput& in, double dt);
+  void moveReference(const Eigen::Vector2d& position_m, double dt);
   void tilt(const Eigen::Vector2d& v_sp, const Eigen::Vector2d& v, ServoCommand* cmd) const;
 
   ServoParams params_;
@@ -120,6 +126,9 @@ class PoleServoController {
   bool have_height_ref_ = false;
   double height_ref_m_ = 0.0;     // eq. 24's reference, moving to setpoint_.height_m
   double height_ref_rate_ = 0.0;  // its rate [m/s]
+  bool have_ref_ = false;         // false: the horizontal reference starts at the estimate
+  Eigen::Vector2d ref_m_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ref_rate_mps_ = Eigen::Vector2d::Zero();
   ServoMode mode_ = ServoMode::kIdle;
   bool commanded_ = false;  // a valid command since the last fresh start
   bool latched_ = false;

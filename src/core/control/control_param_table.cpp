@@ -23,6 +23,13 @@ const params::Table<ServoParams>& servoParamTable() {
           "Velocity error -> acceleration");
     t.add("max_velocity_mps", POLE_QUAD_MEMBER(P, horizontal.max_velocity_mps), positive(2.0),
           "m/s", kR, "Velocity set-point limit");
+    t.add("reference_speed_ratio", POLE_QUAD_MEMBER(P, horizontal.reference_speed_ratio),
+          closed(0.0, 1.0), "-", kR,
+          "Position reference moves to a new set-point at this fraction of max_velocity_mps, fed "
+          "forward (0: a step)");
+    t.add("reference_decel_mps2", POLE_QUAD_MEMBER(P, horizontal.reference_decel_mps2),
+          closed(0.01, 5.0), "m/s^2", kR,
+          "... braking at this deceleration to stop on the set-point");
     t.add("max_accel_mps2", POLE_QUAD_MEMBER(P, horizontal.max_accel_mps2), positive(5.0), "m/s^2",
           kR, "Acceleration command limit");
     t.add("max_tilt_rad", POLE_QUAD_MEMBER(P, horizontal.max_tilt_rad), positive(0.5), "rad", kR,

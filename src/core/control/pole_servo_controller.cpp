@@ -78,6 +78,7 @@ void PoleServoController::enable(bool on) {
     have_time_ = false;
     last_vision_stamp_ = -1e9;
     have_height_ref_ = false;  // the reference starts from the height at the first cycle
+    have_ref_ = false;         // ... and the horizontal one from the first servoing estimate
     mode_ = ServoMode::kIdle;
     commanded_ = false;
     latched_ = false;
@@ -237,6 +238,7 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
   } else {
     if (mode_ != ServoMode::kServoing) {
       for (auto& c : position_) c.reset(0.0);  // fresh start on the new estimate
+      have_ref_ = false;
     }
     mode_ = ServoMode::kServoing;
   }
@@ -262,16 +264,52 @@ ServoCommand PoleServoController::update(const ServoInput& in) {
     return cmd;  // level attitude (after braking), altitude held
   }
 
-  const Eigen::Vector2d target(setpoint_.x_m, setpoint_.y_m);
+  moveReference(in.position_m, dt);
   Eigen::Vector2d v_sp;
   for (int i = 0; i < 2; ++i) {
-    // Outer PI: position error -> velocity set-point; inner P: velocity error -> accel.
-    v_sp[i] = dt > 0.0 ? position_[i].update(target[i] - in.position_m[i], 0.0, dt)
-                       : position_[i].lastOutput();
+    // Outer PI: position error -> velocity set-point, the reference's rate fed forward; inner
+    // P: velocity error -> accel.
+    v_sp[i] = dt > 0.0
+                  ? position_[i].update(ref_m_[i] - in.position_m[i], 0.0, dt, ref_rate_mps_[i])
+                  : position_[i].lastOutput();
   }
   tilt(v_sp, in.velocity_mps, &cmd);
   last_cmd_ = cmd;
   return cmd;
+}
+
+void PoleServoController::moveReference(const Eigen::Vector2d& position_m, double dt) {
+  const HorizontalControlParams& hp = params_.horizontal;
+  const Eigen::Vector2d target(setpoint_.x_m, setpoint_.y_m);
+  const double max_rate = hp.reference_speed_ratio * hp.max_velocity_mps;
+  if (!(max_rate > 0.0)) {
+    ref_m_ = target;
+    ref_rate_mps_.setZero();
+    have_ref_ = true;
+    return;
+  }
+  if (!have_ref_) {  // bumpless: from where it is, at rest
+    ref_m_ = position_m;
+    ref_rate_mps_.setZero();
+    have_ref_ = true;
+  }
+  // Each axis as the velocity set-point's limit, per axis: towards the set-point at max_rate at
+  // once, as the set-point step did at the full limit (the inner loop takes that step), and
+  // braking at reference_decel_mps2 to stop on it. A set-point moved behind the reference turns
+  // it at once: the velocity set-point stays within the limit.
+  const double h = std::max(0.0, dt);
+  for (int i = 0; i < 2; ++i) {
+    const double to_go = target[i] - ref_m_[i];
+    const double speed =
+        std::min(max_rate, std::sqrt(2.0 * hp.reference_decel_mps2 * std::abs(to_go)));
+    if (speed * h >= std::abs(to_go)) {
+      ref_m_[i] = target[i];
+      ref_rate_mps_[i] = 0.0;
+    } else {
+      ref_rate_mps_[i] = std::copysign(speed, to_go);
+      ref_m_[i] += ref_rate_mps_[i] * h;
+    }
+  }
 }
 
 void PoleServoController::tilt(const Eigen::Vector2d& v_sp, const Eigen::Vector2d& v,
