@@ -60,6 +60,9 @@ TEST(ClosedLoop, StepResponseReproducesFig10) {
     c.duration_s = 30.0;
     c.start_position_m = Eigen::Vector3d(-1.5, 0, -0.6);
     c.setpoints = {{0.0, {-1.5, 0.0, 0.6}}, {1.0, {-1.0, 0.0, 0.6}}};
+    // Fig. 10 is the paper's loop on the stepped set-point (the default's moving reference
+    // takes 0.5 m at 0.06 m/s: test_control_reference.cpp).
+    c.servo.horizontal.reference_speed_ratio = 0.0;
     const sim::ClosedLoopResult r = sim::runClosedLoop(c, seed);
     const double rise = sim::riseTime(r.trace, 1.0, -1.5, -1.0);
     EXPECT_GE(rise, 3.0) << "seed " << seed;

@@ -39,6 +39,9 @@ Approach blackoutWhileApproaching(double brake_on_loss_s, sim::VisionMode vision
   c.blackout_start_s = 8.0;
   c.blackout_end_s = 11.0;
   c.servo.brake_on_loss_s = brake_on_loss_s;
+  // Closing at the limit as these figures were taken: the set-point stepped (the default moving
+  // reference closes at 0.6 x the limit, and at 0.06 m/s some seeds are momentarily still at 8 s).
+  c.servo.horizontal.reference_speed_ratio = 0.0;
   const sim::ClosedLoopResult r = sim::runClosedLoop(c, seed);
   Approach a;
   bool onset = false;
