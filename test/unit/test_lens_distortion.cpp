@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "pole_quad/geometry/lens_model.h"
 #include "pole_quad/sim/lens_distortion.h"
@@ -213,3 +215,27 @@ TEST(LensTracking, BootstrapsOffCentreThroughTheLens) {
   EXPECT_EQ(lost, 0);
   EXPECT_LT(worst_px, 0.3);
 }
+
+#ifdef POLE_QUAD_HAVE_VISP
+// ViSP's vpMeLine has no lens model: with a non-zero D it would fit the bowed edge of the
+// delivered image, so the visp backend refuses such a camera, at construction and as a new
+// calibration (the tracker keeps its old camera and tracks on).
+TEST(LensDistortion, VispBackendRefusesANonZeroDistortion) {
+  vision::VisionParams vp;
+  vp.backend = vision::TrackerBackend::kVisp;
+  try {
+    vision::LineTracker t(vp, wideLens(), 0.15);
+    ADD_FAILURE() << "a visp tracker was built with k1 = -0.3";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("distortion"), std::string::npos) << e.what();
+  }
+  const geometry::CameraIntrinsics ideal;
+  vision::LineTracker t(vp, ideal, 0.15);
+  EXPECT_THROW(t.setCamera(wideLens()), std::invalid_argument);
+  EXPECT_EQ(t.camera().distortion.k1, 0.0);
+  // The same calibration is taken by the ransac backend.
+  vision::LineTracker r(vision::VisionParams(), ideal, 0.15);
+  EXPECT_NO_THROW(r.setCamera(wideLens()));
+  EXPECT_EQ(r.camera().distortion.k1, -0.3);
+}
+#endif

@@ -37,7 +37,8 @@ class LineTrackerBackend {
   virtual void setSearchHalfLength(int /*half_px*/) {}
 };
 
-// Backend factory. kVisp without ViSP compiled in returns nullptr.
+// Backend factory. kVisp without ViSP compiled in returns nullptr; kVisp with a camera whose
+// distortion is non-zero throws std::invalid_argument (vpMeLine has no lens model).
 std::unique_ptr<LineTrackerBackend> makeBackend(TrackerBackend which, const TrackerParams& params,
                                                 const geometry::CameraIntrinsics& camera);
 

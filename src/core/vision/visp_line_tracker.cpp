@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <vector>
 
 #include "pole_quad/vision/ransac_line_fit.h"
@@ -15,6 +16,14 @@ std::unique_ptr<LineTrackerBackend> makeBackend(TrackerBackend which, const Trac
   if (which == TrackerBackend::kRansac)
     return std::unique_ptr<LineTrackerBackend>(new RansacLineTracker(params, camera));
 #ifdef POLE_QUAD_HAVE_VISP
+  // vpMeLine fits a straight line to its sites in the image as delivered: under a lens it
+  // would fit the bowed edge and report a line that is neither the distorted nor the ideal
+  // one, and the EKF would fuse it as the ideal line. Refused rather than silently biased.
+  if (camera.distortion.any()) {
+    throw std::invalid_argument(
+        "the visp backend does not model lens distortion (camera_info D is non-zero); use the "
+        "ransac backend, or a rectified image with D = 0");
+  }
   return std::unique_ptr<LineTrackerBackend>(new VispLineTracker(params, camera));
 #else
   return nullptr;
