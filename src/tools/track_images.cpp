@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "pole_quad/geometry/lens_model.h"
 #include "pole_quad/sim/fast_motion.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/render_motion.h"
@@ -46,43 +47,67 @@ int usage(const char* msg) {
   return 2;
 }
 
-// Reads image_width, image_height and camera_matrix.data from a ROS camera_info YAML.
+// The numbers of a "data: [a, b, ...]" line (the brackets on the same line).
+std::vector<double> dataNumbers(const std::string& line, std::size_t data_pos) {
+  std::string s = line.substr(data_pos + 5);
+  for (char& c : s)
+    if (c == '[' || c == ']' || c == ',') c = ' ';
+  std::istringstream ss(s);
+  std::vector<double> v;
+  double x;
+  while (ss >> x) v.push_back(x);
+  return v;
+}
+
+// Reads a ROS camera_info YAML (camera_calibration_parsers' format): image_width,
+// image_height, camera_matrix.data (K), distortion_model and distortion_coefficients.data (D),
+// each data list on one line. The camera is built by geometry::cameraFromCalibration, the model
+// the tracker nodelet applies to a camera_info message, so a file the nodelet would refuse (an
+// unknown model, a D of the wrong length) is refused here too.
 bool readCameraInfo(const std::string& path, geometry::CameraIntrinsics* cam, std::string* err) {
   std::ifstream in(path);
   if (!in) {
     *err = "cannot open camera info " + path;
     return false;
   }
-  std::string line;
-  bool in_matrix = false;
-  int got = 0;
+  std::string line, model, block;
+  int width = 0, height = 0;
+  std::vector<double> k, d;
+  bool have_d = false;
   while (std::getline(in, line)) {
-    if (line.rfind("image_width:", 0) == 0) cam->width = std::stoi(line.substr(12)), got |= 1;
-    if (line.rfind("image_height:", 0) == 0) cam->height = std::stoi(line.substr(13)), got |= 2;
-    if (line.rfind("camera_matrix:", 0) == 0) in_matrix = true;
-    const auto d = line.find("data:");
-    if (in_matrix && d != std::string::npos) {
-      std::string s = line.substr(d + 5);
-      for (char& c : s)
-        if (c == '[' || c == ']' || c == ',') c = ' ';
-      std::istringstream ss(s);
-      std::vector<double> k;
-      double x;
-      while (ss >> x) k.push_back(x);
+    if (line.rfind("image_width:", 0) == 0) width = std::atoi(line.substr(12).c_str());
+    if (line.rfind("image_height:", 0) == 0) height = std::atoi(line.substr(13).c_str());
+    if (line.rfind("distortion_model:", 0) == 0) {
+      std::istringstream ss(line.substr(17));
+      ss >> model;
+    }
+    // A top-level key opens the block its indented "data:" belongs to.
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') block = line.substr(0, line.find(':'));
+    const auto pos = line.find("data:");
+    if (pos == std::string::npos) continue;
+    if (block == "camera_matrix") {
+      k = dataNumbers(line, pos);
       if (k.size() != 9) {
-        *err = "camera_matrix.data must have 9 numbers on one line";
+        *err = "camera info " + path + ": camera_matrix.data must have 9 numbers on one line";
         return false;
       }
-      cam->fx = k[0];
-      cam->u0 = k[2];
-      cam->fy = k[4];
-      cam->v0 = k[5];
-      got |= 4;
-      in_matrix = false;
+    } else if (block == "distortion_coefficients") {
+      d = dataNumbers(line, pos);
+      have_d = true;
     }
   }
-  if (got != 7 || !cam->valid()) {
-    *err = "camera info " + path + " lacks image_width/image_height/camera_matrix or is invalid";
+  if (width <= 0 || height <= 0 || k.size() != 9) {
+    *err = "camera info " + path + " lacks image_width/image_height/camera_matrix";
+    return false;
+  }
+  if (!have_d && !model.empty()) {
+    *err = "camera info " + path + ": distortion_model " + model +
+           " without distortion_coefficients.data";
+    return false;
+  }
+  const std::string why = geometry::cameraFromCalibration(k.data(), d, model, width, height, cam);
+  if (!why.empty()) {
+    *err = "camera info " + path + " refused: " + why;
     return false;
   }
   return true;

@@ -9,9 +9,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "pole_quad/sim/lens_distortion.h"
+#include "pole_quad/sim/pole_renderer.h"
 
 namespace {
 const std::string kTool = std::string(POLE_QUAD_TOOL_DIR) + "/track_images";
@@ -129,4 +134,77 @@ TEST(TrackImagesTool, FastMotionSequenceWithoutLossRecoveriesAndOverlayVideo) {
   // An unknown scenario is a usage error.
   run(kTool + " --render nosuch 3 " + dir + " 2>/dev/null", &status);
   EXPECT_NE(status, 0);
+}
+
+namespace {
+// A camera_info YAML of the default 320x240 camera (fx = fy = 270) with D = (k1, 0, 0, 0, 0).
+void writeCameraInfo(const std::string& path, double k1, const std::string& model = "plumb_bob") {
+  std::ofstream f(path);
+  f << "image_width: 320\nimage_height: 240\ncamera_name: wide\ncamera_matrix:\n  rows: 3\n"
+       "  cols: 3\n  data: [270.0, 0.0, 160.0, 0.0, 270.0, 120.0, 0.0, 0.0, 1.0]\n"
+       "distortion_model: "
+    << model << "\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [" << k1
+    << ", 0.0, 0.0, 0.0, 0.0]\n";
+}
+}  // namespace
+
+// --camera-info reads D as well as K: frames of a k1 = -0.3 lens with the pole 14 deg off the
+// image centre (edges bent by up to 4 px over the image height) are tracked within 0.3 px of
+// the ideal image's truth with the file's D; with the same file but D = 0 the lines are the
+// bent edges' chords, pixels off. A model the tracker cannot use is refused by name.
+TEST(TrackImagesTool, CameraInfoDistortionIsApplied) {
+  using namespace pole_quad;
+  const std::string dir = "/tmp/pole_quad_test_track_images_lens";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  geometry::CameraIntrinsics camera;
+  camera.distortion.k1 = -0.3;
+  const sim::LensPostProcess lens(camera);
+  sim::PoleRenderer renderer(lens.renderCamera(), geometry::PoleParams(), sim::RenderParams(), 3);
+  std::mt19937 rng(2);
+  std::vector<sim::RenderedFrame> frames(10);
+  for (int k = 0; k < 10; ++k) {
+    const auto pose =
+        sim::PoleRenderer::cameraPoseFromVehicle(-1.2, 0.0, -1.0, 0.0, 0.0, 0.25 + 0.002 * k);
+    ASSERT_TRUE(sim::renderThroughLens(renderer, lens, pose, rng, &frames[k]));
+    char name[64];
+    std::snprintf(name, sizeof(name), "/image.%04d.pgm", k);
+    ASSERT_TRUE(cv::imwrite(dir + name, frames[k].image));
+  }
+  writeCameraInfo(dir + "/with_d.yaml", -0.3);
+  writeCameraInfo(dir + "/no_d.yaml", 0.0);
+  auto worstError = [&](const std::string& info, int* lost) {
+    int status = 0;
+    const std::string out = run(kTool + " --camera-info " + dir + "/" + info + " --images " + dir +
+                                    "/image.%04d.pgm --out " + dir + "/lines.csv",
+                                &status);
+    EXPECT_EQ(status, 0) << out;
+    const auto rows = readCsv(dir + "/lines.csv");
+    EXPECT_EQ(rows.size(), frames.size());
+    double worst = 0.0;
+    *lost = 0;
+    for (std::size_t k = 0; k < rows.size() && k < frames.size(); ++k) {
+      if (rows[k][1] == "LOST") {
+        ++*lost;
+        continue;
+      }
+      for (int i = 0; i < 2; ++i) {
+        const double beta = std::stod(rows[k][3 + 2 * i]);
+        worst = std::max(worst, std::abs(beta - frames[k].truth[i].beta));
+      }
+    }
+    return worst;
+  };
+  int lost_d = 0, lost_no_d = 0;
+  const double with_d = worstError("with_d.yaml", &lost_d);
+  const double without_d = worstError("no_d.yaml", &lost_no_d);
+  EXPECT_EQ(lost_d, 0);
+  EXPECT_LT(with_d, 0.3);
+  EXPECT_TRUE(lost_no_d > 0 || without_d > 1.0) << "D = 0: worst " << without_d << " px";
+  writeCameraInfo(dir + "/fisheye.yaml", -0.3, "equidistant");
+  int status = 0;
+  const std::string out = run(kTool + " --camera-info " + dir + "/fisheye.yaml --images " + dir +
+                                  "/image.%04d.pgm --out " + dir + "/x.csv 2>&1",
+                              &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find("equidistant"), std::string::npos) << out;
 }
