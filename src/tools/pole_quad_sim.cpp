@@ -142,6 +142,7 @@ sim::ClosedLoopConfig closedLoopConfig(const po::variables_map& vm) {
   if (vm["lines"].as<std::string>() == "perturbed") c.vision = sim::VisionMode::kPerturbedLines;
   c.camera.distortion.k1 = vm["lens-k1"].as<double>();
   c.tracker_ignores_distortion = vm.count("no-lens-calibration") > 0;
+  c.render_search_band = vm.count("full-frames") == 0;
   c.metrics_end_s = c.duration_s;
   return c;
 }
@@ -297,6 +298,11 @@ int runHoverScenario(const po::variables_map& vm, const std::string& out) {
       "closest approach to the pole axis %.3f m; EKF initialisations %d; line updates: %s\n",
       r.min_distance_to_pole_m, static_cast<int>(r.ekf_reinitialisations),
       r.line_outcomes.summary().c_str());
+  std::printf(
+      "frames drawn in the tracker's search band: %llu of %llu (%llu completed for a "
+      "recovery)\n",
+      (unsigned long long)r.frames_rendered_band, (unsigned long long)r.frames,
+      (unsigned long long)r.frames_completed_for_recovery);
   std::printf("wrote %s/metrics.json, %s/hover.png\n", out.c_str(), out.c_str());
   return 0;
 }
@@ -376,6 +382,7 @@ int main(int argc, char** argv) {
       ("lens-k1", po::value<double>()->default_value(0.0),
        "rendered: a wide lens of this radial k1 (e.g. -0.3), its calibration given to the tracker")
       ("no-lens-calibration", "with --lens-k1: the tracker is not told the lens (a flight without D)")
+      ("full-frames", "rendered: draw every frame whole, not only the tracker's search band (same results, slower)")
       ("out", po::value<std::string>()->default_value("pole_quad_sim_out"), "output folder");
   // clang-format on
   po::variables_map vm;

@@ -169,21 +169,76 @@ TEST(ClosedLoop, SameSeedSameNumbers) {
   EXPECT_EQ(a.estimation_rms, b.estimation_rms);
 }
 
+namespace {
+// Every trace sample's estimate, truth and track status equal, and the tables equal.
+void expectSameRun(const sim::ClosedLoopResult& a, const sim::ClosedLoopResult& b) {
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (std::size_t k = 0; k < a.trace.size(); ++k) {
+    ASSERT_EQ(a.trace[k].estimate, b.trace[k].estimate) << "frame " << k;
+    ASSERT_EQ(a.trace[k].truth, b.trace[k].truth) << "frame " << k;
+    ASSERT_EQ(a.trace[k].track, b.trace[k].track) << "frame " << k;
+  }
+  EXPECT_EQ(a.estimation_rms, b.estimation_rms);
+  EXPECT_EQ(a.control_rms, b.control_rms);
+  EXPECT_EQ(a.frames_lost, b.frames_lost);
+  EXPECT_EQ(a.line_outcomes.summary(), b.line_outcomes.summary());
+}
+}  // namespace
+
+// Tracking frames drawn only in the tracker's search band (the simulator's default, for
+// speed) give the run of whole frames bit for bit: same lines, so same estimates and control.
+TEST(ClosedLoop, SearchBandRenderingGivesTheFullRendersRun) {
+  sim::ClosedLoopConfig c;
+  c.duration_s = 8.0;
+  c.metrics_start_s = 2.0;
+  c.metrics_end_s = 8.0;
+  const sim::ClosedLoopResult band = sim::runClosedLoop(c, 4);
+  c.render_search_band = false;
+  const sim::ClosedLoopResult whole = sim::runClosedLoop(c, 4);
+  EXPECT_EQ(whole.frames_rendered_band, 0u);
+  EXPECT_GT(band.frames_rendered_band, band.frames - 5);  // all but the bootstrap frames
+  expectSameRun(band, whole);
+}
+
+// A search that fails (here when fewer than 99 % of its samples are inliers: 3 frames of 600)
+// recovers on the whole frame: the frame is completed before the tracker's recoveries read it,
+// and the run is still the whole frames' run.
+TEST(ClosedLoop, SearchBandFramesAreCompletedForTheTrackersRecoveries) {
+  sim::ClosedLoopConfig c;
+  c.duration_s = 6.0;
+  c.metrics_start_s = 1.0;
+  c.metrics_end_s = 6.0;
+  c.vision_params.tracker.min_inlier_ratio = 0.99;
+  const sim::ClosedLoopResult band = sim::runClosedLoop(c, 5);
+  c.render_search_band = false;
+  const sim::ClosedLoopResult whole = sim::runClosedLoop(c, 5);
+  EXPECT_GT(band.frames_completed_for_recovery, 0u);
+  expectSameRun(band, whole);
+}
+
 TEST(ClosedLoop, ThirtyHertzVisionIsWorseThanAHundred) {
   // The paper's Tables I and II: control and the visual states' estimation improve with the
   // visual sampling rate (fixed gains, two frames of processing delay at each rate). The
   // velocity no longer does by much: between frames the filter fuses each IMU sample (61 Hz)
-  // at its own stamp, so vx at 30 Hz is within ~10 % of 100 Hz (0.0216 vs 0.0231 m/s, seed 4),
-  // where the paper's filter, fusing the IMU at the frames only, lost a factor of 1.3 or more.
+  // at its own stamp, so vx at 30 Hz is ~25 % above 100 Hz (seeds 4-6: 0.0230 vs 0.0186
+  // m/s), where the paper's filter, fusing the IMU at the frames only, lost a factor of 1.3 or
+  // more. Means of three seeds: one 15 s run's x estimate is within its noise of the other
+  // rate's (seed 4: 3.71 vs 3.72 mm; seeds 4-6: 3.89 vs 3.69 mm). Seed 4 alone passed only with
+  // the background texture it happened to get from OpenCV's global generator after the
+  // renderers of the tests before it.
   sim::ClosedLoopResult r[2];
   const double rates[2] = {30.0, 100.0};
   for (int i = 0; i < 2; ++i) {
-    sim::ClosedLoopConfig c;
-    c.duration_s = 20.0;
-    c.metrics_start_s = 5.0;
-    c.camera_rate_hz = rates[i];
-    c.processing_delay_s = 2.0 / rates[i];
-    r[i] = sim::runClosedLoop(c, 4);
+    for (std::uint32_t seed = 4; seed <= 6; ++seed) {
+      sim::ClosedLoopConfig c;
+      c.duration_s = 20.0;
+      c.metrics_start_s = 5.0;
+      c.camera_rate_hz = rates[i];
+      c.processing_delay_s = 2.0 / rates[i];
+      const sim::ClosedLoopResult one = sim::runClosedLoop(c, seed);
+      r[i].control_rms += one.control_rms / 3.0;
+      r[i].estimation_rms += one.estimation_rms / 3.0;
+    }
   }
   EXPECT_GT(r[0].control_rms[0], r[1].control_rms[0]);              // x
   EXPECT_GT(r[0].estimation_rms[0], r[1].estimation_rms[0]);        // x, from the lines

@@ -162,3 +162,67 @@ TEST(Renderer, MotionBlurWidensTheEdgeAroundItsMidExposurePosition) {
   const double mid = 0.5 * (ta[1].beta + tb[1].beta);
   EXPECT_NEAR(midCrossing(f.image, v, mid, lo, hi), mid, 0.3);
 }
+
+// The background is the renderer's own: its fine texture is drawn from a generator seeded
+// from the renderer's seed, not from OpenCV's process-wide cv::theRNG(), so a frame does not
+// depend on how many renderers the process built before it.
+TEST(Renderer, AFrameDoesNotDependOnTheRenderersBuiltBefore) {
+  geometry::CameraIntrinsics cam;
+  const auto pose = sim::PoleRenderer::cameraPoseFromVehicle(-1.2, 0.05, -1.0, 0.01, 0.02, 0.0);
+  auto frame = [&](std::uint32_t seed) {
+    sim::PoleRenderer r(cam, geometry::PoleParams(), sim::RenderParams(), seed);
+    std::mt19937 rng(4);
+    sim::RenderedFrame f;
+    EXPECT_TRUE(r.render(pose, rng, &f));
+    return f.image;
+  };
+  const cv::Mat first = frame(7);
+  for (std::uint32_t s = 20; s < 23; ++s) frame(s);  // other renderers in between
+  EXPECT_EQ(cv::norm(first, frame(7), cv::NORM_INF), 0.0);
+  // A different seed is a different background (not only different sensor noise).
+  cv::Mat diff;
+  cv::absdiff(first, frame(8), diff);
+  EXPECT_GT(cv::mean(diff)[0], 3.0);
+}
+
+// A band render (the closed-loop simulator's tracking frames) is the full render inside the
+// band, bit for bit, for both backgrounds, a tilted camera, motion blur and the occluder; the
+// generator ends where the full render leaves it; outside the band the image is 0.
+TEST(Renderer, BandRenderEqualsTheFullRenderInsideTheBand) {
+  geometry::CameraIntrinsics cam;
+  const auto a = sim::PoleRenderer::cameraPoseFromVehicle(-1.2, 0.05, -1.0, 0.04, 0.02, 0.01);
+  const auto b = sim::PoleRenderer::cameraPoseFromVehicle(-1.2, 0.06, -1.0, 0.045, 0.02, 0.01);
+  for (int variant = 0; variant < 4; ++variant) {
+    sim::RenderParams p;
+    p.fast_background = variant != 1;
+    if (variant == 2) {
+      p.exposure_s = 0.008;
+      p.readout_s = 0.008;
+    }
+    if (variant == 3) {
+      p.occluder_top_fraction = 0.3;
+      p.occluder_bottom_fraction = 0.4;
+      p.occluder_follows_left_edge = true;
+    }
+    sim::PoleRenderer r(cam, geometry::PoleParams(), p, 3);
+    for (const cv::Range cols : {cv::Range(100, 200), cv::Range(0, 40), cv::Range(150, 320),
+                                 cv::Range(137, 138), cv::Range(-5, 400)}) {
+      std::mt19937 rf(9), rb(9);
+      sim::RenderedFrame full, band;
+      ASSERT_TRUE(r.render(a, b, rf, &full));
+      ASSERT_TRUE(r.render(a, b, rb, &band, cols));
+      const int c0 = std::max(0, cols.start), c1 = std::min(cam.width, cols.end);
+      const cv::Rect in(c0, 0, c1 - c0, cam.height);
+      EXPECT_EQ(cv::norm(full.image(in), band.image(in), cv::NORM_INF), 0.0)
+          << "variant " << variant << " columns " << cols.start << "-" << cols.end;
+      if (c0 > 0) EXPECT_EQ(cv::countNonZero(band.image(cv::Rect(0, 0, c0, cam.height))), 0);
+      if (c1 < cam.width)
+        EXPECT_EQ(cv::countNonZero(band.image(cv::Rect(c1, 0, cam.width - c1, cam.height))), 0);
+      EXPECT_EQ(rf(), rb()) << "the generator must advance as for the full frame";
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_EQ(full.truth[i].alpha, band.truth[i].alpha);
+        EXPECT_EQ(full.truth[i].beta, band.truth[i].beta);
+      }
+    }
+  }
+}

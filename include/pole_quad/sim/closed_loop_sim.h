@@ -56,6 +56,11 @@ struct ClosedLoopConfig {
   // the tracker is given it (the camera_info's D) unless tracker_ignores_distortion.
   geometry::CameraIntrinsics camera;
   bool tracker_ignores_distortion = false;
+  // A tracking frame drawn only in the columns the tracker will search
+  // (LineTracker::nextSearchColumns), a bootstrap frame whole, and a frame whose search failed
+  // completed before the tracker's recoveries read it: the results are the full render's,
+  // bit for bit. No band through a lens. false: every frame drawn whole.
+  bool render_search_band = true;
   geometry::PoleParams pole;
   RenderParams render = fastRenderParams();
   vision::VisionParams vision_params;
@@ -98,6 +103,8 @@ struct ClosedLoopResult {
   std::uint64_t handed_back_cycles = 0, hold_level_cycles = 0;
   estimation::OutcomeCounters line_outcomes, sonar_outcomes;
   double simulated_s = 0.0;
+  std::uint64_t frames_rendered_band = 0;           // drawn in the tracker's search band only
+  std::uint64_t frames_completed_for_recovery = 0;  // of those, drawn whole for a recovery
 };
 
 ClosedLoopResult runClosedLoop(const ClosedLoopConfig& config, std::uint32_t seed);

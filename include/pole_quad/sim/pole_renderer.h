@@ -56,6 +56,15 @@ class PoleRenderer {
   bool render(const geometry::CameraPose& pose_start, const geometry::CameraPose& pose_end,
               std::mt19937& rng, RenderedFrame* out) const;
 
+  // As the two-pose render(), drawing only the image columns [columns.start, columns.end) of
+  // every row (cv::Range::all(): the whole frame; the other pixels are 0). The pixels inside
+  // are the full frame's, and rng advances as for the full frame, so a band stands in for the
+  // full render wherever only its columns are read (the tracker's search windows: the
+  // closed-loop simulator). Faster with params.fast_background only (the bilinear background
+  // is warped whole).
+  bool render(const geometry::CameraPose& pose_start, const geometry::CameraPose& pose_end,
+              std::mt19937& rng, RenderedFrame* out, cv::Range columns) const;
+
   // The exact edge lines seen from a pose, without rendering. False when not in front.
   bool truthLines(const geometry::CameraPose& pose,
                   std::array<geometry::ImageLine, 2>* lines) const;
@@ -64,7 +73,9 @@ class PoleRenderer {
   const RenderParams& params() const { return params_; }
 
  private:
-  void renderBackground(const geometry::CameraPose& pose, cv::Mat* bg) const;
+  // Columns [u_first, u_last] of every row of *bg (allocated by the caller, camera size).
+  void renderBackground(const geometry::CameraPose& pose, int u_first, int u_last,
+                        cv::Mat* bg) const;
 
   geometry::CameraIntrinsics camera_;
   geometry::PoleParams pole_;
@@ -74,6 +85,7 @@ class PoleRenderer {
   std::vector<std::int16_t> noise_table_;  // N(0, sigma) samples, rows read at random offsets
   std::vector<float> jitter_table_;        // N(0, edge_jitter_px) samples
   std::vector<float> shade_table_;         // pole radiance across its width [grey]
+  std::vector<int> shade_rounded_;         // the same rounded; empty if one is at .5 exactly
 };
 
 }  // namespace sim

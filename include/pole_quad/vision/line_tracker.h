@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -23,7 +24,8 @@ class LineTracker {
  public:
   // camera: the image geometry (size, v0) and, with pole_diameter_m > 0, the calibration
   // the bootstrap's width prior uses. Throws std::invalid_argument if the requested
-  // backend is not available (kVisp without ViSP) or the camera is invalid.
+  // backend is not available (kVisp without ViSP), the camera is invalid, or kVisp is asked
+  // to work with a non-zero lens distortion (it has no lens model).
   LineTracker(const VisionParams& params, const geometry::CameraIntrinsics& camera,
               double pole_diameter_m = 0.15);
 
@@ -37,6 +39,17 @@ class LineTracker {
 
   void reset();  // forget the track: the next frame bootstraps
 
+  // The image columns [start, end) the next update(image) without a caller's prediction reads
+  // in its first search; cv::Range::all() when it will bootstrap, or when its reads are not
+  // known by column (a lens, the visp backend). Only the recoveries of a failed first search
+  // read beyond, and they call the before-recovery hook first. For a renderer that draws only
+  // what the tracker looks at (the offline simulator).
+  cv::Range nextSearchColumns() const;
+  // Called within update(), at most once a frame, after the first search failed and before
+  // the recoveries read the rest of the image: a caller that drew only nextSearchColumns()
+  // completes the frame there, in the buffer of the image it passed. Empty: none.
+  void setBeforeRecovery(std::function<void()> hook) { before_recovery_ = std::move(hook); }
+
   // New thresholds (dynamic_reconfigure) without losing the track: the bootstrap and the
   // backend are rebuilt with the new parameters, and while tracking the new backend is
   // restarted at the next frame on the current lines (with the edge polarity the bootstrap
@@ -45,7 +58,8 @@ class LineTracker {
   void setParams(const VisionParams& params);
   // A new calibration (camera_info), kept by the track as setParams does. The lens's distortion
   // is applied to the edge samples of the ransac backend (geometry/lens_model.h); the visp
-  // backend fits in the image as delivered. Throws std::invalid_argument for an invalid camera.
+  // backend has no lens model and refuses a non-zero distortion. Throws std::invalid_argument
+  // for an invalid camera or that refusal (the tracker keeps its camera).
   void setCamera(const geometry::CameraIntrinsics& camera);
   const geometry::CameraIntrinsics& camera() const { return camera_; }
   const VisionParams& params() const { return params_; }
@@ -67,6 +81,9 @@ class LineTracker {
   // The bootstrap (counted) over cols, then one search on its lines; kNone when it holds.
   RejectReason bootstrapAt(const cv::Mat& image, cv::Range cols, const std::array<int, 2>* signs,
                            std::array<EdgeEstimate, 2>* edges);
+  // The centres of the next search without a caller's prediction: the constant-velocity
+  // prediction when it applies (*used_velocity), else the current lines.
+  std::array<geometry::ImageLine, 2> ownCentres(bool* used_velocity) const;
   // The first search's half length: the paper's, widened to the prediction's recent error.
   int searchHalfLength() const;
   TrackResult accept(const std::array<EdgeEstimate, 2>& edges,
@@ -93,6 +110,7 @@ class LineTracker {
   std::array<double, 2> centre_error2_{{0.0, 0.0}};
   TrackResult last_;
   BootstrapResult last_bootstrap_;
+  std::function<void()> before_recovery_;
   TrackerCounters counters_;
   // The lens's remap for the bootstrap (built on first use for the current camera).
   cv::Mat lens_map_x_, lens_map_y_, ideal_image_;

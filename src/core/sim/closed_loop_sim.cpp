@@ -28,7 +28,8 @@ using estimation::HorizontalEkf;
 struct PendingFrame {
   double stamp_s = 0.0;                      // exposure
   double ready_s = 0.0;                      // processing done
-  cv::Mat image;                             // kRendered
+  geometry::CameraPose pose;                 // kRendered: rendered when processed
+  bool blank = false;                        // kRendered: a blacked-out frame
   std::array<geometry::ImageLine, 2> lines;  // kPerturbedLines
   bool lines_valid = false;
 };
@@ -174,16 +175,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       f.ready_s = t + c.processing_delay_s;
       const bool blank = t >= c.blackout_start_s && t < c.blackout_end_s;
       if (c.vision == VisionMode::kRendered) {
-        RenderedFrame rf;
-        const geometry::CameraPose pose = PoleRenderer::cameraPoseFromVehicle(
-            s.position_m.x(), s.position_m.y(), s.position_m.z(), s.roll_rad, s.pitch_rad,
-            s.yaw_rad);
-        if (lens) {
-          renderThroughLens(*renderer, *lens, pose, rng, &rf);
-        } else {
-          renderer->render(pose, rng, &rf);
-        }
-        f.image = blank ? cv::Mat::zeros(rf.image.size(), CV_8UC1) : rf.image;
+        f.pose = PoleRenderer::cameraPoseFromVehicle(s.position_m.x(), s.position_m.y(),
+                                                     s.position_m.z(), s.roll_rad, s.pitch_rad,
+                                                     s.yaw_rad);
+        f.blank = blank;
       } else if (!blank) {
         geometry::PoleView view;
         if (geometry::projectPoleEdges(c.camera, c.pole, s.position_m.x(), s.position_m.y(),
@@ -228,7 +223,42 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
       z.stamp_s = f.stamp_s;
       bool have_lines = false;
       if (c.vision == VisionMode::kRendered) {
-        const vision::TrackResult tr = tracker->update(f.image);
+        // Rendered now rather than at exposure: in this mode only the renderer draws from rng
+        // and frames are processed in exposure order, so the images are the same; but now the
+        // tracker can say which columns it will read. A tracking frame is drawn only there
+        // (the band is 40 % of the width in the hover: most of the simulator's time was the
+        // rest of the frame), a bootstrap frame whole.
+        RenderedFrame rf;
+        cv::Mat image;
+        if (lens) {
+          renderThroughLens(*renderer, *lens, f.pose, rng, &rf);
+          image = f.blank ? cv::Mat::zeros(rf.image.size(), CV_8UC1) : rf.image;
+        } else {
+          cv::Range cols = cv::Range::all();
+          if (f.blank) {
+            cols = cv::Range(0, 0);  // nothing drawn; the generator still advances
+          } else if (c.render_search_band) {
+            cols = tracker->nextSearchColumns();
+          }
+          const std::mt19937 rng_before = rng;
+          renderer->render(f.pose, f.pose, rng, &rf, cols);
+          image = f.blank ? cv::Mat::zeros(rf.image.size(), CV_8UC1) : rf.image;
+          if (cols != cv::Range::all() && !f.blank) {
+            ++res.frames_rendered_band;
+            // A failed search recovers on the whole frame: drawn then, into the same buffer,
+            // from the generator's state before the band (the band's pixels come out the same,
+            // and rng ends where the band left it).
+            tracker->setBeforeRecovery([&, rng_before]() {
+              std::mt19937 again = rng_before;
+              RenderedFrame whole;
+              whole.image = image;
+              renderer->render(f.pose, f.pose, again, &whole);
+              ++res.frames_completed_for_recovery;
+            });
+          }
+        }
+        const vision::TrackResult tr = tracker->update(image);
+        tracker->setBeforeRecovery(nullptr);
         status = tr.status;
         if (tr.valid()) {
           for (int i = 0; i < 2; ++i) {

@@ -33,6 +33,16 @@ inline double movingCoverage(double u, double a, double b, double w) {
   return (rampIntegral(u - a, w) - rampIntegral(u - b, w)) / (b - a);
 }
 
+// Background plus noise over columns [from, to) of a row, in integers (vectorises: the
+// restrict qualifiers tell the compiler the byte stores alias nothing it reads).
+inline void plainRow(const std::uint8_t* __restrict b, const std::int16_t* __restrict noise,
+                     int gain_q8, int from, int to, std::uint8_t* __restrict o) {
+  for (int u = from; u < to; ++u) {
+    const int x = ((b[u] * gain_q8) >> 8) + noise[u];
+    o[u] = static_cast<std::uint8_t>(x < 0 ? 0 : (x > 255 ? 255 : x));
+  }
+}
+
 // Small fast generator for the per-row noise offsets (seeded from the caller's mt19937).
 struct XorShift32 {
   std::uint32_t s;
@@ -81,8 +91,13 @@ PoleRenderer::PoleRenderer(const geometry::CameraIntrinsics& camera,
     cv::resize(coarse, smooth, pano.size(), 0, 0, cv::INTER_CUBIC);
     pano += smooth;
     // Fine fixed texture (brick, foliage): small, spatially correlated over a few pixels.
+    // Drawn from a generator of this renderer's own, seeded from its seed: cv::randn's default
+    // is OpenCV's process-wide cv::theRNG(), which made a panorama depend on how many
+    // renderers the process had built before it.
     cv::Mat fine(ph, pw, CV_32F);
-    cv::randn(fine, 0.0, 3.0);
+    const std::uint64_t fine_seed_hi = rng();
+    cv::RNG fine_rng(fine_seed_hi << 32 | rng());
+    fine_rng.fill(fine, cv::RNG::NORMAL, 0.0, 3.0);
     cv::GaussianBlur(fine, fine, cv::Size(3, 3), 0.8);
     pano += fine;
     // Building corner: the wall left of it is in shade (a strong dark-to-bright edge), with
@@ -133,6 +148,15 @@ PoleRenderer::PoleRenderer(const geometry::CameraIntrinsics& camera,
         params_.pole_ambient_grey +
         params_.pole_diffuse_grey * std::max(0.0, std::cos(std::asin(2.0 * s - 1.0) - light)));
   }
+  shade_rounded_.resize(kShadeBins);
+  for (int k = 0; k < kShadeBins; ++k) {
+    const double x = shade_table_[k];
+    shade_rounded_[k] = cvRound(x);
+    if (x - std::floor(x) == 0.5) {
+      shade_rounded_.clear();
+      break;
+    }
+  }
   jitter_table_.resize(kNoiseTableSize);
   for (auto& j : jitter_table_) j = static_cast<float>(params_.edge_jitter_px * normal(rng));
 }
@@ -160,7 +184,8 @@ bool PoleRenderer::truthLines(const geometry::CameraPose& pose,
   return true;
 }
 
-void PoleRenderer::renderBackground(const geometry::CameraPose& pose, cv::Mat* bg) const {
+void PoleRenderer::renderBackground(const geometry::CameraPose& pose, int u_first, int u_last,
+                                    cv::Mat* bg) const {
   // The background is far away: a pixel's ray direction alone picks its panorama texel
   // (azimuth -> column, elevation -> row). That map is linearised by fitting the affine
   // transform through three pixels mapped exactly, so camera roll rotates the background
@@ -182,6 +207,8 @@ void PoleRenderer::renderBackground(const geometry::CameraPose& pose, cv::Mat* b
                               toPano(camera_.u0, camera_.v0 + dv)};
   const cv::Mat a = cv::getAffineTransform(img, pan);
   if (!params_.fast_background) {
+    // Whole frame even for a band: warpAffine's fixed-point walk starts at column 0, and a
+    // shifted map would round differently.
     cv::warpAffine(panorama_, *bg, a, cv::Size(camera_.width, camera_.height),
                    cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REFLECT);
     return;
@@ -199,22 +226,30 @@ void PoleRenderer::renderBackground(const geometry::CameraPose& pose, cv::Mat* b
   };
   const std::int64_t one = 1 << 16;
   const std::int64_t dx = std::llround(m[0] * one), dy = std::llround(m[3] * one);
+  // Held in locals: a byte store may alias any member, which would reload them per pixel.
+  const std::uint8_t* const pano = panorama_.data;
+  const std::size_t pano_step = panorama_.step[0];
   for (int v = 0; v < h; ++v) {
-    std::uint8_t* o = bg->ptr<std::uint8_t>(v);
-    const std::int64_t x0 = std::llround((m[1] * v + m[2]) * one) + one / 2;
-    const std::int64_t y0 = std::llround((m[4] * v + m[5]) * one) + one / 2;
-    const std::int64_t x1 = x0 + dx * (w - 1), y1 = y0 + dy * (w - 1);
+    std::uint8_t* __restrict o = bg->ptr<std::uint8_t>(v);
+    // Column u of the row is at (x0 + dx u, y0 + dy u) whatever columns are drawn, so a band
+    // samples exactly the full frame's texels.
+    const std::int64_t row_x = std::llround((m[1] * v + m[2]) * one) + one / 2;
+    const std::int64_t row_y = std::llround((m[4] * v + m[5]) * one) + one / 2;
+    const std::int64_t x0 = row_x + dx * u_first, y0 = row_y + dy * u_first;
+    const std::int64_t x1 = row_x + dx * u_last, y1 = row_y + dy * u_last;
     const bool inside = std::min(x0, x1) >= 0 && (std::max(x0, x1) >> 16) < pw &&
                         std::min(y0, y1) >= 0 && (std::max(y0, y1) >> 16) < ph;
     std::int64_t x = x0, y = y0;
     if (inside) {
-      for (int u = 0; u < w; ++u, x += dx, y += dy) {
-        o[u] = panorama_.ptr<std::uint8_t>(static_cast<int>(y >> 16))[x >> 16];
+      for (int u = u_first; u <= u_last; ++u, x += dx, y += dy) {
+        o[u] =
+            pano[static_cast<std::size_t>(y >> 16) * pano_step + static_cast<std::size_t>(x >> 16)];
       }
     } else {
-      for (int u = 0; u < w; ++u, x += dx, y += dy) {
+      for (int u = u_first; u <= u_last; ++u, x += dx, y += dy) {
         const int yi = reflect(static_cast<int>(y >> 16), ph);
-        o[u] = panorama_.ptr<std::uint8_t>(yi)[reflect(static_cast<int>(x >> 16), pw)];
+        o[u] = pano[static_cast<std::size_t>(yi) * pano_step +
+                    static_cast<std::size_t>(reflect(static_cast<int>(x >> 16), pw))];
       }
     }
   }
@@ -228,14 +263,26 @@ bool PoleRenderer::render(const geometry::CameraPose& pose, std::mt19937& rng,
 bool PoleRenderer::render(const geometry::CameraPose& pose_start,
                           const geometry::CameraPose& pose_end, std::mt19937& rng,
                           RenderedFrame* out) const {
+  return render(pose_start, pose_end, rng, out, cv::Range::all());
+}
+
+bool PoleRenderer::render(const geometry::CameraPose& pose_start,
+                          const geometry::CameraPose& pose_end, std::mt19937& rng,
+                          RenderedFrame* out, cv::Range columns) const {
   if (!pose_start.position_m.allFinite() || !pose_start.world_from_camera.allFinite() ||
       !pose_end.position_m.allFinite() || !pose_end.world_from_camera.allFinite())
     return false;
   const int w = camera_.width, h = camera_.height;
   const double v0 = camera_.v0;
-  cv::Mat bg;
-  renderBackground(pose_start, &bg);
+  // The drawn columns [cb, ce); every per-row draw from the generators below happens whatever
+  // the band, so the pixels inside it are the full frame's.
+  const bool all = columns == cv::Range::all();
+  const int cb = all ? 0 : std::max(0, columns.start);
+  const int ce = all ? w : std::min(w, columns.end);
+  cv::Mat bg(h, w, CV_8UC1);
+  if (ce > cb) renderBackground(pose_start, cb, ce - 1, &bg);
   out->image.create(h, w, CV_8UC1);
+  if (cb > 0 || ce < w) out->image.setTo(cv::Scalar(0));
 
   std::array<geometry::ImageLine, 2> l0, l1;
   out->pole_in_front = truthLines(pose_start, &l0);
@@ -251,6 +298,10 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
   const double interval = params_.pose_interval_s > 0.0 ? params_.pose_interval_s : 1.0;
   const int occ_top = static_cast<int>(std::lround(params_.occluder_top_fraction * h));
   const int occ_bot = static_cast<int>(std::lround(params_.occluder_bottom_fraction * h));
+  // At unit gain the interior's round(shade + noise) is round(shade) + noise, the noise being
+  // whole grey levels, unless a shade lies exactly half-way (round-half-even): then the
+  // general loop.
+  const bool integer_shade = gain == 1.0 && !shade_rounded_.empty();
   double t0[2], t1[2];  // per line: tan(alpha) at start and end
   for (int i = 0; i < 2; ++i) {
     t0[i] = std::tan(l0[i].alpha);
@@ -264,15 +315,17 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
     const bool occluded = v >= occ_top && v < occ_bot;
     if (occluded && !params_.occluder_follows_left_edge) {
       const int val = static_cast<int>(std::lround(params_.occluder_grey * gain));
-      for (int u = 0; u < w; ++u) o[u] = cv::saturate_cast<std::uint8_t>(val + noise[u]);
+      for (int u = cb; u < ce; ++u) o[u] = cv::saturate_cast<std::uint8_t>(val + noise[u]);
       continue;
     }
     // Plain background with noise: the bulk of the frame, kept to integer arithmetic.
-    for (int u = 0; u < w; ++u) {
-      const int x = ((b[u] * gain_q8) >> 8) + noise[u];
-      o[u] = static_cast<std::uint8_t>(x < 0 ? 0 : (x > 255 ? 255 : x));  // vectorises
+    auto plain = [b, o, noise, gain_q8](int from, int to) {
+      plainRow(b, noise, gain_q8, from, to, o);
+    };
+    if (!out->pole_in_front) {
+      plain(cb, ce);
+      continue;
     }
-    if (!out->pole_in_front) continue;
 
     // Edge columns at the start and end of this row's exposure.
     const double ts = (h > 1 ? v / (h - 1.0) : 0.0) * params_.readout_s / interval;
@@ -287,8 +340,8 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
     const double lo = std::min(ea[0], eb[0]) - ramp, hi = std::max(ea[1], eb[1]) + ramp;
     const double dist = params_.distractor_offset_px;
     const double dist_edge = 0.5 * (ea[1] + eb[1]) + dist;
-    const int u_begin = std::max(0, static_cast<int>(std::floor(lo)));
-    const int u_end = std::min(w - 1, static_cast<int>(std::ceil(dist > 0.0 ? w - 1.0 : hi)));
+    const int u_begin = std::max(cb, static_cast<int>(std::floor(lo)));
+    const int u_end = std::min(ce - 1, static_cast<int>(std::ceil(dist > 0.0 ? w - 1.0 : hi)));
     const double mid0 = 0.5 * (ea[0] + eb[0]), mid1 = 0.5 * (ea[1] + eb[1]);
     const double inv_width = mid1 > mid0 ? 1.0 / (mid1 - mid0) : 0.0;
     // Interior fast path: with still edges and no distractor, pixels farther than half a
@@ -299,12 +352,23 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
       in_begin = std::max(u_begin, static_cast<int>(std::ceil(ea[0] + 0.5 * ramp)));
       in_end = std::min(u_end, static_cast<int>(std::floor(ea[1] - 0.5 * ramp)));
     }
+    // The pole's columns [u_begin, u_end] are all written below: the plain loop skips them.
+    plain(cb, std::min(ce, u_begin));
+    plain(std::max(cb, u_end + 1), ce);
     for (int u = u_begin; u <= u_end; ++u) {
       if (u == in_begin && in_begin <= in_end) {
-        for (; u <= in_end; ++u) {
-          const double s = std::min(1.0, std::max(0.0, (u - mid0) * inv_width));
-          const double pole = shade_table_[static_cast<int>(s * (kShadeBins - 1) + 0.5)];
-          o[u] = cv::saturate_cast<std::uint8_t>(pole * gain + noise[u]);
+        if (integer_shade) {
+          for (; u <= in_end; ++u) {
+            const double s = std::min(1.0, std::max(0.0, (u - mid0) * inv_width));
+            const int x = shade_rounded_[static_cast<int>(s * (kShadeBins - 1) + 0.5)] + noise[u];
+            o[u] = static_cast<std::uint8_t>(x < 0 ? 0 : (x > 255 ? 255 : x));
+          }
+        } else {
+          for (; u <= in_end; ++u) {
+            const double s = std::min(1.0, std::max(0.0, (u - mid0) * inv_width));
+            const double pole = shade_table_[static_cast<int>(s * (kShadeBins - 1) + 0.5)];
+            o[u] = cv::saturate_cast<std::uint8_t>(pole * gain + noise[u]);
+          }
         }
         if (u > u_end) break;
       }
@@ -331,9 +395,10 @@ bool PoleRenderer::render(const geometry::CameraPose& pose_start,
     if (occluded) {
       // In front of the pole, hard-edged, over the exposure's mean left-edge column.
       const double e = 0.5 * (ea[0] + eb[0]);
-      const int a = std::max(0, static_cast<int>(std::lround(e + params_.occluder_left_offset_px)));
+      const int a =
+          std::max(cb, static_cast<int>(std::lround(e + params_.occluder_left_offset_px)));
       const int z =
-          std::min(w - 1, static_cast<int>(std::lround(e + params_.occluder_right_offset_px)));
+          std::min(ce - 1, static_cast<int>(std::lround(e + params_.occluder_right_offset_px)));
       const int val = static_cast<int>(std::lround(params_.occluder_grey * gain));
       for (int u = a; u <= z; ++u) o[u] = cv::saturate_cast<std::uint8_t>(val + noise[u]);
     }

@@ -209,6 +209,43 @@ RejectReason LineTracker::bootstrapAt(const cv::Mat& image, cv::Range cols,
   return trackAt(image, last_bootstrap_.lines, params_.tracker.search_half_length_px, edges);
 }
 
+std::array<geometry::ImageLine, 2> LineTracker::ownCentres(bool* used_velocity) const {
+  std::array<geometry::ImageLine, 2> centres = lines_;
+  *used_velocity = params_.tracker.constant_velocity_prediction && have_velocity_;
+  if (*used_velocity) {
+    for (int i = 0; i < 2; ++i) {
+      centres[i].alpha = 2.0 * lines_[i].alpha - prev_lines_[i].alpha;
+      centres[i].beta = 2.0 * lines_[i].beta - prev_lines_[i].beta;
+    }
+  }
+  return centres;
+}
+
+cv::Range LineTracker::nextSearchColumns() const {
+  // Only the ransac backend's reads are known column by column: its search lines along the
+  // ideal image's rows; a lens bends them, a restarted backend is seeded on the whole image.
+  if (!tracking_ || restart_backend_ || params_.backend != TrackerBackend::kRansac ||
+      camera_.distortion.any())
+    return cv::Range::all();
+  bool used_velocity = false;
+  const std::array<geometry::ImageLine, 2> centres = ownCentres(&used_velocity);
+  // The first search around the centres, plus the rounding of the centre column and the 3x3
+  // Sobel kernel's neighbours, at the first and last sample rows (a straight line's extremes).
+  const int reach = searchHalfLength() + 3;
+  double lo = camera_.width, hi = -1.0;
+  for (const auto& c : centres) {
+    for (double v : {2.0, camera_.height - 3.0}) {
+      const double u = c.columnAt(v, camera_.v0);
+      if (!std::isfinite(u)) return cv::Range::all();
+      lo = std::min(lo, u);
+      hi = std::max(hi, u);
+    }
+  }
+  const int a = std::max(0, static_cast<int>(std::floor(lo)) - reach);
+  const int b = std::min(camera_.width, static_cast<int>(std::ceil(hi)) + reach + 1);
+  return b > a ? cv::Range(a, b) : cv::Range(0, 0);
+}
+
 int LineTracker::searchHalfLength() const {
   const TrackerParams& p = params_.tracker;
   const double sigma = std::sqrt(std::max(centre_error2_[0], centre_error2_[1]));
@@ -291,12 +328,8 @@ TrackResult LineTracker::update(const cv::Mat& image,
                                             (*predicted)[1].alpha + (*predicted)[1].beta)) {
     centres = *predicted;
     result.used_prediction = true;
-  } else if (p.constant_velocity_prediction && have_velocity_) {
-    for (int i = 0; i < 2; ++i) {
-      centres[i].alpha = 2.0 * lines_[i].alpha - prev_lines_[i].alpha;
-      centres[i].beta = 2.0 * lines_[i].beta - prev_lines_[i].beta;
-    }
-    result.used_velocity = true;
+  } else {
+    centres = ownCentres(&result.used_velocity);
   }
 
   if (restart_backend_) {
@@ -311,6 +344,7 @@ TrackResult LineTracker::update(const cv::Mat& image,
   const RejectReason why = trackAt(image, centres, half, &edges);
   if (why == RejectReason::kNone) return accept(edges, centres, true, result);
   if (!p.recover_in_frame || why == RejectReason::kBackendError) return lose(why);
+  if (before_recovery_) before_recovery_();  // the recoveries read beyond nextSearchColumns()
   result.recovered_from = why;
 
   // 1. The same centres, the widest search (only a backend with search lines gains by it).
