@@ -14,12 +14,15 @@
 // core when the bag has it) instead of starting from the bag's first lines, for a bag whose
 // recording began mid-flight.
 // --config: the directory of pole_tracker.yaml, horizontal_ekf.yaml, altitude_kf.yaml
-// (default: the package's config/). Exit: 0 done; 1 bad usage, unreadable bag or config,
+// (default: the package's config/). The calibration is the bag's first valid
+// camera/camera_info (K and D, as the tracker and EKF nodelets read it), else the config's
+// camera/* (K only). Exit: 0 done; 1 bad usage, unreadable bag or config,
 // unwritable output; 2 replayed, but the bag lacked what the replay needs (named).
 #include <cv_bridge/cv_bridge.h>
 #include <ros/package.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/Range.h>
@@ -38,6 +41,7 @@
 #include "pole_quad/bag/bag_file_check.h"
 #include "pole_quad/evaluation/flight_replayer.h"
 #include "pole_quad/evaluation/innovation_whiteness.h"
+#include "pole_quad/geometry/lens_model.h"
 #include "ros_adapters/flight_bag.h"
 #include "ros_adapters/ros_conventions.h"
 #include "tools/tool_options.h"
@@ -152,6 +156,51 @@ int main(int argc, char** argv) {
   std::string error;
   if (!ev::loadReplayConfig(config, &params, &error)) {
     std::cerr << "replay_flight: " << error << "\n";
+    return 1;
+  }
+  // The calibration the onboard tracker and EKF used: the bag's camera/camera_info (K and D,
+  // read as the nodelets read it), else the config's camera/* (K only, an ideal lens).
+  std::string calibration = "config camera/* (K only; the bag has no camera/camera_info)";
+  std::uint64_t camera_infos_refused = 0, camera_infos_differing = 0;
+  try {
+    bool have_camera = false;
+    rosbag::View infos(in, [](const rosbag::ConnectionInfo* c) {
+      return bareTopic(c->topic) == "camera/camera_info";
+    });
+    for (const rosbag::MessageInstance& mi : infos) {
+      const sensor_msgs::CameraInfo::ConstPtr m = mi.instantiate<sensor_msgs::CameraInfo>();
+      if (!m) continue;
+      pole_quad::geometry::CameraIntrinsics c;
+      const std::string why = pole_quad::geometry::cameraFromCalibration(
+          m->K.data(), m->D, m->distortion_model, static_cast<int>(m->width),
+          static_cast<int>(m->height), &c);
+      if (!why.empty()) {
+        if (camera_infos_refused++ == 0)
+          std::cerr << "replay_flight: camera/camera_info refused (" << why << ")\n";
+        continue;
+      }
+      if (!have_camera) {
+        params.camera = c;
+        params.ekf.camera = c;
+        have_camera = true;
+        char text[200];
+        std::snprintf(text, sizeof(text),
+                      "camera/camera_info %dx%d fx %.1f fy %.1f u0 %.1f v0 %.1f, D %g %g %g %g %g",
+                      c.width, c.height, c.fx, c.fy, c.u0, c.v0, c.distortion.k1, c.distortion.k2,
+                      c.distortion.p1, c.distortion.p2, c.distortion.k3);
+        calibration = text;
+      } else {
+        const auto& p = params.camera;
+        const auto &a = p.distortion, &b = c.distortion;
+        if (p.fx != c.fx || p.fy != c.fy || p.u0 != c.u0 || p.v0 != c.v0 || p.width != c.width ||
+            p.height != c.height || a.k1 != b.k1 || a.k2 != b.k2 || a.p1 != b.p1 || a.p2 != b.p2 ||
+            a.k3 != b.k3)
+          ++camera_infos_differing;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "replay_flight: reading camera/camera_info of " << in_path << ": " << e.what()
+              << "\n";
     return 1;
   }
   try {
@@ -383,6 +432,14 @@ int main(int argc, char** argv) {
       "altitude %llu inputs\n",
       (unsigned long long)hn.frames_too_late, (unsigned long long)hn.imu_too_late,
       (unsigned long long)an.too_late);
+  std::printf("  calibration: %s\n", calibration.c_str());
+  if (camera_infos_refused > 0 || camera_infos_differing > 0) {
+    // Onboard a new calibration applies from the next frame; the replay keeps the first.
+    std::printf(
+        "  camera_info: %llu refused, %llu later ones differ (not applied: the replay "
+        "keeps the first)\n",
+        (unsigned long long)camera_infos_refused, (unsigned long long)camera_infos_differing);
+  }
   if (start_from_recorded) {
     std::printf("  joined the recorded estimates: horizontal %s, altitude %s\n",
                 joined_horizontal ? "yes" : "no (none recorded)",

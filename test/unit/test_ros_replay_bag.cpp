@@ -6,6 +6,7 @@
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/Range.h>
@@ -15,6 +16,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <opencv2/core.hpp>
 #include <random>
 #include <sstream>
@@ -23,6 +25,7 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/geometry/rotations.h"
 #include "pole_quad/sim/closed_loop_sim.h"
+#include "pole_quad/sim/lens_distortion.h"
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/sensor_models.h"
 #include "test_sway_trajectory.h"
@@ -95,6 +98,70 @@ void writeSensorBag(const std::string& path) {
       g.twist.twist.linear.y = -s.velocity_mps.y();
       g.twist.twist.linear.z = -s.velocity_mps.z();
       bag.write("/sim/ground_truth", stamp, g);
+    }
+  }
+  bag.close();
+}
+
+// 2 s of images only (a k1 = -0.3 lens, the pole 14 deg off the image centre so that the lens
+// moves its edges by pixels), and IMU and sonar for the replay; with_info: the driver's
+// camera/camera_info with that D beside every image. *truth: the ideal image's lines by stamp.
+void writeLensBag(const std::string& path, bool with_info,
+                  std::map<double, std::array<pole_quad::geometry::ImageLine, 2>>* truth) {
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  const sim::ClosedLoopConfig cfg;
+  pole_quad::geometry::CameraIntrinsics camera = cfg.camera;
+  camera.distortion.k1 = -0.3;
+  const sim::LensPostProcess lens(camera);
+  sim::SensorModels sensors(cfg.imu, cfg.sonar, cfg.plant.battery, cfg.plant.gravity_mps2, 11);
+  sim::PoleRenderer renderer(lens.renderCamera(), cfg.pole, cfg.render, 3);
+  std::mt19937 rng(5);
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 0.001;
+    const ros::Time stamp(kStart + t);
+    sim::PlantState s = stateAt(t);
+    if (k % 14 == 0) {
+      const pole_quad::estimation::ImuSample imu = sensors.imu(s);
+      sensor_msgs::Imu m;
+      m.header.stamp = stamp;
+      m.header.frame_id = "mk_body_frd";
+      m.orientation.w = 1.0;
+      m.linear_acceleration.z = imu.specific_force_mps2.z();
+      bag.write("/mikrokopter/imu", stamp, m);
+    }
+    if (k % 50 == 7) {
+      sensor_msgs::Range r;
+      r.header.stamp = stamp;
+      r.range = static_cast<float>(sensors.sonarRaw(s));
+      bag.write("/mikrokopter/sonar", stamp, r);
+    }
+    if (k % 10 == 3) {
+      sim::RenderedFrame f;
+      sim::renderThroughLens(
+          renderer, lens,
+          sim::PoleRenderer::cameraPoseFromVehicle(s.position_m.x(), s.position_m.y(),
+                                                   s.position_m.z(), 0.0, 0.0, 0.25),
+          rng, &f);
+      (*truth)[stamp.toSec()] = f.truth;
+      sensor_msgs::Image im;
+      im.header.stamp = stamp;
+      im.header.frame_id = "camera_optical";
+      im.height = f.image.rows;
+      im.width = f.image.cols;
+      im.encoding = "mono8";
+      im.step = f.image.cols;
+      im.data.assign(f.image.data, f.image.data + f.image.total());
+      bag.write("/camera/image_raw", stamp, im);
+      if (with_info) {
+        sensor_msgs::CameraInfo ci;
+        ci.header = im.header;
+        ci.width = camera.width;
+        ci.height = camera.height;
+        ci.distortion_model = "plumb_bob";
+        ci.D = {camera.distortion.k1, 0.0, 0.0, 0.0, 0.0};
+        ci.K = {camera.fx, 0.0, camera.u0, 0.0, camera.fy, camera.v0, 0.0, 0.0, 1.0};
+        bag.write("/camera/camera_info", stamp, ci);
+      }
     }
   }
   bag.close();
@@ -211,6 +278,45 @@ TEST_F(ReplayBag, EvaluateFlightJudgesTheReplay) {
   EXPECT_LT(static_cast<double>(t1["x"]), 0.03);
   EXPECT_LT(static_cast<double>(t1["y"]), 0.03);
   EXPECT_LT(static_cast<double>(t1["z"]), 0.03);
+}
+
+// Re-tracking uses the bag's camera/camera_info, D included, as the tracker nodelet does:
+// lines within 0.3 px of the ideal image's truth; a bag without it falls back to the config's
+// K alone (an ideal lens), and the lines are pixels off or lost.
+TEST_F(ReplayBag, RetrackingUsesTheBagsCameraInfoDistortion) {
+  std::map<double, std::array<pole_quad::geometry::ImageLine, 2>> truth;
+  writeLensBag(dir_ + "/lens.bag", true, &truth);
+  writeLensBag(dir_ + "/lens_no_info.bag", false, &truth);
+  double worst[2] = {0.0, 0.0};
+  int valid[2] = {0, 0};
+  const char* names[2] = {"lens", "lens_no_info"};
+  for (int b = 0; b < 2; ++b) {
+    std::string out;
+    ASSERT_EQ(run("replay_flight",
+                  dir_ + "/" + names[b] + ".bag --retrack --config " + config_ + " --out " + dir_ +
+                      "/" + names[b] + "_r.bag",
+                  &out),
+              0)
+        << out;
+    EXPECT_NE(out.find(b == 0 ? "calibration: camera/camera_info 320x240" : "calibration: config"),
+              std::string::npos)
+        << out;
+    if (b == 0) EXPECT_NE(out.find("D -0.3 0 0 0 0"), std::string::npos) << out;
+    rosbag::Bag bag(dir_ + "/" + names[b] + "_r.bag", rosbag::bagmode::Read);
+    for (const rosbag::MessageInstance& mi : rosbag::View(bag, rosbag::TopicQuery("/pole/lines"))) {
+      const auto m = mi.instantiate<pole_quad::PoleLines>();
+      ASSERT_TRUE(m);
+      if (m->status == pole_quad::PoleLines::STATUS_LOST) continue;
+      const auto it = truth.find(m->header.stamp.toSec());
+      ASSERT_NE(it, truth.end());
+      ++valid[b];
+      worst[b] = std::max({worst[b], std::abs(m->left.beta - it->second[0].beta),
+                           std::abs(m->right.beta - it->second[1].beta)});
+    }
+  }
+  EXPECT_EQ(valid[0], 200);
+  EXPECT_LT(worst[0], 0.3);
+  EXPECT_TRUE(valid[1] < 200 || worst[1] > 1.0) << "without D: worst " << worst[1] << " px";
 }
 
 TEST_F(ReplayBag, MissingInputsAreNamed) {
