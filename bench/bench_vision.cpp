@@ -161,4 +161,30 @@ static void BM_RenderOneFrame(benchmark::State& state, bool fast_background) {
 BENCHMARK_CAPTURE(BM_RenderOneFrame, bilinear_background, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_RenderOneFrame, fast_background, true)->Unit(benchmark::kMicrosecond);
 
+// A tracking frame of the closed-loop simulator: fast background, drawn only in the columns
+// the tracker will search (LineTracker::nextSearchColumns on the pole's own lines, +-12 px).
+static void BM_RenderSearchBand(benchmark::State& state) {
+  const geometry::CameraIntrinsics cam;
+  sim::RenderParams params;
+  params.fast_background = true;
+  sim::PoleRenderer r(cam, geometry::PoleParams(), params, 1);
+  const sim::SinusoidalMotion m;
+  std::mt19937 rng(1);
+  sim::RenderedFrame f;
+  vision::LineTracker tracker(vision::VisionParams(), cam, 0.15);
+  int k = 0;
+  for (auto _ : state) {
+    const auto q = m.at(0.01 * (k++ % 1000));
+    const auto pose = sim::PoleRenderer::cameraPoseFromVehicle(q.x_m, q.y_m, q.z_m, q.roll_rad,
+                                                               q.pitch_rad, q.yaw_rad);
+    r.render(pose, pose, rng, &f, tracker.nextSearchColumns());
+    state.PauseTiming();
+    r.render(pose, rng, &f);  // the whole frame keeps the tracker on the pole
+    tracker.update(f.image);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(f.image.data);
+  }
+}
+BENCHMARK(BM_RenderSearchBand)->Unit(benchmark::kMicrosecond);
+
 BENCHMARK_MAIN();

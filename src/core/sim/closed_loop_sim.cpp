@@ -226,8 +226,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         // Rendered now rather than at exposure: in this mode only the renderer draws from rng
         // and frames are processed in exposure order, so the images are the same; but now the
         // tracker can say which columns it will read. A tracking frame is drawn only there
-        // (the band is 40 % of the width in the hover: most of the simulator's time was the
-        // rest of the frame), a bootstrap frame whole.
+        // (about a fifth of the width in the hover: most of the simulator's time was the rest
+        // of the frame), a bootstrap frame whole.
         RenderedFrame rf;
         cv::Mat image;
         if (lens) {
