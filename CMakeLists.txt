@@ -106,6 +106,7 @@ install(PROGRAMS bags/record_bags.sh scripts/long_flight scripts/measure_kill_ha
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 catkin_install_python(PROGRAMS scripts/demo_report scripts/long_flight_summary
   scripts/process_monitor scripts/replay_agreement scripts/approach_campaign scripts/fault_campaign
+  scripts/estimator_campaign
   bags/refresh_expected_metrics DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------- tests (make test)

@@ -131,6 +131,16 @@ campaign-approach: build
 	$(DEVEL) && /usr/bin/python3 $(ROOT)/scripts/approach_campaign $(WS_ABS) \
 	  $(WS_ABS)/campaign_approach --runs $(N) --seed0 $(SEED0) --jobs $(CAMPAIGN_JOBS)
 
+# The estimator campaign (scripts/estimator_campaign): EST_SEEDS SIL flights of each type (hover
+# 30 Hz, hover 100 Hz, lost vision, 1 s blackout), the horizontal EKF against the exact truth
+# (share inside 3 sigma, NEES, RMS; the blackout's coast separately) and the regression bags'
+# replays; tables in $(WS)/campaign_estimator/live.md. Not part of `make test`.
+EST_SEEDS ?= 10
+.PHONY: campaign-estimator
+campaign-estimator: build
+	$(DEVEL) && /usr/bin/python3 $(ROOT)/scripts/estimator_campaign $(WS_ABS) \
+	  $(WS_ABS)/campaign_estimator --seeds $(EST_SEEDS) --seed0 $(SEED0) --regression
+
 lint: workspace
 	cd $(WS_ABS)/src && catkin_lint -W2 pole_quad
 
