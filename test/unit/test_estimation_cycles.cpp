@@ -10,6 +10,7 @@
 
 #include "pole_quad/estimation/altitude_estimator.h"
 #include "pole_quad/estimation/horizontal_estimator.h"
+#include "pole_quad/estimation/stamp_ordered_horizon.h"
 #include "pole_quad/geometry/pole_projection.h"
 #include "test_estimation_inputs.h"
 
@@ -468,4 +469,129 @@ TEST(AltitudeEstimator, TheDelayedCoreDoesNotDependOnTheArrivalOrder) {
     ASSERT_EQ(delayed[0][i].x, delayed[1][i].x) << i;
     ASSERT_EQ(delayed[0][i].P, delayed[1][i].P) << i;
   }
+}
+
+TEST(StampOrderedHorizon, AClockStepBackRestartsItInsteadOfRefusingEveryInput) {
+  using H = estimation::StampOrderedHorizon<int>;
+  auto run = [](double max_step_s, std::vector<double>* released) {
+    H h(0.04, max_step_s);
+    auto take = [&](const H::Entry& e) { released->push_back(e.stamp_s); };
+    for (int k = 0; k <= 50; ++k) {
+      h.push(100.0 + 0.01 * k, k % 2, k);
+      h.release(take);
+    }
+    // The clock steps back 10 s and stays there.
+    int refused = 0;
+    for (int k = 0; k <= 20; ++k) {
+      if (h.push(90.0 + 0.01 * k, k % 2, k) == H::Admission::kTooLate) ++refused;
+      h.release(take);
+    }
+    return std::make_pair(refused, h.clockSteps());
+  };
+  std::vector<double> released;
+  const auto with = run(H::kDefaultMaxClockStepS, &released);
+  // The first inputs of the new time line are refused until the step is confirmed, then every
+  // one is taken again, in order.
+  EXPECT_EQ(with.first, H::kClockStepConfirmations - 1);
+  EXPECT_EQ(with.second, 1u);
+  ASSERT_GE(released.size(), 2u);
+  EXPECT_NEAR(released.back(), 90.16, 1e-9);  // 90.20 - the horizon
+  EXPECT_NEAR(released[released.size() - 15], 90.02, 1e-9);
+  // Without the detection every input after the step is refused (what the horizon did).
+  released.clear();
+  const auto without = run(0.0, &released);
+  EXPECT_EQ(without.first, 21);
+  EXPECT_EQ(without.second, 0u);
+}
+
+TEST(StampOrderedHorizon, OneStragglerIsTooLateNotAClockStep) {
+  estimation::StampOrderedHorizon<int> h(0.04);
+  auto drop = [](const auto&) {};
+  for (int k = 0; k <= 300; ++k) {
+    h.push(0.01 * k, 0, k);
+    h.release(drop);
+  }
+  // A frame from a stalled transport, 1.5 s late, between on-time inputs.
+  EXPECT_EQ(h.push(1.5, 1, 0), estimation::StampOrderedHorizon<int>::Admission::kTooLate);
+  EXPECT_EQ(h.push(3.01, 0, 0), estimation::StampOrderedHorizon<int>::Admission::kPending);
+  EXPECT_EQ(h.push(1.51, 1, 0), estimation::StampOrderedHorizon<int>::Admission::kTooLate);
+  EXPECT_EQ(h.clockSteps(), 0u);
+  EXPECT_EQ(h.tooLate(), 2u);
+}
+
+TEST(StampOrderedHorizon, AStampFarAheadIsDroppedOnceTheClockIsSeenWhereItWas) {
+  using H = estimation::StampOrderedHorizon<int>;
+  H h(0.04);
+  std::vector<double> released;
+  auto take = [&](const H::Entry& e) { released.push_back(e.stamp_s); };
+  for (int k = 0; k <= 20; ++k) {
+    h.push(0.01 * k, 0, k);
+    h.release(take);
+  }
+  h.push(10.0, 1, 0);  // one stamp from a clock 10 s ahead
+  h.release(take);
+  for (int k = 21; k <= 30; ++k) {
+    EXPECT_EQ(h.push(0.01 * k, 0, k), H::Admission::kPending) << k;
+    h.release(take);
+  }
+  EXPECT_EQ(h.clockSteps(), 1u);
+  EXPECT_EQ(h.droppedAtClockSteps(), 1u);
+  EXPECT_NEAR(h.newest(), 0.30, 1e-9);
+  // The horizon orders again: a frame 20 ms late is taken, not refused.
+  EXPECT_EQ(h.push(0.285, 1, 0), H::Admission::kPending);
+  h.releaseAll(take);
+  EXPECT_TRUE(std::is_sorted(released.begin() + 21, released.end()));
+  EXPECT_EQ(std::count(released.begin(), released.end(), 10.0), 0);
+}
+
+TEST(HorizontalEstimator, AClockStepBackRestartsFromTheNextLines) {
+  HorizontalEstimator h(trackerNoise(), noImuDelay());
+  ASSERT_EQ(startAtZero(&h), Frame::kInitialized);
+  for (int k = 1; k <= 200; ++k) {
+    h.addImu(hoverImu(0.01 * k));
+    h.addFrame(linesAt(0.01 * k, -1.2, 0.0), true);
+  }
+  ASSERT_NEAR(h.filter().time(), 2.0, 1e-9);
+  // The wall clock steps back 1.5 s (NTP): stamps from 0.5 s again.
+  int published = 0, initialized = 0;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.5 + 0.01 * k;
+    h.addImu(hoverImu(t));
+    const auto r = h.addFrame(linesAt(t, -1.3, 0.0), true);
+    published += r.publish() ? 1 : 0;
+    initialized += r.outcome == Frame::kInitialized ? 1 : 0;
+  }
+  EXPECT_EQ(h.counters().clock_steps, 1u);
+  EXPECT_EQ(initialized, 1);  // started again from the lines of the new time line
+  EXPECT_GE(published, 95);
+  EXPECT_LE(h.counters().frames_too_late + h.counters().imu_too_late, 2u);
+  EXPECT_NEAR(h.filter().time(), 1.49, 1e-9);
+  EXPECT_NEAR(h.filter().state()[0], -1.3, 0.01);
+}
+
+TEST(AltitudeEstimator, AClockStepBackRestartsAtTheNextEcho) {
+  AltitudeEstimator a;
+  for (int k = 0; k <= 200; ++k) {
+    a.addImu(hoverImu(0.01 * k));
+    if (k % 5 == 0) a.addSonar(0.01 * k, 0.6);
+  }
+  ASSERT_TRUE(a.filter().initialized());
+  // Stamps from 0.5 s again: 1.5 s back.
+  std::size_t updates = 0;
+  bool restarted = false;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.5 + 0.01 * k;
+    updates += a.addImu(hoverImu(t)).size();
+    if (k % 5 == 0) {
+      const auto u = a.addSonar(t, 0.8);
+      updates += u.size();
+      for (const auto& x : u) restarted |= x.initialized;
+    }
+  }
+  EXPECT_EQ(a.counters().clock_steps, 1u);
+  EXPECT_TRUE(restarted);
+  EXPECT_GE(updates, 90u);  // IMU predictions and echoes on the new time line
+  EXPECT_LE(a.counters().too_late, 2u);
+  EXPECT_NEAR(-a.filter().state()[0], 0.8, 0.02);
+  EXPECT_NEAR(a.filter().time(), 1.49, 1e-9);
 }

@@ -34,6 +34,9 @@ class AltitudeEstimator {
     // Stamped before what the delayed core had already fused (later than horizon_s), or not
     // finite: refused.
     std::uint64_t too_late = 0, non_finite_stamps = 0;
+    // The stamps stepped back (or one came from far ahead): the horizon and the filter
+    // restarted, at the next echo (stamp_ordered_horizon.h).
+    std::uint64_t clock_steps = 0;
   };
 
   // Every time the state moved: the stamp to publish it with [s] and the state then.
@@ -96,6 +99,7 @@ class AltitudeEstimator {
   static Update snapshot(const Core& c, double stamp_s, bool init);
   void syncCounters();
   void joinIfDue(double next_stamp_s);
+  void restartIfClockStepped(std::uint64_t steps_before);
 
   AltitudeKfParams params_;
   bool params_pending_ = false;

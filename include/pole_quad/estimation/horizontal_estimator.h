@@ -70,6 +70,9 @@ class HorizontalEstimator {
     // Inputs stamped before what the delayed core had already fused (later than horizon_s):
     // refused. Non-finite stamps: refused.
     std::uint64_t frames_too_late = 0, imu_too_late = 0, non_finite_stamps = 0;
+    // The stamps stepped back (or one came from far ahead): the horizon and both filters
+    // restarted, from the next lines (stamp_ordered_horizon.h).
+    std::uint64_t clock_steps = 0;
   };
 
   // One frame as the delayed core fused it: what estimation/horizontal_delayed publishes.
@@ -150,6 +153,7 @@ class HorizontalEstimator {
   FrameResult deliverDelayed(const Horizon::Entry& e);
   void syncCounters();
   void joinIfDue(double next_stamp_s);
+  void restartIfClockStepped(std::uint64_t steps_before);
 
   HorizontalEkfParams ekf_params_;
   HorizontalCycleParams cycle_params_;

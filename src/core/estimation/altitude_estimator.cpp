@@ -124,15 +124,30 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::afterInput(std::uint64_
   return out;
 }
 
+void AltitudeEstimator::restartIfClockStepped(std::uint64_t steps_before) {
+  if (horizon_.clockSteps() == steps_before) return;
+  // The filter, the last sample and the output's frontier are of the old time line.
+  ++counters_.clock_steps;
+  for (Core* c : {&delayed_, &output_}) {
+    c->kf.reset();
+    c->have_imu = false;
+  }
+  have_imu_ = false;
+  have_frontier_ = false;
+  join_pending_ = false;
+}
+
 std::deque<AltitudeEstimator::Update> AltitudeEstimator::addImu(const ImuSample& s) {
   ++counters_.imu_samples;
   applyPendingParams();
-  if (!have_imu_ || s.stamp_s > latest_imu_.stamp_s) latest_imu_ = s;
-  have_imu_ = true;
   Input in;
   in.imu = s;
   std::uint64_t seq = 0;
+  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in, &seq);
+  restartIfClockStepped(steps);
+  if (!have_imu_ || s.stamp_s > latest_imu_.stamp_s) latest_imu_ = s;
+  have_imu_ = true;
   if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   if (a != Horizon::Admission::kPending) return {};
@@ -148,7 +163,9 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::addSonar(double stamp_s
   in.echo = true;
   in.raw_range_m = raw_range_m;
   std::uint64_t seq = 0;
+  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(stamp_s, kSonarStream, in, &seq);
+  restartIfClockStepped(steps);
   if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   if (a != Horizon::Admission::kPending) return {};

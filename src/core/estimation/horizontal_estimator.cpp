@@ -165,7 +165,9 @@ void HorizontalEstimator::addImu(const ImuSample& s) {
   have_imu_ = true;
   Input in;
   in.imu = ruled;
+  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in);
+  restartIfClockStepped(steps);
   if (a == Horizon::Admission::kTooLate) ++counters_.imu_too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   releaseToDelayed();
@@ -181,7 +183,9 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
   in.z = z;
   in.have_lines = have_lines;
   std::uint64_t seq = 0;
+  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(z.stamp_s, kFrameStream, in, &seq);
+  restartIfClockStepped(steps);
   if (a != Horizon::Admission::kPending) {
     ++(a == Horizon::Admission::kTooLate ? counters_.frames_too_late : counters_.non_finite_stamps);
     r.outcome = FrameOutcome::kRefused;
@@ -259,6 +263,21 @@ void HorizontalEstimator::joinIfDue(double next_stamp_s) {
   delayed_.last_lines_s = join_t_;
   delayed_.have_lines_stamp = true;
   delayed_.gap_restart = false;
+}
+
+void HorizontalEstimator::restartIfClockStepped(std::uint64_t steps_before) {
+  if (horizon_.clockSteps() == steps_before) return;
+  // Both filters live on the old time line: every new stamp would be stale to them. What they
+  // remember (the last sample, the last lines, the newest frame) is of that line too.
+  ++counters_.clock_steps;
+  for (Core* c : {&delayed_, &output_}) {
+    c->ekf.reset();
+    c->have_imu = false;
+    c->have_lines_stamp = false;
+    c->gap_restart = false;
+  }
+  have_frame_ = false;
+  join_pending_ = false;
 }
 
 const char* frameOutcomeName(HorizontalEstimator::FrameOutcome o) {
