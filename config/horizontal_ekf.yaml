@@ -15,14 +15,15 @@ pole_diameter_m: 0.15
 # RMS on rendered frames) and the 70 Hz IMU, as tuned in the offline closed loop
 # (pole_quad_sim --scenario hover: worst state inside 3 sigma 97.6%); the paper's simulation
 # used 1 deg / 4 px. yaw_sigma_rad: the heading is not estimated, so a yaw loop holding it
-# within ~0.3 deg is budgeted in each edge's beta.
+# within ~0.2 deg is budgeted in each edge's beta (line noise and yaw from the edges' NIS over
+# SIL flights: scripts/estimator_campaign, docs/results.md).
 accel_noise_density: 0.06
 euler_rate_noise_density: 0.01
 position_random_walk: 0.001
 velocity_random_walk: 0.01
 attitude_random_walk: 0.001
 line_alpha_sigma_rad: 0.002
-line_beta_sigma_px: 0.2
+line_beta_sigma_px: 0.1
 use_tracker_covariance: false
 imu_attitude_sigma_rad: 0.0087       # white part of the FC's angle error
 # The FC's angle error b as two filter states (Gauss-Markov; the SIL's FC: 0.5 deg, 2 s, plus
@@ -31,7 +32,7 @@ fc_attitude_bias_sigma_rad: 0.017    # 0: white attitude (eq. 19 as printed)
 fc_attitude_bias_tau_s: 2.0
 euler_rates_from_fc_angles: true     # the FC 0.8x map has no gyro channels (mikrokopter.yaml)
 bias_learning_without_lines_s: 0.2   # no edge accepted this long: b held, not learned
-yaw_sigma_rad: 0.005
+yaw_sigma_rad: 0.003
 # true: the yaw error as one error shared by both edges (3x better range in a hover; follows a
 # tracker edge caught by background clutter 3x more: estimation_params.h). Start-up only.
 yaw_error_shared_by_edges: false

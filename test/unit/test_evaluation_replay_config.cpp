@@ -17,9 +17,9 @@ TEST(EvaluationReplayConfig, ReadsThePackageConfig) {
       << error;
   // config/horizontal_ekf.yaml differs from the core defaults (0.15, 4 px, 0): read them.
   EXPECT_DOUBLE_EQ(p.ekf.accel_noise_density, 0.06);
-  EXPECT_DOUBLE_EQ(p.ekf.line_beta_sigma_px, 0.2);
+  EXPECT_DOUBLE_EQ(p.ekf.line_beta_sigma_px, 0.1);
   EXPECT_DOUBLE_EQ(p.ekf.line_alpha_sigma_rad, 0.002);
-  EXPECT_DOUBLE_EQ(p.ekf.yaw_sigma_rad, 0.005);
+  EXPECT_DOUBLE_EQ(p.ekf.yaw_sigma_rad, 0.003);
   EXPECT_FALSE(p.ekf.use_tracker_covariance);
   EXPECT_FALSE(p.cycle.use_imu_yaw);  // "false  # ... (the paper: ...)": the comment is dropped
   EXPECT_TRUE(p.cycle.fuse_imu_attitude);

@@ -48,7 +48,7 @@ struct HorizontalEkfParams {
 
   // Measurement noise (eq. 17) of the lines.
   double line_alpha_sigma_rad = 0.002;  // [rad]
-  double line_beta_sigma_px = 0.2;      // [px]
+  double line_beta_sigma_px = 0.1;      // [px] (the tracker: 0.09 px RMS on rendered frames)
   // When true the tracker's per-line covariance is used, floored by the sigmas above
   // scaled by line_sigma_floor_fraction.
   bool use_tracker_covariance = false;
@@ -72,8 +72,12 @@ struct HorizontalEkfParams {
   double bias_learning_without_lines_s = 0.2;
   // Uncertainty of the yaw the line update is given (not estimated, eq. 16): it moves both
   // edges by about fx * error, so it is added to each edge's beta variance [rad]: a yaw loop
-  // holding the heading within ~0.3 deg ...
-  double yaw_sigma_rad = 0.005;
+  // holding the heading within ~0.2 deg ... With 0.005 rad (fx 270 px: 1.35 px on each beta,
+  // beside 0.2 px of line noise) the edges' NIS means were 0.1-0.3 (expect 2) and the range x
+  // 2-3x inside its sigma; 0.003 (0.8 px) cut x RMS by a quarter over 10 SIL hovers per type
+  // (docs/results.md "Estimator consistency over seeds"). Smaller fails in manoeuvres: at
+  // 0.0017 the demo's side-step yaw took the demo_mission replay to NEES 77, x RMS 53 mm.
+  double yaw_sigma_rad = 0.003;
   // ... or, when true, enters as one error shared by the frame's two edges, which is what it is:
   // it blurs the bearing y, not the edges' separation (the range x). Replays of the regression
   // bags: range RMS 2.4 instead of 6.6 mm (100 Hz hover), 5.6 instead of 18.2 (30 Hz), 7.6
