@@ -98,7 +98,7 @@ class MissionNode {
     }
     publishPhase("settling");
     ros::Duration(settle_s_).sleep();
-    if (!call(controller_srv_, true) || !call(bridge_srv_, true)) {
+    if (!callRetrying(controller_srv_) || !callRetrying(bridge_srv_)) {
       call(controller_srv_, false);
       return 1;
     }
@@ -176,6 +176,19 @@ class MissionNode {
     ROS_INFO("mission: %s(%s): %s", name.c_str(), on ? "true" : "false",
              srv.response.message.c_str());
     return true;
+  }
+
+  // As an operator does: a pre-flight check may refuse for a moment (the tracking check's
+  // 0.1 s on a loaded host), so ask again for up to 5 s; the checks still decide.
+  bool callRetrying(const std::string& name) {
+    const ros::Time until = ros::Time::now() + ros::Duration(5.0);
+    while (ros::ok()) {
+      if (call(name, true)) return true;
+      if (ros::Time::now() > until) return false;
+      ros::Duration(0.25).sleep();
+      ros::spinOnce();
+    }
+    return false;
   }
 
   void publishSetpoint(const MissionStep& s) {

@@ -14,7 +14,7 @@
 //     blank_camera S | occlude S | drop_frames FRACTION | delay_frames MAX_S |
 //     corrupt_serial FRACTION | disconnect S | imu_absurd N | garbage N | bad_crc N |
 //     truncated N | hang S | imu_spike N | freeze_camera S | freeze_imu S |
-//     distractor_edge S | rc_takeover S      (fractions and delays 0 = off)
+//     distractor_edge S | rc_takeover S | drift_blackout S (fractions and delays 0 = off)
 #include <camera_info_manager/camera_info_manager.h>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -415,6 +415,9 @@ class SilSimulator {
       case sim::FaultKind::kRcTakeover:
         world_->rcTakeover(value);
         break;
+      case sim::FaultKind::kDriftBlackout:
+        world_->driftBlackout(sim::kDriftBlackoutSpeedMps, value);
+        break;
       case sim::FaultKind::kFcAttitudeBias:
         world_->setFcAttitudeBias(value * M_PI / 180.0, p.command.value2 * M_PI / 180.0);
         break;
@@ -454,6 +457,10 @@ class SilSimulator {
     st.add("images_frozen", w.images_frozen);
     st.add("images_distracted", w.images_distracted);
     st.add("imu_frozen_samples", w.imu_frozen_samples);
+    st.add("drift_blackouts", w.drift_blackouts);
+    st.add("drift_onset_t_s", world_->driftOnsetTime());
+    st.add("drift_onset_distance_m", world_->driftOnsetDistance());
+    st.add("drift_onset_speed_mps", world_->driftOnsetSpeed());
     st.add("serial_link", pty_->isOpen() ? (pty_->peerSeen() ? "open, bridge talking"
                                                              : "open, "
                                                                "silent")
@@ -491,6 +498,7 @@ class SilSimulator {
     if (world_->imuFrozen()) active += "freeze_imu ";
     if (world_->distractorShown()) active += "distractor_edge ";
     if (!world_->rcSwitchOn()) active += "rc_takeover ";
+    if (world_->driftShoving()) active += "drift_blackout ";
     if (!world_->fcAttitudeBias().isZero()) active += "fc_attitude_bias ";
     st.add("faults_active", active.empty() ? "none" : active);
     st.add("ground_contacts", w.ground_contacts);

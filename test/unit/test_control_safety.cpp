@@ -2,9 +2,12 @@
 // pole_servo_controller.h): each bad input and what must happen. Out-of-order and stale
 // estimates hold the last command or latch, never a one-cycle invalid command; an enable that
 // never sees the pole expires; the keep-out monitor's range from the edges, its breaches and
-// the hand-back they cause; braking on loss; the stand-off checks; the pre-flight checks.
+// the hand-back they cause; braking on loss; the stand-off checks; the pre-flight checks; why a
+// wrong pole diameter needs a pre-flight check (the bound on its observability in flight).
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "pole_quad/control/keep_out_monitor.h"
@@ -516,4 +519,62 @@ TEST(ControlSafety, PreflightChecksRefuseTheEnableNamingTheCheck) {
   off.preflight_checks = false;
   ServoCycle e(off);
   EXPECT_TRUE(e.enableChecked(true, 1.0).applied);
+}
+
+namespace {
+// The Cramer-Rao bound on the range's scale s = configured / true pole diameter from what the
+// stack has in flight, per horizontal axis: the edges' range y = s x (relative noise
+// range_sigma_rel, 0.2 px per edge at 270 px and 1.2 m: 0.84 %) and the FlightCtrl's
+// accelerometer, a_m = a + g b + n (n: the EKF's 0.06 m/s^2/sqrt(Hz); b: its FlightCtrl attitude
+// error, 0.017 rad stationary, 2 s correlation). A Kalman filter linearised on the true
+// trajectory gives that bound; s starts with a 0.5 prior sigma. The trajectory: hover, an
+// approach from range r0 to r1 at speed_mps (the velocity loop's first-order response at
+// 4 /s), hover again.
+double scaleSigmaAfterApproach(double r0, double r1, double speed_mps, double range_sigma_rel) {
+  const double g = 9.81, dt = 0.01, qa = 0.06, sb = 0.017, tau = 2.0;
+  Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
+  F(0, 1) = dt;
+  F(1, 2) = -g * dt;
+  const double phi = std::exp(-dt / tau);
+  F(2, 2) = phi;
+  const Eigen::Vector4d q(0.0, qa * qa * dt, sb * sb * (1.0 - phi * phi), 0.0);
+  Eigen::Matrix4d P = Eigen::Vector4d(1.0, 0.01, sb * sb, 0.25).asDiagonal();
+  auto observe = [&](double x) {
+    P = F * P * F.transpose();
+    P.diagonal() += q;
+    const Eigen::RowVector4d H(1.0, 0.0, 0.0, x);
+    const double r = range_sigma_rel * x;
+    const double S = (H * P * H.transpose())(0, 0) + r * r;
+    const Eigen::Vector4d K = P * H.transpose() / S;
+    P = (Eigen::Matrix4d::Identity() - K * H) * P;
+  };
+  for (int k = 0; k < 500; ++k) observe(r0);
+  double x = r0, v = 0.0;
+  for (int k = 0; k < 100000; ++k) {
+    const double e = r1 - x;
+    v += 4.0 * (std::clamp(e, -speed_mps, speed_mps) - v) * dt;
+    x += v * dt;
+    observe(x);
+    if (std::abs(e) < 1e-3 && std::abs(v) < 1e-3) break;
+  }
+  for (int k = 0; k < 1000; ++k) observe(x);
+  return std::sqrt(P(3, 3));
+}
+}  // namespace
+
+TEST(KeepOutMonitor, AWrongDiameterIsNotObservableFromTheDemosMotion) {
+  // The campaign's wrong_diameter: configured 0.15 m, true 0.18 m (s = 0.833, a 17 % error).
+  // The demo's approach from 2 m to the 1.2 m stand-off as the stack reads it is 2.4 -> 1.44 m
+  // true, at the 0.1 m/s limit (0.12 m/s true).
+  const double error = 1.0 - 0.15 / 0.18;
+  const double demo = scaleSigmaAfterApproach(2.4, 1.44, 0.12, 0.0084);
+  EXPECT_GT(demo, 0.25);         // 0.288: the error is 0.6 sigma
+  EXPECT_LT(error / demo, 1.0);  // not detectable
+  // Even exact edges do not help: the accelerometer's attitude error is the limit.
+  EXPECT_GT(scaleSigmaAfterApproach(2.4, 1.44, 0.12, 0.002), 0.25);
+  // Speed is what would make it observable: at 1 m/s (10 x the limit) the error is ~2 sigma,
+  // still not a safe detection.
+  const double fast = scaleSigmaAfterApproach(2.4, 1.44, 1.0, 0.0084);
+  EXPECT_LT(fast, 0.1);
+  EXPECT_LT(error / fast, 3.0);
 }

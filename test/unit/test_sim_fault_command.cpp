@@ -5,6 +5,7 @@
 #include <string>
 
 #include "pole_quad/sim/fault_command.h"
+#include "pole_quad/sim/sil_world.h"
 
 using namespace pole_quad::sim;
 
@@ -51,6 +52,7 @@ TEST(FaultCommand, ParsesTheStaleSensorDistractorAndTakeoverFaults) {
       {"freeze_imu 0.5", FaultKind::kFreezeImu, "freeze_imu"},
       {"distractor_edge 0.5", FaultKind::kDistractor, "distractor_edge"},
       {"rc_takeover 0.5", FaultKind::kRcTakeover, "rc_takeover"},
+      {"drift_blackout 0.5", FaultKind::kDriftBlackout, "drift_blackout"},
   };
   for (const auto& c : cases) {
     const FaultParse p = parseFaultCommand(c.text);
@@ -111,4 +113,40 @@ TEST(FaultCommand, UnknownNamesAndOutOfRangeValuesAreRefused) {
   EXPECT_EQ(big.command.count, 1000000000);
   // Seconds have no upper limit: a blank camera for a day is a valid (if long) test.
   EXPECT_TRUE(parseFaultCommand("blank_camera 86400").ok);
+}
+
+TEST(FaultCommand, DriftBlackoutShovesTowardsThePoleThenBlanksTheCamera) {
+  SilWorldParams params;
+  params.start_position_m = Eigen::Vector3d(-1.2, 0.0, -1.0);
+  SilWorld w(params, 3);
+  double t = 0.0;
+  for (; t < 3.0; t += 0.001) w.step(t, false);  // the pilot's hover settles
+  const double r0 = w.truth().position_m.head<2>().norm();
+  w.driftBlackout(kDriftBlackoutSpeedMps, 3.0);
+  EXPECT_TRUE(w.driftShoving());
+  EXPECT_FALSE(w.cameraBlanked());
+  const double t_fault = t;
+  while (w.driftShoving() && t < t_fault + 2.0) {
+    t += 0.001;
+    w.step(t, false);
+  }
+  ASSERT_FALSE(w.driftShoving());
+  const double onset = w.driftOnsetTime();
+  // 0.1 m/s at 0.5 m/s^2 is ~0.2 s of shove (the pilot's hover noise moves it a little).
+  EXPECT_GT(onset - t_fault, 0.1);
+  EXPECT_LT(onset - t_fault, 0.4);
+  EXPECT_GE(w.driftOnsetSpeed(), kDriftBlackoutSpeedMps);
+  EXPECT_LT(w.driftOnsetSpeed(), kDriftBlackoutSpeedMps + 0.01);
+  EXPECT_LT(w.driftOnsetDistance(), r0 - 0.005);
+  EXPECT_GT(w.driftOnsetDistance(), r0 - 0.05);
+  EXPECT_EQ(w.stats().drift_blackouts, 1u);
+  // Black frames for the 3 s after the onset, then the camera back.
+  for (; t < onset + 2.99; t += 0.001) w.step(t, false);
+  EXPECT_TRUE(w.cameraBlanked());
+  EXPECT_TRUE(w.renderImage().blanked);
+  for (; t < onset + 3.01; t += 0.001) w.step(t, false);
+  EXPECT_FALSE(w.cameraBlanked());
+  // A speed of 0 cancels a shove before it reaches its speed.
+  w.driftBlackout(0.0, 3.0);
+  EXPECT_FALSE(w.driftShoving());
 }

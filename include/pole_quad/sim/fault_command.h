@@ -26,6 +26,9 @@ enum class FaultKind : std::uint8_t {
   kBadCrc,         // bad_crc N: the next N frames with a wrong checksum
   kTruncated,      // truncated N: the next N frames cut short
   kHang,           // hang S: the FlightCtrl stops sending for S seconds
+  // drift_blackout S: shoved towards the pole until closing at kDriftBlackoutSpeedMps, then
+  // black frames for S seconds (SilWorld::driftBlackout)
+  kDriftBlackout,
   // fc_attitude_bias ROLL_DEG PITCH_DEG: a constant error added to the FlightCtrl's reported
   // roll and pitch from now on, signed, each within +-10 deg (0 0 = off)
   kFcAttitudeBias,
@@ -50,6 +53,7 @@ struct FaultParse {
 // (no fault needs more, and the simulator applies them as int).
 FaultParse parseFaultCommand(const std::string& text);
 constexpr double kMaxFaultCount = 1e9;
+constexpr double kDriftBlackoutSpeedMps = 0.1;
 
 }  // namespace sim
 }  // namespace pole_quad

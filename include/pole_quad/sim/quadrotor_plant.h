@@ -43,12 +43,16 @@ class QuadrotorPlant {
   // Stick units per radian of steady attitude (1 / eq. 23's DC gain).
   double stickPerRadian() const { return 1.0 / roll_.dcGain(); }
   double batteryVoltage(double t) const;
+  // A horizontal acceleration from outside the vehicle (a shove or a gust front), W x, y
+  // [m/s^2], applied from the next step until set back to zero; the accelerometer feels it.
+  void setExternalAccel(const Eigen::Vector2d& a_mps2) { external_accel_ = a_mps2; }
 
  private:
   PlantParams params_;
   AttitudeModel roll_, pitch_;
   PlantState s_;
   Eigen::Vector2d gust_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d external_accel_ = Eigen::Vector2d::Zero();
   std::mt19937 rng_;
   std::normal_distribution<double> n01_{0.0, 1.0};
 };

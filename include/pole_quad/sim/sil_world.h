@@ -52,6 +52,7 @@ struct SilWorldStats {
   std::uint64_t images_distracted = 0;   // fault "distractor_edge"
   std::uint64_t imu_frozen_samples = 0;  // fault "freeze_imu": the last sample repeated
   std::uint64_t rc_takeovers = 0;        // fault "rc_takeover": the pilot's switch turned off
+  std::uint64_t drift_blackouts = 0;     // fault "drift_blackout": blackouts begun
 };
 
 class SilWorld {
@@ -101,6 +102,16 @@ class SilWorld {
   // ignores ExternControl), flies the vehicle to where it was when he took it, and after
   // duration_s turns the switch on again (the computer gets it back if it still commands).
   void rcTakeover(double duration_s);
+  // A shove towards the pole axis (kDriftShoveMps2, which the accelerometer feels) until the
+  // vehicle closes on the axis at speed_mps (at most kDriftShoveMaxS), then black frames for
+  // blackout_s: the camera lost while drifting towards the pole. The onset (the shove's end)
+  // is kept for scoring: the closest approach afterwards against the distance then.
+  void driftBlackout(double speed_mps, double blackout_s);
+  static constexpr double kDriftShoveMps2 = 0.5, kDriftShoveMaxS = 1.0;
+  bool driftShoving() const { return drift_shoving_; }
+  double driftOnsetTime() const { return drift_onset_t_; }  // -1: none yet
+  double driftOnsetDistance() const { return drift_onset_distance_m_; }
+  double driftOnsetSpeed() const { return drift_onset_speed_mps_; }  // towards the axis
   bool rcSwitchOn() const { return t_ >= rc_off_until_s_; }
   bool cameraFrozen() const { return t_ < freeze_camera_until_s_; }
   bool imuFrozen() const { return t_ < freeze_imu_until_s_; }
@@ -167,6 +178,9 @@ class SilWorld {
   double ground_contact_t_ = -1e9;
   double freeze_camera_until_s_ = -1e9, freeze_imu_until_s_ = -1e9;
   double distractor_until_s_ = -1e9, rc_off_until_s_ = -1e9;
+  bool drift_shoving_ = false;
+  double drift_speed_mps_ = 0.0, drift_blackout_s_ = 0.0, drift_shove_until_s_ = -1e9;
+  double drift_onset_t_ = -1.0, drift_onset_distance_m_ = 0.0, drift_onset_speed_mps_ = 0.0;
   cv::Mat last_image_;
   std::array<geometry::ImageLine, 2> last_truth_;
   bool last_visible_ = false;

@@ -32,6 +32,7 @@ const Entry kEntries[] = {
     {"bad_crc", FaultKind::kBadCrc, false, true},
     {"truncated", FaultKind::kTruncated, false, true},
     {"hang", FaultKind::kHang, false, false},
+    {"drift_blackout", FaultKind::kDriftBlackout, false, false},
     {"fc_attitude_bias", FaultKind::kFcAttitudeBias, false, false},  // parsed apart: two numbers
 };
 

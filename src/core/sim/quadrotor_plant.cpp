@@ -53,6 +53,7 @@ void QuadrotorPlant::step(double dt, const StickCommand& cmd) {
   Eigen::Vector3d a = -s_.thrust_n / params_.mass_kg * zb;
   a.z() += params_.gravity_mps2;
   a.head<2>() -= params_.linear_drag_per_s * s_.velocity_mps.head<2>();
+  if (external_accel_.allFinite()) a.head<2>() += external_accel_;
   if (params_.gust_sigma_mps2 > 0.0) {
     // Ornstein-Uhlenbeck gusts with the given stationary std and correlation time.
     const double phi = std::exp(-dt / params_.gust_time_constant_s);

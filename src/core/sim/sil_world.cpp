@@ -54,6 +54,14 @@ void SilWorld::reset(const Eigen::Vector3d& position_m, double t_s) {
   sonar_raw_m_ = 0.0;
 }
 
+void SilWorld::driftBlackout(double speed_mps, double blackout_s) {
+  drift_shoving_ = speed_mps > 0.0;
+  drift_speed_mps_ = speed_mps;
+  drift_blackout_s_ = std::max(0.0, blackout_s);
+  drift_shove_until_s_ = t_ + kDriftShoveMaxS;
+  if (!drift_shoving_) plant_.setExternalAccel(Eigen::Vector2d::Zero());
+}
+
 void SilWorld::rcTakeover(double duration_s) {
   rc_off_until_s_ = t_ + std::max(0.0, duration_s);
   pilot_.setTarget(plant_.state().position_m);
@@ -110,7 +118,27 @@ void SilWorld::step(double t_s, bool external_active) {
       cmd = pilot;
     }
     applied_ = cmd;
+    if (drift_shoving_) {
+      const Eigen::Vector2d p = plant_.state().position_m.head<2>();
+      const double r = p.norm();
+      plant_.setExternalAccel(r > 1e-6 ? Eigen::Vector2d(-kDriftShoveMps2 * p / r)
+                                       : Eigen::Vector2d::Zero());
+    }
     plant_.step(dt, cmd);
+    if (drift_shoving_) {
+      const Eigen::Vector2d p = plant_.state().position_m.head<2>();
+      const double r = p.norm();
+      const double closing = r > 1e-6 ? -p.dot(plant_.state().velocity_mps.head<2>()) / r : 0.0;
+      if (closing >= drift_speed_mps_ || plant_.state().t >= drift_shove_until_s_) {
+        drift_shoving_ = false;
+        plant_.setExternalAccel(Eigen::Vector2d::Zero());
+        drift_onset_t_ = plant_.state().t;
+        drift_onset_distance_m_ = r;
+        drift_onset_speed_mps_ = closing;
+        blank_until_s_ = plant_.state().t + drift_blackout_s_;
+        ++stats_.drift_blackouts;
+      }
+    }
     if (plant_.state().position_m.z() >= 0.0) {
       ground_contact_t_ = plant_.state().t;
       // Sitting on the ground: at rest where it touched down (the plant restarts from rest
