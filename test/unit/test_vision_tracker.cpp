@@ -500,3 +500,60 @@ TEST(FastMotion, RecoveryIsReportedInTheResult) {
   EXPECT_LT(widened, 100);
   EXPECT_STREQ(vision::toString(vision::Recovery::kBandBootstrap), "band_bootstrap");
 }
+
+// The false-lock guard: a dark band beside the pole's near edge (the SIL's distractor_edge),
+// the track lost for a frame, then 20 frames with the band, the vehicle 0-0.28 m to the side.
+// Unconstrained, the bootstrap takes the band's outer edge with the pole's far edge (a pole
+// ~25 % wider: nearer by as much); with the filter's prediction of the pair it refuses that
+// pair (counted as pair geometry) and takes only the pole.
+TEST(LineTracker, AfterALossAPairWiderThanThePredictionIsRefused) {
+  const geometry::CameraIntrinsics cam;
+  sim::PoleRenderer renderer(cam, geometry::PoleParams(), sim::RenderParams(), 1);
+  int frames = 0, false_unguarded = 0, false_guarded = 0, refused = 0, correct_guarded = 0;
+  std::uint64_t counted = 0;
+  for (int seed = 1; seed <= 8; ++seed) {
+    std::mt19937 rng(seed);
+    vision::LineTracker free_tracker(vision::VisionParams(), cam, 0.15);
+    vision::LineTracker guarded(vision::VisionParams(), cam, 0.15);
+    const double y = 0.04 * seed - 0.04;
+    const auto pose = sim::PoleRenderer::cameraPoseFromVehicle(-1.2, y, -1.0, 0.02, 0.0, 0.0);
+    sim::RenderedFrame f;
+    int tracked = 0;
+    for (int k = 0; k < 20 && tracked < 3; ++k) {
+      renderer.render(pose, rng, &f);
+      const bool a = free_tracker.update(f.image).valid();
+      const bool b = guarded.update(f.image, &f.truth).valid();
+      tracked = a && b ? tracked + 1 : 0;
+    }
+    ASSERT_EQ(tracked, 3) << "seed " << seed;
+    const cv::Mat black(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
+    free_tracker.update(black);
+    guarded.update(black, &f.truth);
+    ASSERT_FALSE(guarded.tracking());
+    const std::uint64_t before = guarded.counters().rejected_pair_geometry;
+    for (int k = 0; k < 20; ++k) {
+      renderer.render(pose, rng, &f);
+      sim::drawDistractorBand(f.truth, cam.v0, 6.0, 10.0, 70.0, &f.image);
+      const double true_width = f.truth[1].beta - f.truth[0].beta;
+      const auto off = [&](const vision::TrackResult& r) {
+        return std::abs(r.lines[1].line.beta - r.lines[0].line.beta - true_width);
+      };
+      const vision::TrackResult a = free_tracker.update(f.image);
+      const vision::TrackResult b = guarded.update(f.image, &f.truth);
+      ++frames;
+      if (a.valid() && off(a) > 4.0) ++false_unguarded;
+      if (b.valid() && off(b) > 4.0) ++false_guarded;
+      if (b.valid() && correct(b, f)) ++correct_guarded;
+      if (!b.valid() && b.reason == vision::RejectReason::kPairGeometry) ++refused;
+    }
+    counted += guarded.counters().rejected_pair_geometry - before;
+  }
+  std::printf(
+      "band beside the pole after a loss, %d frames: unguarded %d false pairs; guarded "
+      "%d false, %d refused, %d correct\n",
+      frames, false_unguarded, false_guarded, refused, correct_guarded);
+  EXPECT_GE(false_unguarded, frames / 4);  // the hazard is real without the guard
+  EXPECT_EQ(false_guarded, 0);
+  EXPECT_GE(refused, 1);
+  EXPECT_GE(counted, static_cast<std::uint64_t>(refused));
+}

@@ -11,7 +11,10 @@ namespace pole_quad {
 namespace vision {
 namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-}
+// A re-bootstrapped pair may subtend the predicted angle +- this fraction (and
+// max_width_change_px): 10 % of the range, twice the filter's coasted range error.
+constexpr double kRelockWidthTolerance = 0.1;
+}  // namespace
 
 const char* toString(TrackStatus s) {
   switch (s) {
@@ -276,10 +279,25 @@ TrackResult LineTracker::update(const cv::Mat& image,
   TrackResult result;
   std::array<EdgeEstimate, 2> edges;
   const TrackerParams& p = params_.tracker;
+  const bool have_prediction =
+      predicted != nullptr && std::isfinite((*predicted)[0].alpha + (*predicted)[0].beta +
+                                            (*predicted)[1].alpha + (*predicted)[1].beta);
   if (!tracking_) {
     width_px_ = 0.0;  // no width history: the bootstrap's own width prior applied
     const RejectReason why = bootstrapAt(image, cv::Range::all(), nullptr, &edges);
     if (why != RejectReason::kNone) return lose(why);
+    // The false-lock guard: a look-alike edge beside the pole (a cable, a shadow: the SIL's
+    // distractor_edge) that took the track away also offers the bootstrap a wider pair, which
+    // reads as a pole nearer by the width ratio. While the caller still predicts the pair (the
+    // filter coasting on the IMU), the new pair must subtend the predicted angle; the filter's
+    // coasted range is off by ~5 % after 1 s (0.06 m/s), the pair with the band by 25 % or more.
+    if (have_prediction) {
+      const double want = angularWidth((*predicted)[0].beta, (*predicted)[1].beta);
+      const double got =
+          angularWidth(edges[0].measurement.line.beta, edges[1].measurement.line.beta);
+      if (std::abs(got - want) > p.max_width_change_px + kRelockWidthTolerance * want)
+        return lose(RejectReason::kPairGeometry);
+    }
     result.status = TrackStatus::kBootstrapped;
     result.bootstrap_confidence = last_bootstrap_.confidence;
     result.search_half_length_px = p.search_half_length_px;
@@ -287,8 +305,7 @@ TrackResult LineTracker::update(const cv::Mat& image,
   }
 
   std::array<geometry::ImageLine, 2> centres = lines_;
-  if (predicted != nullptr && std::isfinite((*predicted)[0].alpha + (*predicted)[0].beta +
-                                            (*predicted)[1].alpha + (*predicted)[1].beta)) {
+  if (have_prediction) {
     centres = *predicted;
     result.used_prediction = true;
   } else if (p.constant_velocity_prediction && have_velocity_) {
