@@ -65,8 +65,9 @@ bench: build
 	@for b in $(WS_ABS)/devel/lib/pole_quad/bench_*; do \
 	  echo "=== $$(basename $$b)"; $$b --benchmark_min_time=0.2 || exit 1; done
 
-# Every fault of scripts/fault_campaign injected during each phase of the demo mission, SEEDS
-# seeds each (about a minute per run: 12 faults x 4 phases x 30 seeds is a day); runs.csv and
+# Every fault of scripts/fault_campaign injected during each phase of the demo mission (and the
+# short station flight; the kills while commanding in their lunge flight), SEEDS seeds each
+# (about a minute per run: 14 faults x 5 phases x 30 seeds is more than a day); runs.csv and
 # table.md in fault_campaign_output/. Resumes: runs already in runs.csv are not flown again.
 # FAULTS=a,b and PHASES=servo_in,hold narrow it. Not part of make test.
 SEEDS ?= 30
