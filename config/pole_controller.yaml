@@ -26,7 +26,7 @@ altitude_integral_limit: 0.08
 max_climb_rate_mps: 0.2    # the height reference ramps to a new set-point (0: a step) [m/s]
 max_climb_accel_mps2: 0.3  # ... in a trapezoidal profile, fed forward [m/s^2]
 lost_hold_after_s: 0.1
-lost_handback_after_s: 3.0
+lost_handback_after_s: 1.5  # [s] blind beyond the braking: the pilot's (3.0: a levelled vehicle drifted up to 0.62 m closer)
 brake_on_loss_s: 1.5       # hold-level brakes the IMU-coasted velocity to zero this long, then levels [s]
 resume_after_hand_back: false  # false: after a hand-back the pilot keeps it until ~enable again (start-up only)
 gain_transition_s: 0.5     # a reconfigured gain is blended in over this time (bumpless) [s]
