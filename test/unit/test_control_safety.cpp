@@ -373,7 +373,8 @@ TEST(ControlSafety, ADisagreementHandsBackWithinPointTwoSeconds) {
 }
 
 TEST(ControlSafety, HoldLevelBrakesTheCoastedVelocityThenLevels) {
-  ServoParams p;  // hold after 0.1 s, brake for 1.5 s, velocity_kp 4
+  ServoParams p;                  // hold after 0.1 s, brake for 1.5 s, velocity_kp 4
+  p.lost_handback_after_s = 3.0;  // room to see the levelling after the braking
   PoleServoController ctl(p);
   ctl.enable(true);
   ServoInput in;

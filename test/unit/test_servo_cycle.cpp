@@ -127,7 +127,7 @@ TEST(ServoCycle, WatchdogRunsOnlyWhenEnabledWithAnAltitudeAndNoRecentHorizontal)
 }
 
 TEST(ServoCycle, CyclesServoOnFixesAndHandBackWhenVisionStops) {
-  ServoParams sp;  // hold after 0.1 s without a fix, hand back after 3 s
+  ServoParams sp;  // hold after 0.1 s without a fix, hand back after lost_handback_after_s
   ServoCycle c(ServoCycleParams(), sp);
   c.onAltitude(altitude(0.0));
   // Idle: the cycle runs but publishes nothing.
@@ -155,7 +155,7 @@ TEST(ServoCycle, CyclesServoOnFixesAndHandBackWhenVisionStops) {
   EXPECT_DOUBLE_EQ(c.lastCycleStamp(), 0.5);
 
   // The camera stops: the watchdog cycles on the altitude alone; after 0.1 s hold level, after
-  // 3 s hand back (latched: resume_after_hand_back false).
+  // lost_handback_after_s hand back (latched: resume_after_hand_back false).
   ServoMode seen_hold = ServoMode::kIdle;
   double hold_at = -1.0, hand_back_at = -1.0;
   for (int i = 1; i <= 400; ++i) {
@@ -172,9 +172,10 @@ TEST(ServoCycle, CyclesServoOnFixesAndHandBackWhenVisionStops) {
   }
   EXPECT_EQ(seen_hold, ServoMode::kHoldLevel);
   // The first watchdog cycle (0.055 s after the last estimate) already holds: the horizontal
-  // position is older than 0.05 s, so not used. The last fix at 0.5 s: hand back after 3 s.
+  // position is older than 0.05 s, so not used. The last fix at 0.5 s; the first cycle past the
+  // hand-back time is on the grid's 0.005 s offset.
   EXPECT_NEAR(hold_at, 0.555, 1e-9);
-  EXPECT_NEAR(hand_back_at, 3.505, 1e-9);
+  EXPECT_NEAR(hand_back_at, 0.505 + sp.lost_handback_after_s, 1e-9);
   EXPECT_FALSE(r.command.valid);
   EXPECT_TRUE(c.controller().handBackLatched());
   // The watchdog did not run during the first 0.05 s after the last horizontal estimate.

@@ -108,8 +108,9 @@ struct ServoParams {
   KeepOutParams keep_out;
   // Vision lost for longer than this: hold level attitude and altitude [s] ...
   double lost_hold_after_s = 0.1;
-  // ... and for longer than this: hand the vehicle back to the RC pilot [s].
-  double lost_handback_after_s = 3.0;
+  // ... and for longer than this: hand the vehicle back to the RC pilot [s]. About when the
+  // braking ends: a levelled blind vehicle drifts (3 s let it close up to 0.62 m in the SIL).
+  double lost_handback_after_s = 1.5;
   // After a hand-back (vision lost beyond lost_handback_after_s, or altitude lost) the pilot
   // keeps the vehicle: false (default) = stay handed back until the controller is enabled
   // again, as external control needs the explicit enable at start; true = take control again
