@@ -129,8 +129,10 @@ TEST(PositionReference, MovesAtTheRatioOfTheLimitAndBrakesOntoTheSetpoint) {
     EXPECT_LE(rate.y(), 0.0);
     if (reached_x < 0.0 && servo.positionReference().x() == -1.2) reached_x = in.stamp_s;
     if (reached_y < 0.0 && servo.positionReference().y() == 0.0) reached_y = in.stamp_s;
-    if (k == 100) EXPECT_NEAR(rate.x(), cruise, 1e-9);
-    if (k == 100) EXPECT_NEAR(rate.y(), -cruise, 1e-9);
+    if (k == 100) {
+      EXPECT_NEAR(rate.x(), cruise, 1e-9);
+      EXPECT_NEAR(rate.y(), -cruise, 1e-9);
+    }
   }
   EXPECT_NEAR(peak_x, cruise, 1e-9);
   EXPECT_NEAR(peak_y, cruise, 1e-9);
