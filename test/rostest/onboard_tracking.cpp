@@ -227,9 +227,16 @@ TEST(OnboardTracking, LinesKeepTheImageHeaderAndTheFiltersFindThePose) {
   // Switch the tracker to the EKF-predicted search (rebuilds the core tracker).
   ASSERT_TRUE(ros_test::setParameter("/pole_tracker", "use_prediction", true));
   // And the controller on: its commands must carry the stamps of the images they come from.
+  // Asked as an operator asks: the pre-flight tracking check refuses until the rebuilt tracker
+  // has published edges within keep_out/lines_timeout_s (0.1 s), which a loaded machine delays.
   std_srvs::SetBool enable;
   enable.request.data = true;
-  ASSERT_TRUE(ros::service::call("/pole_controller/enable", enable));
+  for (int i = 0; i < 30; ++i) {
+    h.stream(frames, 0.1);
+    ASSERT_TRUE(ros::service::call("/pole_controller/enable", enable));
+    if (enable.response.success) break;
+  }
+  ASSERT_TRUE(enable.response.success) << enable.response.message;
   h.stream(frames, phase2_s);
 
   // A wrong-size image: answered LOST with the image's own stamp, counted as a bad image.
