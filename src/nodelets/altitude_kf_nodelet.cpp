@@ -130,6 +130,8 @@ class AltitudeKfNodelet
     // Inputs later than ~horizon_s behind the newest stamp: refused, not fused out of order.
     st.add("inputs_too_late", n.too_late);
     st.add("non_finite_stamps", n.non_finite_stamps);
+    // Stamps that stepped back (or far ahead) restarted the horizon and the filter.
+    st.add("clock_steps", n.clock_steps);
     st.add("inputs_waiting", estimator_.pending());
     st.add("published", n.published);
     st.add("predict", kf.predictCounters().summary());

@@ -206,6 +206,8 @@ class HorizontalEkfNodelet
     st.add("frames_too_late", n.frames_too_late);
     st.add("imu_too_late", n.imu_too_late);
     st.add("non_finite_stamps", n.non_finite_stamps);
+    // Stamps that stepped back (or far ahead) restarted the horizon and both filters.
+    st.add("clock_steps", n.clock_steps);
     st.add("inputs_waiting", estimator_.pending());
     st.add("imu_refused", imu_.refused());
     st.add("published", n.published);
