@@ -47,6 +47,11 @@
        test run without it. Install it (rosdep key visp) to use tracker_backend:=visp. -->
   <depend>boost</depend>
   <depend>yaml-cpp</depend>  <!-- the calibration-file check in the core -->
+  <!-- pymavlink (its mavgen generates the MAVLink bridge's C headers at build time) is not
+       declared: Debian 12 has no package of it, and the rosdep key for its PyPI release
+       (python3-pymavlink-pip) is not in every rosdistro database and would install it
+       unpinned. scripts/install_deps (make deps) installs the pinned release with pip into the
+       system python3 the build uses; CMakeLists.txt stops with that advice when it is missing. -->
 
   <!-- roslaunch runs the launch files; the installed scripts call roslaunch (run_demo,
        long_flight, record_bags.sh), rostopic and rosparam (record_bags.sh). -->
