@@ -162,7 +162,7 @@ clean:
 # needs no workspace. `make test` runs each target for 15 s (the fuzz section of CMakeLists.txt).
 FUZZ_SECONDS ?= 20
 FUZZ_TIME ?= 60
-FUZZ_ALL := mikrokopter_stream_decoder tracker_image config_yaml bag
+FUZZ_ALL := mikrokopter_stream_decoder mavlink_stream_parser tracker_image config_yaml bag
 FUZZ_TARGETS ?= $(FUZZ_ALL)
 FUZZ_BUILD := $(WS_ABS)/fuzz/build
 FUZZ_CMAKE := cmake -S $(ROOT)/test/fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++

@@ -73,6 +73,33 @@ function(fuzz_target name)
 endfunction()
 
 fuzz_target(fuzz_mikrokopter_stream_decoder)
+
+# The MAVLink codec needs the C headers mavgen generates from the pinned pymavlink (as the
+# package's CMakeLists.txt does; scripts/install_deps installs it), in this build tree.
+execute_process(
+  COMMAND /usr/bin/python3 -c "import os, pymavlink; print(os.path.dirname(pymavlink.__file__))"
+  OUTPUT_VARIABLE FUZZ_PYMAVLINK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE
+  RESULT_VARIABLE FUZZ_PYMAVLINK_RC ERROR_QUIET)
+if(NOT FUZZ_PYMAVLINK_RC EQUAL 0)
+  message(FATAL_ERROR "fuzz: pymavlink not found for /usr/bin/python3 (scripts/install_deps)")
+endif()
+set(FUZZ_MAVLINK_DIR ${CMAKE_CURRENT_BINARY_DIR}/mavlink_generated)
+add_custom_command(
+  OUTPUT ${FUZZ_MAVLINK_DIR}/mavlink_c/ardupilotmega/mavlink.h
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${FUZZ_MAVLINK_DIR}/mavlink_c
+  COMMAND /usr/bin/python3 -m pymavlink.tools.mavgen --lang=C --wire-protocol=2.0
+    --output=${FUZZ_MAVLINK_DIR}/mavlink_c ${FUZZ_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml
+  DEPENDS ${FUZZ_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml
+  VERBATIM)
+add_custom_target(fuzz_mavlink_headers DEPENDS ${FUZZ_MAVLINK_DIR}/mavlink_c/ardupilotmega/mavlink.h)
+add_library(fuzz_mavlink STATIC ${POLE_QUAD_ROOT}/src/core/mavlink/codec.cpp)
+add_dependencies(fuzz_mavlink fuzz_mavlink_headers)
+target_compile_options(fuzz_mavlink PRIVATE -fsanitize=fuzzer-no-link)
+target_include_directories(fuzz_mavlink SYSTEM PRIVATE ${FUZZ_MAVLINK_DIR})
+# Byte-wise field access, as in the package: the default casts are misaligned loads for UBSan.
+target_compile_definitions(fuzz_mavlink PRIVATE MAVLINK_ALIGNED_FIELDS=0)
+target_link_libraries(fuzz_mavlink PUBLIC fuzz_core)
+fuzz_target(fuzz_mavlink_stream_parser fuzz_mavlink)
 fuzz_target(fuzz_tracker_image ${FUZZ_LIB_cv_bridge} ${FUZZ_LIB_roscpp_serialization}
   ${FUZZ_LIB_rostime} ${FUZZ_LIB_cpp_common})
 fuzz_target(fuzz_config_yaml ${FUZZ_LIB_camera_calibration_parsers} ${FUZZ_LIB_yaml_cpp}

@@ -6,7 +6,10 @@ come from make_bag_seeds, a rosbag C++ program: make fuzz-seeds):
   tracker_image               headers in fuzz_tracker_image.cpp's layout: drawn poles the
                               bootstrap finds, raw and odd-sized images, every encoding;
   config_yaml                 the repository's config/*.yaml and calibrations, one selector byte
-                              in front (see fuzz_config_yaml.cpp)."""
+                              in front (see fuzz_config_yaml.cpp);
+  mavlink_stream_parser       frames from pymavlink (the independent encoder of the pinned
+                              release, not the C++ one), one parameter byte in front (see
+                              fuzz_mavlink_stream_parser.cpp)."""
 import os
 import random
 import struct
@@ -176,3 +179,65 @@ for name, data in extra.items():
         f.write(data)
     count += 1
 print("wrote %d seeds to %s" % (count, out))
+
+
+# ---- mavlink_stream_parser: what an autopilot sends, encoded by pymavlink.
+from pymavlink.dialects.v20 import ardupilotmega as mavlink2  # noqa: E402
+
+
+class _Sink:
+    def write(self, b):
+        pass
+
+
+def mav(sysid=1, compid=1, seq=0, v1=False):
+    m = mavlink2.MAVLink(_Sink(), srcSystem=sysid, srcComponent=compid)
+    m.seq = seq
+    if v1:
+        m.WIRE_PROTOCOL_VERSION = "1.0"
+    return m
+
+
+def autopilot_frames(m):
+    return [
+        m.heartbeat_encode(2, 12, 0x81, 6 << 16, 4, 3).pack(m),
+        m.attitude_quaternion_encode(1000, 0.92388, 0.0, 0.0, 0.38268, 0.01, -0.02, 0.3).pack(m),
+        m.attitude_encode(1010, 0.1, -0.05, 1.57, 0.01, 0.02, 0.03).pack(m),
+        m.highres_imu_encode(1020000, 0.1, -0.2, -9.81, 0.01, 0.02, -0.03, 0, 0, 0, 0, 0, 0, 0,
+                             0x3f).pack(m),
+        m.scaled_imu_encode(1030, 10, -20, -1000, 10, 20, -30, 0, 0, 0).pack(m),
+        m.distance_sensor_encode(1040, 20, 400, 120, 0, 0, 25, 0).pack(m),
+        m.battery_status_encode(0, 0, 0, 2500, [3900, 3900, 3900, 65535, 65535, 65535, 65535,
+                                                65535, 65535, 65535], -1, -1, -1, 80).pack(m),
+        m.timesync_encode(123456789, 987654321).pack(m),
+        m.command_ack_encode(176, 0).pack(m),
+    ]
+
+
+out = os.path.join(here, "corpus", "mavlink_stream_parser")
+os.makedirs(out, exist_ok=True)
+frames = autopilot_frames(mav())
+stream = b"".join(frames)
+corrupt = bytearray(frames[1])
+corrupt[12] ^= 0x40
+rng = random.Random(2)
+seeds = {
+    "autopilot_stream": b"\x10" + stream,
+    "other_autopilot": b"\x90" + stream,
+    "mavlink1": b"\x10" + b"".join(autopilot_frames(mav(v1=True))),
+    "corrupted_byte": b"\x10" + bytes(corrupt) + frames[2],
+    "repeated_and_gap": b"\x10" + frames[0] + frames[0] + b"".join(autopilot_frames(mav(seq=40))),
+    "restarted_sequence": b"\x10" + b"".join(autopilot_frames(mav(seq=200))) + stream,
+    "ground_station": b"\x10" + mav(255, 190).heartbeat_encode(6, 8, 0, 0, 0, 3).pack(mav(255, 190))
+                      + stream,
+    "garbage_between": b"\x10" + bytes(rng.randrange(256) for _ in range(60)) + stream,
+    "truncated": b"\x10" + frames[3][:20] + frames[4],
+    "nan_imu": b"\x10" + mav().highres_imu_encode(1, float("nan"), 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+                                                     0, 0, 0x3f).pack(mav()),
+}
+for k, f in enumerate(frames):
+    seeds["frame_%d" % k] = b"\x10" + f
+for name, data in seeds.items():
+    with open(os.path.join(out, name), "wb") as f:
+        f.write(data)
+print("wrote %d seeds to %s" % (len(seeds), out))
