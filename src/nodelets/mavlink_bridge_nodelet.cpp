@@ -25,7 +25,6 @@
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/SetBool.h>
-#include <termios.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <array>
@@ -50,6 +49,7 @@
 #include "pole_quad/mavlink/time_sync.h"
 #include "ros_adapters/mavlink_params_ros.h"
 #include "ros_adapters/nodelet_setup.h"
+#include "ros_adapters/raw_serial_port.h"
 
 namespace pole_quad {
 
@@ -159,29 +159,7 @@ class MavlinkBridgeNodelet
       serial_->open(p_.node.serial_device, ec);
       using boost::asio::serial_port_base;
       if (!ec) serial_->set_option(serial_port_base::baud_rate(p_.node.serial_baud), ec);
-      if (!ec) serial_->set_option(serial_port_base::character_size(8), ec);
-      if (!ec) serial_->set_option(serial_port_base::parity(serial_port_base::parity::none), ec);
-      if (!ec)
-        serial_->set_option(serial_port_base::stop_bits(serial_port_base::stop_bits::one), ec);
-      if (!ec) {
-        serial_->set_option(serial_port_base::flow_control(serial_port_base::flow_control::none),
-                            ec);
-      }
-      // Raw: MAVLink is binary; a cooked tty would translate 0x0d and eat 0x03 (ETX/INTR).
-      termios tio;
-      if (!ec && ::tcgetattr(serial_->native_handle(), &tio) == 0) {
-        const speed_t ispeed = cfgetispeed(&tio), ospeed = cfgetospeed(&tio);
-        ::cfmakeraw(&tio);
-        cfsetispeed(&tio, ispeed);
-        cfsetospeed(&tio, ospeed);
-        tio.c_cflag |= CLOCAL | CREAD;
-        tio.c_cc[VMIN] = 1;
-        tio.c_cc[VTIME] = 0;
-        if (::tcsetattr(serial_->native_handle(), TCSANOW, &tio) != 0) {
-          ec = boost::system::error_code(errno, boost::system::system_category());
-        }
-        ::tcflush(serial_->native_handle(), TCIOFLUSH);
-      }
+      nodelets_ros::makeRaw8N1(*serial_, ec);
       if (ec) {
         failOpen(p_.node.serial_device + ": " + ec.message());
         return;

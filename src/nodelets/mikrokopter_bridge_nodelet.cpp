@@ -34,7 +34,6 @@
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/SetBool.h>
-#include <termios.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <Eigen/Geometry>
@@ -61,6 +60,7 @@
 #include "pole_quad/mikrokopter/stream_decoder.h"
 #include "ros_adapters/mikrokopter_params_ros.h"
 #include "ros_adapters/nodelet_setup.h"
+#include "ros_adapters/raw_serial_port.h"
 
 namespace pole_quad {
 
@@ -170,28 +170,7 @@ class MikroKopterBridgeNodelet
         port_.reset();
         return;
       }
-      if (!ec) port_->set_option(serial_port_base::character_size(8), ec);
-      if (!ec) port_->set_option(serial_port_base::parity(serial_port_base::parity::none), ec);
-      if (!ec) port_->set_option(serial_port_base::stop_bits(serial_port_base::stop_bits::one), ec);
-      if (!ec) {
-        port_->set_option(serial_port_base::flow_control(serial_port_base::flow_control::none), ec);
-      }
-      // Asio already opens in raw mode; cfmakeraw states it explicitly (no CR/LF translation,
-      // no echo, no signals), the cause of "frames end in \n" with cooked ports.
-      termios tio;
-      if (!ec && ::tcgetattr(port_->native_handle(), &tio) == 0) {
-        const speed_t ispeed = cfgetispeed(&tio), ospeed = cfgetospeed(&tio);
-        ::cfmakeraw(&tio);
-        cfsetispeed(&tio, ispeed);
-        cfsetospeed(&tio, ospeed);
-        tio.c_cflag |= CLOCAL | CREAD;
-        tio.c_cc[VMIN] = 1;
-        tio.c_cc[VTIME] = 0;
-        if (::tcsetattr(port_->native_handle(), TCSANOW, &tio) != 0) {
-          ec = boost::system::error_code(errno, boost::system::system_category());
-        }
-        ::tcflush(port_->native_handle(), TCIOFLUSH);
-      }
+      nodelets_ros::makeRaw8N1(*port_, ec);
     }
     if (ec) {
       {
