@@ -67,7 +67,12 @@ Agreement compare(const std::string& replayed_bag, const std::string& name) {
       const pole_quad::FilterState& r = list[i];
       const bool same =
           have && r.state == it->second[i].state && r.covariance == it->second[i].covariance;
-      if (!joined && !same) {
+      // The join: the first state the replay reproduces within the horizontal filter's 1e-9
+      // (below: its hidden inputs restart at the join, and the rounding need not wash out).
+      bool close = have && r.state.size() == it->second[i].state.size();
+      for (std::size_t k = 0; close && k < r.state.size(); ++k)
+        close = std::abs(r.state[k] - it->second[i].state[k]) <= 1e-9;
+      if (!joined && !close) {
         ++a.skipped;
         continue;
       }
