@@ -76,14 +76,21 @@ double headingOf(const Eigen::Quaterniond& ned_from_frd) {
 }
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-template <class Fn>
-Bytes pack(uint8_t* seq, Fn encode) {
+// Every generated mavlink_msg_*_encode_status has this signature: the message's ids, the
+// link's status (its tx sequence number), the message to fill and the payload struct.
+template <class Payload>
+using EncodeStatusFn = uint16_t (*)(uint8_t, uint8_t, mavlink_status_t*, mavlink_message_t*,
+                                    const Payload*);
+
+template <class Payload>
+Bytes pack(uint8_t* seq, uint8_t system_id, uint8_t component_id, EncodeStatusFn<Payload> encode,
+           const Payload& payload) {
   mavlink_status_t st;
   std::memset(&st, 0, sizeof(st));
   st.current_tx_seq = *seq;
   mavlink_message_t msg;
   std::memset(&msg, 0, sizeof(msg));
-  encode(&st, &msg);
+  encode(system_id, component_id, &st, &msg, &payload);
   *seq = st.current_tx_seq;
   Bytes out(MAVLINK_MAX_PACKET_LEN);
   out.resize(mavlink_msg_to_send_buffer(out.data(), &msg));
@@ -98,9 +105,7 @@ Bytes Encoder::heartbeat() {
   m.autopilot = MAV_AUTOPILOT_INVALID;
   m.system_status = MAV_STATE_ACTIVE;
   m.mavlink_version = 3;
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_heartbeat_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_heartbeat_encode_status, m);
 }
 
 Bytes Encoder::setAttitudeTarget(uint32_t time_boot_ms, uint8_t target_system,
@@ -118,9 +123,7 @@ Bytes Encoder::setAttitudeTarget(uint32_t time_boot_ms, uint8_t target_system,
   m.q[3] = static_cast<float>(q.z());
   m.body_yaw_rate = static_cast<float>(t.body_yaw_rate_radps);
   m.thrust = static_cast<float>(t.thrust);
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_set_attitude_target_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_set_attitude_target_encode_status, m);
 }
 
 Bytes Encoder::commandLong(uint8_t target_system, uint8_t target_component, uint16_t command,
@@ -137,9 +140,7 @@ Bytes Encoder::commandLong(uint8_t target_system, uint8_t target_component, uint
   m.param5 = p[4];
   m.param6 = p[5];
   m.param7 = p[6];
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_command_long_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_command_long_encode_status, m);
 }
 
 Bytes Encoder::setMessageInterval(uint8_t target_system, uint8_t target_component,
@@ -162,9 +163,7 @@ Bytes Encoder::timesync(const Timesync& t) {
   mavlink_timesync_t m{};
   m.tc1 = t.tc1;
   m.ts1 = t.ts1;
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_timesync_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_timesync_encode_status, m);
 }
 
 Bytes Encoder::autopilotHeartbeat(uint8_t autopilot, uint8_t base_mode, uint32_t custom_mode) {
@@ -175,9 +174,7 @@ Bytes Encoder::autopilotHeartbeat(uint8_t autopilot, uint8_t base_mode, uint32_t
   m.custom_mode = custom_mode;
   m.system_status = MAV_STATE_ACTIVE;
   m.mavlink_version = 3;
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_heartbeat_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_heartbeat_encode_status, m);
 }
 
 Bytes Encoder::attitudeQuaternion(uint32_t time_boot_ms, const Eigen::Quaterniond& ned_from_frd,
@@ -191,9 +188,7 @@ Bytes Encoder::attitudeQuaternion(uint32_t time_boot_ms, const Eigen::Quaternion
   m.rollspeed = static_cast<float>(rate.x());
   m.pitchspeed = static_cast<float>(rate.y());
   m.yawspeed = static_cast<float>(rate.z());
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_attitude_quaternion_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_attitude_quaternion_encode_status, m);
 }
 
 Bytes Encoder::attitude(uint32_t time_boot_ms, double roll, double pitch, double yaw,
@@ -206,9 +201,7 @@ Bytes Encoder::attitude(uint32_t time_boot_ms, double roll, double pitch, double
   m.rollspeed = static_cast<float>(rate.x());
   m.pitchspeed = static_cast<float>(rate.y());
   m.yawspeed = static_cast<float>(rate.z());
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_attitude_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_attitude_encode_status, m);
 }
 
 Bytes Encoder::highresImu(uint64_t time_usec, const Eigen::Vector3d& a, const Eigen::Vector3d& g) {
@@ -221,9 +214,7 @@ Bytes Encoder::highresImu(uint64_t time_usec, const Eigen::Vector3d& a, const Ei
   m.ygyro = static_cast<float>(g.y());
   m.zgyro = static_cast<float>(g.z());
   m.fields_updated = 0x3f;  // accelerometer and gyroscope
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_highres_imu_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_highres_imu_encode_status, m);
 }
 
 Bytes Encoder::scaledImu(uint32_t time_boot_ms, const Eigen::Vector3d& a,
@@ -237,9 +228,7 @@ Bytes Encoder::scaledImu(uint32_t time_boot_ms, const Eigen::Vector3d& a,
   m.xgyro = static_cast<int16_t>(std::lround(g.x() * 1000.0));
   m.ygyro = static_cast<int16_t>(std::lround(g.y() * 1000.0));
   m.zgyro = static_cast<int16_t>(std::lround(g.z() * 1000.0));
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_scaled_imu_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_scaled_imu_encode_status, m);
 }
 
 Bytes Encoder::distanceSensor(uint32_t time_boot_ms, double range_m, double min_m, double max_m,
@@ -255,9 +244,7 @@ Bytes Encoder::distanceSensor(uint32_t time_boot_ms, double range_m, double min_
   m.covariance = variance_m2 < 0.0
                      ? UINT8_MAX
                      : static_cast<uint8_t>(std::min(254.0, std::round(variance_m2 * 1e4)));
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_distance_sensor_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_distance_sensor_encode_status, m);
 }
 
 Bytes Encoder::batteryStatus(const std::vector<double>& cells_v, double current_a, int remaining) {
@@ -271,9 +258,7 @@ Bytes Encoder::batteryStatus(const std::vector<double>& cells_v, double current_
   m.temperature = INT16_MAX;
   m.current_consumed = -1;
   m.energy_consumed = -1;
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_battery_status_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_battery_status_encode_status, m);
 }
 
 Bytes Encoder::sysStatus(double voltage_v, double current_a, int remaining) {
@@ -281,18 +266,14 @@ Bytes Encoder::sysStatus(double voltage_v, double current_a, int remaining) {
   m.voltage_battery = static_cast<uint16_t>(std::lround(voltage_v * 1000.0));
   m.current_battery = current_a < 0.0 ? -1 : static_cast<int16_t>(std::lround(current_a * 100.0));
   m.battery_remaining = static_cast<int8_t>(remaining);
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_sys_status_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_sys_status_encode_status, m);
 }
 
 Bytes Encoder::commandAck(uint16_t command, uint8_t result) {
   mavlink_command_ack_t m{};
   m.command = command;
   m.result = result;
-  return pack(&seq_, [&](mavlink_status_t* st, mavlink_message_t* msg) {
-    mavlink_msg_command_ack_encode_status(system_id_, component_id_, st, msg, &m);
-  });
+  return pack(&seq_, system_id_, component_id_, mavlink_msg_command_ack_encode_status, m);
 }
 
 // ------------------------------------------------------------------------------------------ parser
