@@ -99,7 +99,7 @@ class AltitudeEstimator {
   static Update snapshot(const Core& c, double stamp_s, bool init);
   void syncCounters();
   void joinIfDue(double next_stamp_s);
-  void restartIfClockStepped(std::uint64_t steps_before);
+  void restartIfClockStepped();
 
   AltitudeKfParams params_;
   bool params_pending_ = false;

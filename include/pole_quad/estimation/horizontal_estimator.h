@@ -153,7 +153,7 @@ class HorizontalEstimator {
   FrameResult deliverDelayed(const Horizon::Entry& e);
   void syncCounters();
   void joinIfDue(double next_stamp_s);
-  void restartIfClockStepped(std::uint64_t steps_before);
+  void restartIfClockStepped();
 
   HorizontalEkfParams ekf_params_;
   HorizontalCycleParams cycle_params_;

@@ -124,10 +124,11 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::afterInput(std::uint64_
   return out;
 }
 
-void AltitudeEstimator::restartIfClockStepped(std::uint64_t steps_before) {
-  if (horizon_.clockSteps() == steps_before) return;
+// After a push: the horizon counts its restarts, and clock_steps is how many were handled here.
+void AltitudeEstimator::restartIfClockStepped() {
+  if (horizon_.clockSteps() == counters_.clock_steps) return;
   // The filter, the last sample and the output's frontier are of the old time line.
-  ++counters_.clock_steps;
+  counters_.clock_steps = horizon_.clockSteps();
   for (Core* c : {&delayed_, &output_}) {
     c->kf.reset();
     c->have_imu = false;
@@ -143,9 +144,8 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::addImu(const ImuSample&
   Input in;
   in.imu = s;
   std::uint64_t seq = 0;
-  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in, &seq);
-  restartIfClockStepped(steps);
+  restartIfClockStepped();
   if (!have_imu_ || s.stamp_s > latest_imu_.stamp_s) latest_imu_ = s;
   have_imu_ = true;
   if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
@@ -163,9 +163,8 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::addSonar(double stamp_s
   in.echo = true;
   in.raw_range_m = raw_range_m;
   std::uint64_t seq = 0;
-  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(stamp_s, kSonarStream, in, &seq);
-  restartIfClockStepped(steps);
+  restartIfClockStepped();
   if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   if (a != Horizon::Admission::kPending) return {};

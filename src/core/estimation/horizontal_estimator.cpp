@@ -165,9 +165,8 @@ void HorizontalEstimator::addImu(const ImuSample& s) {
   have_imu_ = true;
   Input in;
   in.imu = ruled;
-  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in);
-  restartIfClockStepped(steps);
+  restartIfClockStepped();
   if (a == Horizon::Admission::kTooLate) ++counters_.imu_too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   releaseToDelayed();
@@ -183,9 +182,8 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
   in.z = z;
   in.have_lines = have_lines;
   std::uint64_t seq = 0;
-  const std::uint64_t steps = horizon_.clockSteps();
   const Horizon::Admission a = horizon_.push(z.stamp_s, kFrameStream, in, &seq);
-  restartIfClockStepped(steps);
+  restartIfClockStepped();
   if (a != Horizon::Admission::kPending) {
     ++(a == Horizon::Admission::kTooLate ? counters_.frames_too_late : counters_.non_finite_stamps);
     r.outcome = FrameOutcome::kRefused;
@@ -265,11 +263,12 @@ void HorizontalEstimator::joinIfDue(double next_stamp_s) {
   delayed_.gap_restart = false;
 }
 
-void HorizontalEstimator::restartIfClockStepped(std::uint64_t steps_before) {
-  if (horizon_.clockSteps() == steps_before) return;
+// After a push: the horizon counts its restarts, and clock_steps is how many were handled here.
+void HorizontalEstimator::restartIfClockStepped() {
+  if (horizon_.clockSteps() == counters_.clock_steps) return;
   // Both filters live on the old time line: every new stamp would be stale to them. What they
   // remember (the last sample, the last lines, the newest frame) is of that line too.
-  ++counters_.clock_steps;
+  counters_.clock_steps = horizon_.clockSteps();
   for (Core* c : {&delayed_, &output_}) {
     c->ekf.reset();
     c->have_imu = false;
