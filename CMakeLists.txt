@@ -69,31 +69,11 @@ if(VISP_FOUND)
   target_compile_definitions(${PROJECT_NAME}_core PUBLIC POLE_QUAD_HAVE_VISP=1)
 endif()
 # ---------------------------------------------------------------- MAVLink (generated, not committed)
-# The MAVLink 2 C headers of the common and ardupilotmega dialects, generated at build time by
-# pymavlink's mavgen from the definitions its wheel ships (scripts/install_deps installs it), so
-# that the messages are the official ones of the pinned pymavlink and nothing generated is in
-# git. Only src/core/mavlink/*.cpp and the tests include them; the installed headers do not.
-execute_process(
-  COMMAND /usr/bin/python3 -c "import os, pymavlink; print(os.path.dirname(pymavlink.__file__))"
-  OUTPUT_VARIABLE POLE_QUAD_PYMAVLINK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE
-  RESULT_VARIABLE POLE_QUAD_PYMAVLINK_RC ERROR_QUIET)
-if(NOT POLE_QUAD_PYMAVLINK_RC EQUAL 0 OR NOT EXISTS "${POLE_QUAD_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml")
-  message(FATAL_ERROR "pymavlink not found for /usr/bin/python3 (needed to generate the MAVLink "
-    "headers): run scripts/install_deps (make deps)")
-endif()
+# Only src/core/mavlink/*.cpp and the tests include the generated headers; the installed headers
+# do not.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mavlink_headers.cmake)
 set(POLE_QUAD_MAVLINK_DIR ${CMAKE_CURRENT_BINARY_DIR}/mavlink_generated)
-set(POLE_QUAD_MAVLINK_XML ${POLE_QUAD_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml)
-add_custom_command(
-  OUTPUT ${POLE_QUAD_MAVLINK_DIR}/mavlink_c/ardupilotmega/mavlink.h
-    ${POLE_QUAD_MAVLINK_DIR}/mavlink_c/common/mavlink.h
-  COMMAND ${CMAKE_COMMAND} -E remove_directory ${POLE_QUAD_MAVLINK_DIR}/mavlink_c
-  COMMAND /usr/bin/python3 -m pymavlink.tools.mavgen --lang=C --wire-protocol=2.0
-    --output=${POLE_QUAD_MAVLINK_DIR}/mavlink_c ${POLE_QUAD_MAVLINK_XML}
-  DEPENDS ${POLE_QUAD_MAVLINK_XML} ${POLE_QUAD_PYMAVLINK_DIR}/dialects/v20/common.xml
-  COMMENT "Generating the MAVLink 2 C headers (common, ardupilotmega) with mavgen"
-  VERBATIM)
-add_custom_target(${PROJECT_NAME}_mavlink_headers
-  DEPENDS ${POLE_QUAD_MAVLINK_DIR}/mavlink_c/ardupilotmega/mavlink.h)
+generate_mavlink_headers(${PROJECT_NAME}_mavlink_headers ${POLE_QUAD_MAVLINK_DIR})
 add_dependencies(${PROJECT_NAME}_core ${PROJECT_NAME}_mavlink_headers)
 # SYSTEM: the generated code's own warnings (packed members, casts) are not pole_quad's. PUBLIC
 # in the build tree only, for the tests that read the wire with the generated library; the

@@ -74,24 +74,10 @@ endfunction()
 
 fuzz_target(fuzz_mikrokopter_stream_decoder)
 
-# The MAVLink codec needs the C headers mavgen generates from the pinned pymavlink (as the
-# package's CMakeLists.txt does; scripts/install_deps installs it), in this build tree.
-execute_process(
-  COMMAND /usr/bin/python3 -c "import os, pymavlink; print(os.path.dirname(pymavlink.__file__))"
-  OUTPUT_VARIABLE FUZZ_PYMAVLINK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE
-  RESULT_VARIABLE FUZZ_PYMAVLINK_RC ERROR_QUIET)
-if(NOT FUZZ_PYMAVLINK_RC EQUAL 0)
-  message(FATAL_ERROR "fuzz: pymavlink not found for /usr/bin/python3 (scripts/install_deps)")
-endif()
+# The MAVLink codec needs the C headers mavgen generates, as the package does, in this build tree.
+include(${POLE_QUAD_ROOT}/cmake/mavlink_headers.cmake)
 set(FUZZ_MAVLINK_DIR ${CMAKE_CURRENT_BINARY_DIR}/mavlink_generated)
-add_custom_command(
-  OUTPUT ${FUZZ_MAVLINK_DIR}/mavlink_c/ardupilotmega/mavlink.h
-  COMMAND ${CMAKE_COMMAND} -E remove_directory ${FUZZ_MAVLINK_DIR}/mavlink_c
-  COMMAND /usr/bin/python3 -m pymavlink.tools.mavgen --lang=C --wire-protocol=2.0
-    --output=${FUZZ_MAVLINK_DIR}/mavlink_c ${FUZZ_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml
-  DEPENDS ${FUZZ_PYMAVLINK_DIR}/dialects/v20/ardupilotmega.xml
-  VERBATIM)
-add_custom_target(fuzz_mavlink_headers DEPENDS ${FUZZ_MAVLINK_DIR}/mavlink_c/ardupilotmega/mavlink.h)
+generate_mavlink_headers(fuzz_mavlink_headers ${FUZZ_MAVLINK_DIR})
 add_library(fuzz_mavlink STATIC ${POLE_QUAD_ROOT}/src/core/mavlink/codec.cpp)
 add_dependencies(fuzz_mavlink fuzz_mavlink_headers)
 target_compile_options(fuzz_mavlink PRIVATE -fsanitize=fuzzer-no-link)
