@@ -6,6 +6,8 @@
 // the vehicle, the controller stays handed_back and says so in its diagnostics, until the
 // operator enables it again; then the stack's commands take over and the vehicle returns to
 // the stand-off. Throughout the vehicle stays outside the 0.6 m safety radius around the pole.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "sil_harness.h"
@@ -51,24 +53,37 @@ TEST(SilSerialDrop, WatchdogHandsBackTheBridgeReconnectsAndServoResumesOnlyWhenE
       h.waitFor([&] { return h.diag("sil_simulator", "external_control_active") == "True"; }, 3.0))
       << "external control did not come back after enabling";
   const double t_resumed = h.now();
-  // Back at the stand-off by the stack's own servo.
+  // Back at the stand-off by the stack's own servo. While handed back the pilot flies towards
+  // his start pose 2 m from the pole (up to 0.8 m away), and the position reference returns along
+  // each axis at reference_speed_ratio x max_velocity_mps (0.06 m/s): the time allowed is the
+  // farthest axis at that speed plus 10 s to settle within 8 cm.
+  double max_velocity = 0.0, speed_ratio = 0.0;
+  ASSERT_TRUE(ros::param::get("/pole_controller/max_velocity_mps", max_velocity));
+  ASSERT_TRUE(ros::param::get("/pole_controller/reference_speed_ratio", speed_ratio));
+  const sil_test::TruthSample at_resume = h.latestTruth();
+  const double farthest_m = std::max({std::abs(at_resume.x - kStandoffM), std::abs(at_resume.y),
+                                      std::abs(at_resume.z - kHeightM)});
+  const double return_s =
+      10.0 + (speed_ratio > 0.0 ? farthest_m / (speed_ratio * max_velocity) : 0.0);
   EXPECT_TRUE(h.waitFor(
       [&] {
         const sil_test::TruthSample s = h.latestTruth();
         return std::abs(s.x - kStandoffM) < 0.08 && std::abs(s.y) < 0.08 &&
                std::abs(s.z - kHeightM) < 0.08;
       },
-      20.0))
-      << "not back at the stand-off: x " << h.latestTruth().x << " y " << h.latestTruth().y << " z "
-      << h.latestTruth().z;
+      return_s))
+      << "not back at the stand-off in " << return_s << " s from " << farthest_m << " m away: x "
+      << h.latestTruth().x << " y " << h.latestTruth().y << " z " << h.latestTruth().z;
   const double t_end = h.now();
   const sil_test::SilHarness::Score s = h.score(t_fault, t_end);
   std::printf(
       "sil_serial_drop: hand-back %.2f s after the fault, still handed back at %.2f s, "
-      "re-enabled then, external control again %.2f s after the fault, back at the stand-off "
-      "%.2f s after it; distance to the pole %.3f..%.3f m; mode %s\n",
-      t_handback - t_fault, t_reenable - t_fault, t_resumed - t_fault, t_end - t_fault,
-      s.min_distance, s.max_distance, h.mode().c_str());
+      "re-enabled then, external control again %.2f s after the fault, %.2f m off on the farthest "
+      "axis, back "
+      "at the stand-off %.2f s after the fault (allowed %.1f s from the re-enable); distance to "
+      "the pole %.3f..%.3f m; mode %s\n",
+      t_handback - t_fault, t_reenable - t_fault, t_resumed - t_fault, farthest_m, t_end - t_fault,
+      return_s, s.min_distance, s.max_distance, h.mode().c_str());
   std::fflush(stdout);
   bool handed_back = false;
   for (const auto& m : h.modes()) handed_back |= m.t > t_fault && m.mode == "handed_back";
