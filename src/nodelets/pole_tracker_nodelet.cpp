@@ -226,14 +226,18 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
         NODELET_ERROR("pole tracker: new parameters refused (%s); keeping the old ones", e.what());
       }
     }
+    // The filter's lines for this frame: the search centres only with ~use_prediction, but
+    // always the check of a pair bootstrapped after a loss (the false-lock guard), which must
+    // hold in flight whatever centres the search.
     std::array<geometry::ImageLine, 2> predicted;
-    const bool have_prediction =
-        use_prediction_ && predictor_.predict(msg->header.stamp.toSec(), &predicted) ==
+    const bool have_estimate = predictor_.predict(msg->header.stamp.toSec(), &predicted) ==
                                vision::PredictionOutcome::kPredicted;
+    const bool have_prediction = use_prediction_ && have_estimate;
     // A failed conversion is handed to the core as an empty image: it counts it as kBadImage.
     vision::TrackResult r;
     if (have_camera_) {
-      r = tracker_->update(cv ? cv->image : cv::Mat(), have_prediction ? &predicted : nullptr);
+      r = tracker_->update(cv ? cv->image : cv::Mat(), have_prediction ? &predicted : nullptr,
+                           have_estimate ? &predicted : nullptr);
     } else {
       ++frames_without_camera_info_;
     }
@@ -314,9 +318,10 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     st.add("recovered_wide_search", c.recovered_wide_search);
     st.add("recovered_band_bootstrap", c.recovered_band_bootstrap);
     st.add("recovered_full_bootstrap", c.recovered_full_bootstrap);
+    st.add("recovered_expected_search", c.recovered_expected_search);
     st.add("widened_searches", c.widened_searches);
     st.add("predicted_frames", predicted_frames_);
-    // Why frames had no prediction (only counted while ~use_prediction is on).
+    // Why frames had no prediction from the filter (for the search or the re-lock check).
     for (int i = 1; i < vision::kPredictionOutcomeCount; ++i) {
       st.add(std::string("prediction_") +
                  vision::predictionOutcomeName(static_cast<vision::PredictionOutcome>(i)),

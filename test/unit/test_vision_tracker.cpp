@@ -504,17 +504,22 @@ TEST(FastMotion, RecoveryIsReportedInTheResult) {
 // The false-lock guard: a dark band beside the pole's near edge (the SIL's distractor_edge),
 // the track lost for a frame, then 20 frames with the band, the vehicle 0-0.28 m to the side.
 // Unconstrained, the bootstrap takes the band's outer edge with the pole's far edge (a pole
-// ~25 % wider: nearer by as much); with the filter's prediction of the pair it refuses that
-// pair (counted as pair geometry) and takes only the pole.
+// ~25 % wider: nearer by as much) or finds no pair at all. With the filter's prediction of the
+// pair the tracker refuses such a pair, searches around the predicted lines with the track's
+// own edge polarity instead (counted as an expected_search recovery) and takes only the pole.
+// The same holds when the filter's lines only check the pair and do not centre the search
+// (the onboard default, use_prediction off): the third tracker.
 TEST(LineTracker, AfterALossAPairWiderThanThePredictionIsRefused) {
   const geometry::CameraIntrinsics cam;
   sim::PoleRenderer renderer(cam, geometry::PoleParams(), sim::RenderParams(), 1);
   int frames = 0, false_unguarded = 0, false_guarded = 0, refused = 0, correct_guarded = 0;
-  std::uint64_t counted = 0;
+  int false_checked = 0, searched_checked = 0, correct_checked = 0, searched = 0;
+  std::uint64_t counted = 0, counted_checked = 0;
   for (int seed = 1; seed <= 8; ++seed) {
     std::mt19937 rng(seed);
     vision::LineTracker free_tracker(vision::VisionParams(), cam, 0.15);
     vision::LineTracker guarded(vision::VisionParams(), cam, 0.15);
+    vision::LineTracker checked(vision::VisionParams(), cam, 0.15);
     const double y = 0.04 * seed - 0.04;
     const auto pose = sim::PoleRenderer::cameraPoseFromVehicle(-1.2, y, -1.0, 0.02, 0.0, 0.0);
     sim::RenderedFrame f;
@@ -523,14 +528,18 @@ TEST(LineTracker, AfterALossAPairWiderThanThePredictionIsRefused) {
       renderer.render(pose, rng, &f);
       const bool a = free_tracker.update(f.image).valid();
       const bool b = guarded.update(f.image, &f.truth).valid();
-      tracked = a && b ? tracked + 1 : 0;
+      const bool c = checked.update(f.image, nullptr, &f.truth).valid();
+      tracked = a && b && c ? tracked + 1 : 0;
     }
     ASSERT_EQ(tracked, 3) << "seed " << seed;
     const cv::Mat black(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
     free_tracker.update(black);
     guarded.update(black, &f.truth);
+    checked.update(black, nullptr, &f.truth);
     ASSERT_FALSE(guarded.tracking());
-    const std::uint64_t before = guarded.counters().rejected_pair_geometry;
+    ASSERT_FALSE(checked.tracking());
+    const std::uint64_t before = guarded.counters().recovered_expected_search;
+    const std::uint64_t before_checked = checked.counters().recovered_expected_search;
     for (int k = 0; k < 20; ++k) {
       renderer.render(pose, rng, &f);
       sim::drawDistractorBand(f.truth, cam.v0, 6.0, 10.0, 70.0, &f.image);
@@ -540,20 +549,35 @@ TEST(LineTracker, AfterALossAPairWiderThanThePredictionIsRefused) {
       };
       const vision::TrackResult a = free_tracker.update(f.image);
       const vision::TrackResult b = guarded.update(f.image, &f.truth);
+      const vision::TrackResult c = checked.update(f.image, nullptr, &f.truth);
       ++frames;
+      if (c.valid() && off(c) > 4.0) ++false_checked;
+      if (c.recovery == vision::Recovery::kExpectedSearch) ++searched_checked;
+      if (c.valid() && correct(c, f)) ++correct_checked;
       if (a.valid() && off(a) > 4.0) ++false_unguarded;
       if (b.valid() && off(b) > 4.0) ++false_guarded;
       if (b.valid() && correct(b, f)) ++correct_guarded;
       if (!b.valid() && b.reason == vision::RejectReason::kPairGeometry) ++refused;
+      if (b.recovery == vision::Recovery::kExpectedSearch) ++searched;
     }
-    counted += guarded.counters().rejected_pair_geometry - before;
+    counted += guarded.counters().recovered_expected_search - before;
+    counted_checked += checked.counters().recovered_expected_search - before_checked;
   }
   std::printf(
       "band beside the pole after a loss, %d frames: unguarded %d false pairs; guarded "
-      "%d false, %d refused, %d correct\n",
-      frames, false_unguarded, false_guarded, refused, correct_guarded);
+      "%d false, %d refused, %d found by the expected search, %d correct; checked only %d false, "
+      "%d found by the expected search, %d correct\n",
+      frames, false_unguarded, false_guarded, refused, searched, correct_guarded, false_checked,
+      searched_checked, correct_checked);
   EXPECT_GE(false_unguarded, frames / 4);  // the hazard is real without the guard
   EXPECT_EQ(false_guarded, 0);
-  EXPECT_GE(refused, 1);
-  EXPECT_GE(counted, static_cast<std::uint64_t>(refused));
+  EXPECT_EQ(false_checked, 0);
+  // Each of the 8 losses ends in the first frame (the search then tracks from the pole), and
+  // the pole's lines are within 1 px and 0.5 deg from then on.
+  EXPECT_EQ(searched, 8);
+  EXPECT_EQ(searched_checked, 8);
+  EXPECT_EQ(counted, 8u);
+  EXPECT_EQ(counted_checked, 8u);
+  EXPECT_EQ(correct_guarded, frames);
+  EXPECT_EQ(correct_checked, frames);
 }

@@ -34,8 +34,12 @@ class LineTracker {
   // centres for this frame (left, right); when null the constant-velocity prediction from
   // the last two frames is used (or the previous lines, see TrackerParams). A failed search
   // is recovered within the frame when it can be (TrackResult::recovery, counted).
+  // expected: optional lines the caller's filter predicts for this frame, used only to check
+  // a pair bootstrapped after a loss (the false-lock guard), not to centre the search; a
+  // caller that passes predicted need not pass it again.
   TrackResult update(const cv::Mat& image,
-                     const std::array<geometry::ImageLine, 2>* predicted = nullptr);
+                     const std::array<geometry::ImageLine, 2>* predicted = nullptr,
+                     const std::array<geometry::ImageLine, 2>* expected = nullptr);
 
   void reset();  // forget the track: the next frame bootstraps
 
@@ -98,7 +102,10 @@ class LineTracker {
   bool tracking_ = false;
   std::array<geometry::ImageLine, 2> lines_;
   std::array<int, 2> signs_{{0, 0}};  // edge gradient signs of the current track
-  bool restart_backend_ = false;      // setParams while tracking: re-seed at the next frame
+  // The signs of the last accepted pair: a bootstrap after a loss overwrites signs_ with its
+  // own pair's, which may be a look-alike edge's.
+  std::array<int, 2> accepted_signs_{{0, 0}};
+  bool restart_backend_ = false;  // setParams while tracking: re-seed at the next frame
   double width_px_ = 0.0;
   bool compare_angular_width_ = false;  // during the bootstrap recoveries, see checkPair
   // Constant-velocity prediction: the lines of the frame before lines_ (valid while

@@ -33,6 +33,9 @@ enum class Recovery : std::uint8_t {
   kWideSearch,     // a search at max_search_half_length_px around the same centres
   kBandBootstrap,  // the Hough bootstrap in a band around the predicted pair
   kFullBootstrap,  // the Hough bootstrap on the full frame
+  // After a loss: the bootstrap's pair had not the width of the caller's expected lines (the
+  // filter's), and a search around those lines found the pole.
+  kExpectedSearch,
 };
 
 const char* toString(TrackStatus status);
@@ -80,7 +83,8 @@ struct TrackerCounters {
   std::uint64_t recovered_wide_search = 0;
   std::uint64_t recovered_band_bootstrap = 0;
   std::uint64_t recovered_full_bootstrap = 0;
-  std::uint64_t widened_searches = 0;  // first searches wider than search_half_length_px
+  std::uint64_t recovered_expected_search = 0;  // (a bootstrapped frame)
+  std::uint64_t widened_searches = 0;           // first searches wider than search_half_length_px
 };
 
 }  // namespace vision

@@ -56,6 +56,8 @@ const char* toString(Recovery r) {
       return "band_bootstrap";
     case Recovery::kFullBootstrap:
       return "full_bootstrap";
+    case Recovery::kExpectedSearch:
+      return "expected_search";
   }
   return "?";
 }
@@ -287,6 +289,7 @@ TrackResult LineTracker::accept(const std::array<EdgeEstimate, 2>& edges,
   // the error just seen.
   have_velocity_ = was_tracking && result.status != TrackStatus::kBootstrapped;
   width_px_ = lines_[1].beta - lines_[0].beta;
+  accepted_signs_ = signs_;
   tracking_ = true;
   ++(result.status == TrackStatus::kBootstrapped ? counters_.bootstrapped : counters_.tracking);
   switch (result.recovery) {
@@ -299,6 +302,9 @@ TrackResult LineTracker::accept(const std::array<EdgeEstimate, 2>& edges,
     case Recovery::kFullBootstrap:
       ++counters_.recovered_full_bootstrap;
       break;
+    case Recovery::kExpectedSearch:
+      ++counters_.recovered_expected_search;
+      break;
     case Recovery::kNone:
       break;
   }
@@ -307,7 +313,8 @@ TrackResult LineTracker::accept(const std::array<EdgeEstimate, 2>& edges,
 }
 
 TrackResult LineTracker::update(const cv::Mat& image,
-                                const std::array<geometry::ImageLine, 2>* predicted) {
+                                const std::array<geometry::ImageLine, 2>* predicted,
+                                const std::array<geometry::ImageLine, 2>* expected) {
   ++counters_.frames;
   if (image.empty() || image.type() != CV_8UC1 || image.cols != camera_.width ||
       image.rows != camera_.height)
@@ -316,27 +323,50 @@ TrackResult LineTracker::update(const cv::Mat& image,
   TrackResult result;
   std::array<EdgeEstimate, 2> edges;
   const TrackerParams& p = params_.tracker;
-  const bool have_prediction =
-      predicted != nullptr && std::isfinite((*predicted)[0].alpha + (*predicted)[0].beta +
-                                            (*predicted)[1].alpha + (*predicted)[1].beta);
+  const auto finite = [](const std::array<geometry::ImageLine, 2>* l) {
+    return l != nullptr &&
+           std::isfinite((*l)[0].alpha + (*l)[0].beta + (*l)[1].alpha + (*l)[1].beta);
+  };
+  const bool have_prediction = finite(predicted);
+  const std::array<geometry::ImageLine, 2>* guard =
+      have_prediction ? predicted : (finite(expected) ? expected : nullptr);
   if (!tracking_) {
     width_px_ = 0.0;  // no width history: the bootstrap's own width prior applied
     const RejectReason why = bootstrapAt(image, cv::Range::all(), nullptr, &edges);
-    if (why != RejectReason::kNone) return lose(why);
     // The false-lock guard: a look-alike edge beside the pole (a cable, a shadow: the SIL's
     // distractor_edge) that took the track away also offers the bootstrap a wider pair, which
-    // reads as a pole nearer by the width ratio. While the caller still predicts the pair (the
-    // filter coasting on the IMU), the new pair must subtend the predicted angle; the filter's
-    // coasted range is off by ~5 % after 1 s (0.06 m/s), the pair with the band by 25 % or more.
-    if (have_prediction) {
-      const double want = angularWidth((*predicted)[0].beta, (*predicted)[1].beta);
-      const double got =
-          angularWidth(edges[0].measurement.line.beta, edges[1].measurement.line.beta);
-      if (std::abs(got - want) > p.max_width_change_px + kRelockWidthTolerance * want)
-        return lose(RejectReason::kPairGeometry);
+    // reads as a pole nearer by the width ratio, or spoils its pair search altogether. While
+    // the caller still predicts the pair (the filter coasting on the IMU), a bootstrapped pair
+    // must subtend the predicted angle; the filter's coasted range is off by ~5 % after 1 s
+    // (0.06 m/s), the pair with the band by 25 % or more. A refused or missing pair is no reason
+    // to stay blind while the filter says where the pole is: the tracker's own search around
+    // the filter's lines (a look-alike edge beside the pole lies outside a search that starts
+    // on the pole's edge) is tried, under the same width check.
+    if (guard == nullptr) {
+      if (why != RejectReason::kNone) return lose(why);
+    } else {
+      const double want = angularWidth((*guard)[0].beta, (*guard)[1].beta);
+      const auto width_off = [&](const std::array<EdgeEstimate, 2>& e) {
+        return std::abs(angularWidth(e[0].measurement.line.beta, e[1].measurement.line.beta) -
+                        want) > p.max_width_change_px + kRelockWidthTolerance * want;
+      };
+      if (why != RejectReason::kNone || width_off(edges)) {
+        const RejectReason refused = why != RejectReason::kNone ? why : RejectReason::kPairGeometry;
+        // With the polarity of the pole's own edges: the bootstrap's pair may have taken a
+        // look-alike edge of the other sign (a dark band's near side).
+        if (accepted_signs_[0] == 0 || accepted_signs_[1] == 0) return lose(refused);
+        backend_->start(image, *guard, accepted_signs_);
+        signs_ = accepted_signs_;
+        if (trackAt(image, *guard, p.search_half_length_px, &edges) != RejectReason::kNone ||
+            width_off(edges))
+          return lose(refused);
+        result.recovery = Recovery::kExpectedSearch;
+      }
     }
     result.status = TrackStatus::kBootstrapped;
-    result.bootstrap_confidence = last_bootstrap_.confidence;
+    // (no confidence of the bootstrap's for a pair it did not find)
+    result.bootstrap_confidence =
+        result.recovery == Recovery::kExpectedSearch ? 0.0 : last_bootstrap_.confidence;
     result.search_half_length_px = p.search_half_length_px;
     return accept(edges, last_bootstrap_.lines, false, result);
   }
