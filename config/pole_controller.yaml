@@ -53,6 +53,10 @@ keep_out: {enabled: true, min_range_m: 0.45, max_closing_speed_mps: 0.4, closing
 # the pad moves the set-point (also switchable: rosservice call pole_controller/joystick_mode true)
 setpoint_source: topic
 joystick_buttons_enable: true  # in joystick mode: Start (with the dead-man) enables, Back disables
+# The estimates: filter_state (pole_quad/FilterState, the paper's W) or odometry (nav_msgs/Odometry
+# on estimation/horizontal/odometry and estimation/altitude/odometry, REP-103 pole -> base_frame)
+estimate_input: filter_state
+base_frame: base_link
 # Logitech F710 (switch on the back at X, XInput) or Xbox pad under the Linux xpad driver, as
 # joy_node reports it:  axes 0 left stick (left +), 1 left stick (up +), 2 LT (1 released, -1
 # pressed), 3 right stick (left +), 4 right stick (up +), 5 RT, 6 d-pad (left +), 7 d-pad (up +);

@@ -7,10 +7,13 @@
 // is sent and the bridge's own 50 ms watchdog hands back to the pilot.
 //
 // Topics (node namespace): sub estimation/horizontal, estimation/altitude
-// (pole_quad/FilterState), pole/lines (pole_quad/PoleLines: the keep-out monitor's edges, with
-// the horizontal_ekf node's pole_diameter_m), camera/camera_info (the monitor's camera),
-// mikrokopter/battery (sensor_msgs/BatteryState), control/setpoint (geometry_msgs/PointStamped in
-// frame "pole" (REP-103, z up: z = height) or "pole_ned" (the paper's W, z down)); pub
+// (pole_quad/FilterState), or with ~estimate_input "odometry" estimation/horizontal/odometry,
+// estimation/altitude/odometry (nav_msgs/Odometry, REP-103 ~pole_frame -> ~base_frame: a refused
+// message is counted and runs no cycle; odometry_estimate_input.h), pole/lines
+// (pole_quad/PoleLines: the keep-out monitor's edges, with the horizontal_ekf node's
+// pole_diameter_m), camera/camera_info (the monitor's camera), mikrokopter/battery
+// (sensor_msgs/BatteryState), control/setpoint (geometry_msgs/PointStamped in frame "pole"
+// (REP-103, z up: z = height) or "pole_ned" (the paper's W, z down)); pub
 // mikrokopter/attitude_thrust_command (pole_quad/AttitudeThrustCommand, stamped with the stamp of
 // the estimate it was computed from; only while enabled, plus one valid=false on disable),
 // control/mode (std_msgs/String, latched, at every transition), control/desired_velocity
@@ -29,6 +32,7 @@
 // disables the controller while in joystick mode.
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/Vector3Stamped.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/BatteryState.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -45,9 +49,11 @@
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
 #include "pole_quad/PoleLines.h"
+#include "pole_quad/control/odometry_estimate_input.h"
 #include "pole_quad/control/servo_cycle.h"
 #include "pole_quad/geometry/geometry_param_table.h"
 #include "pole_quad/geometry/lens_model.h"
+#include "ros_adapters/controller_estimate_msgs.h"
 #include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_controller_params_ros.h"
 #include "ros_adapters/ros_conventions.h"
@@ -72,6 +78,7 @@ class PoleControllerNodelet
         nodelets_ros::load(pnh, params::controllerNodeSettingsTable());
     pole_frame_ = settings.pole_frame;
     paper_frame_ = settings.paper_frame;
+    base_frame_ = settings.base_frame;
     servo_.setJoystickParams(nodelets_ros::load(pnh, ctl::joystickParamTable()));
     servo_.setJoystickMode(settings.setpoint_source == "joystick");  // checked: topic or joystick
     servo_.setJoystickButtonsEnable(settings.joystick_buttons_enable);
@@ -95,10 +102,23 @@ class PoleControllerNodelet
     desired_velocity_pub_ =
         nh.advertise<geometry_msgs::Vector3Stamped>("control/desired_velocity", 5);
     const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-    horizontal_sub_ = nh.subscribe("estimation/horizontal", 5,
-                                   &PoleControllerNodelet::horizontalCallback, this, hints);
-    altitude_sub_ = nh.subscribe("estimation/altitude", 5, &PoleControllerNodelet::altitudeCallback,
-                                 this, hints);
+    odometry_input_ = settings.estimate_input == "odometry";  // checked: one of the two
+    if (odometry_input_) {
+      // The vision fixes come from pole/lines (odometry_estimate_input.h); the window is the
+      // age beyond which a horizontal estimate is no fix anyway.
+      odometry_ = ctl::OdometryEstimateInput(settings.pole_frame, settings.base_frame,
+                                             cp.horizontal_timeout_s);
+      horizontal_sub_ =
+          nh.subscribe("estimation/horizontal/odometry", 5,
+                       &PoleControllerNodelet::horizontalOdometryCallback, this, hints);
+      altitude_sub_ = nh.subscribe("estimation/altitude/odometry", 5,
+                                   &PoleControllerNodelet::altitudeOdometryCallback, this, hints);
+    } else {
+      horizontal_sub_ = nh.subscribe("estimation/horizontal", 5,
+                                     &PoleControllerNodelet::horizontalCallback, this, hints);
+      altitude_sub_ = nh.subscribe("estimation/altitude", 5,
+                                   &PoleControllerNodelet::altitudeCallback, this, hints);
+    }
     battery_sub_ =
         nh.subscribe("mikrokopter/battery", 2, &PoleControllerNodelet::batteryCallback, this);
     setpoint_sub_ =
@@ -136,9 +156,10 @@ class PoleControllerNodelet
     watchdog_timer_ =
         nh.createTimer(ros::Duration(cp.watchdog_period_s), &PoleControllerNodelet::watchdog, this);
     publishMode(ctl::ServoMode::kIdle);
-    NODELET_INFO("pole controller: idle; enable with %s; set-points from %s",
+    NODELET_INFO("pole controller: idle; enable with %s; set-points from %s; estimates from %s",
                  enable_srv_.getService().c_str(),
-                 servo_.joystickMode() ? "the joystick" : "the topic");
+                 servo_.joystickMode() ? "the joystick" : "the topic",
+                 horizontal_sub_.getTopic().c_str());
   }
 
   void joyCallback(const sensor_msgs::Joy::ConstPtr& m) {
@@ -167,14 +188,41 @@ class PoleControllerNodelet
   }
 
   void horizontalCallback(const FilterState::ConstPtr& m) {
-    if (m->state.size() < 4) return;
     ctl::HorizontalEstimate h;
-    h.stamp_s = m->header.stamp.toSec();
-    h.position_m << m->state[0], m->state[1];
-    h.velocity_mps << m->state[2], m->state[3];
-    h.updates = m->updates;
+    if (!nodelets_ros::horizontalFromFilterState(*m, &h)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     cycle(servo_.onHorizontal(h, ros::Time::now().toSec()), m->header.stamp);
+  }
+
+  void horizontalOdometryCallback(const nav_msgs::Odometry::ConstPtr& m) {
+    const ctl::PoleFrameOdometry o = nodelets_ros::poleFrameOdometryFromMsg(*m);
+    ctl::HorizontalEstimate h;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!odometry_.horizontal(o, &h)) {
+      warnOdometryRefused("estimation/horizontal/odometry", *m);
+      return;
+    }
+    cycle(servo_.onHorizontal(h, ros::Time::now().toSec()), m->header.stamp);
+  }
+
+  void altitudeOdometryCallback(const nav_msgs::Odometry::ConstPtr& m) {
+    const ctl::PoleFrameOdometry o = nodelets_ros::poleFrameOdometryFromMsg(*m);
+    ctl::AltitudeEstimate a;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!odometry_.altitude(o, &a)) {
+      warnOdometryRefused("estimation/altitude/odometry", *m);
+      return;
+    }
+    servo_.onAltitude(a);
+    altitude_stamp_ = m->header.stamp;
+  }
+
+  // Under mutex_.
+  void warnOdometryRefused(const char* topic, const nav_msgs::Odometry& m) {
+    NODELET_WARN_THROTTLE(
+        5.0, "pole controller: %s refused (%s; frames '%s' -> '%s', want '%s' -> '%s')", topic,
+        ctl::odometryRejectionName(odometry_.lastRejection()), m.header.frame_id.c_str(),
+        m.child_frame_id.c_str(), pole_frame_.c_str(), base_frame_.c_str());
   }
 
   void linesCallback(const PoleLines::ConstPtr& m) {
@@ -185,14 +233,12 @@ class PoleControllerNodelet
     lines[1].beta = m->right.beta;
     std::lock_guard<std::mutex> lock(mutex_);
     servo_.onEdges(m->header.stamp.toSec(), m->status != PoleLines::STATUS_LOST, lines);
+    odometry_.onLines(m->header.stamp.toSec(), m->status != PoleLines::STATUS_LOST);
   }
 
   void altitudeCallback(const FilterState::ConstPtr& m) {
-    if (m->state.size() < 2) return;
     ctl::AltitudeEstimate a;
-    a.stamp_s = m->header.stamp.toSec();
-    a.z_m = m->state[0];
-    a.vz_mps = m->state[1];
+    if (!nodelets_ros::altitudeFromFilterState(*m, &a)) return;
     std::lock_guard<std::mutex> lock(mutex_);
     servo_.onAltitude(a);
     altitude_stamp_ = m->header.stamp;
@@ -376,6 +422,16 @@ class PoleControllerNodelet
     st.add("estimates_refused_order", sc.estimates_refused_order);
     st.add("estimates_refused_stale", sc.estimates_refused_stale);
     st.add("estimates_refused_non_finite", sc.estimates_refused_non_finite);
+    st.add("estimate_input", odometry_input_ ? "odometry" : "filter_state");
+    if (odometry_input_) {
+      const ctl::OdometryInputCounters& oc = odometry_.counters();
+      st.add("odometry_horizontal_received", oc.horizontal_received);
+      st.add("odometry_altitude_received", oc.altitude_received);
+      st.add("odometry_refused_frame", oc.refused_frame);
+      st.add("odometry_refused_non_finite", oc.refused_non_finite);
+      st.add("odometry_refused_quaternion", oc.refused_quaternion);
+      st.add("odometry_vision_fixes", oc.fixes);
+    }
     st.add("cycles_held", sc.cycles_held);
     st.add("refused_hand_backs", sc.refused_hand_backs);
     st.add("enable_expiries", sc.enable_expiries);
@@ -436,7 +492,9 @@ class PoleControllerNodelet
   std::mutex mutex_;  // guards the controller and the state below against the callback threads
   ctl::ServoParams params_;  // the reconfigured set, handed to servo_ for its next cycle
   ctl::ServoCycle servo_;
-  std::string pole_frame_ = "pole", paper_frame_ = "pole_ned";
+  std::string pole_frame_ = "pole", paper_frame_ = "pole_ned", base_frame_ = "base_link";
+  bool odometry_input_ = false;                  // ~estimate_input odometry
+  ctl::OdometryEstimateInput odometry_;          // its conversion, checks and vision fixes
   ros::Time altitude_stamp_, last_cycle_stamp_;  // header stamps, carried to the commands
   AttitudeThrustCommand last_command_;
   uint64_t last_cycles_ = 0, setpoints_refused_ = 0, reconfigures_refused_ = 0;

@@ -36,10 +36,13 @@ struct AltitudeKfNodeSettings {
 };
 
 struct ControllerNodeSettings {
-  std::string pole_frame = "pole";        // set-points in this frame are REP-103 (z = height)
+  std::string pole_frame = "pole";  // set-points in this frame are REP-103 (z = height); odometry
   std::string paper_frame = "pole_ned";   // ... in this one the paper's W (z down)
   std::string setpoint_source = "topic";  // topic (control/setpoint) | joystick
   bool joystick_buttons_enable = true;    // in joystick mode: Start enables, Back disables
+  // filter_state (estimation/horizontal, estimation/altitude) | odometry (their /odometry)
+  std::string estimate_input = "filter_state";
+  std::string base_frame = "base_link";  // child_frame_id the odometry input requires
 };
 
 struct BridgeNodeSettings {

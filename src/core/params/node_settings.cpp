@@ -67,7 +67,7 @@ const Table<ControllerNodeSettings>& controllerNodeSettingsTable() {
     Table<ControllerNodeSettings> t;
     using N = ControllerNodeSettings;
     t.add("pole_frame", POLE_QUAD_MEMBER(N, pole_frame), {}, "", kS,
-          "Set-points in this frame are REP-103 (z = height)");
+          "Set-points in this frame are REP-103 (z = height); the odometry input's frame_id");
     t.add("paper_frame", POLE_QUAD_MEMBER(N, paper_frame), {}, "", kS,
           "Set-points in this frame are the paper's W (z down)");
     t.add("setpoint_source", POLE_QUAD_MEMBER(N, setpoint_source), {}, "", kS,
@@ -75,6 +75,12 @@ const Table<ControllerNodeSettings>& controllerNodeSettingsTable() {
           {"topic", "joystick"});
     t.add("joystick_buttons_enable", POLE_QUAD_MEMBER(N, joystick_buttons_enable), {}, "", kS,
           "In joystick mode: Start (with the dead-man) enables, Back disables");
+    t.add("estimate_input", POLE_QUAD_MEMBER(N, estimate_input), {}, "", kS,
+          "filter_state (pole_quad/FilterState on estimation/horizontal and estimation/altitude) "
+          "or odometry (nav_msgs/Odometry on their /odometry, REP-103 pole_frame -> base_frame)",
+          {"filter_state", "odometry"});
+    t.add("base_frame", POLE_QUAD_MEMBER(N, base_frame), {}, "", kS,
+          "child_frame_id the odometry input requires (its twist's frame)");
     return t;
   }();
   return t;
