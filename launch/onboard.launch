@@ -33,6 +33,9 @@
   <arg name="worker_threads" default="4"/>
   <!-- topic (control/setpoint) or joystick (sensor_msgs/Joy on joy, shared autonomy) -->
   <arg name="setpoint_source" default="topic"/>
+  <!-- filter_state (pole_quad/FilterState) or odometry (nav_msgs/Odometry on the filters'
+       estimation/*/odometry, or an autopilot's in the same convention: docs/nodes.md) -->
+  <arg name="estimate_input" default="filter_state"/>
   <arg name="respawn_delay" default="1.0"/>
   <!-- This vehicle's own values (sonar calibration, pole diameter, gains), loaded after the
        shipped config/*.yaml: a YAML whose top-level keys are the nodes, e.g.
@@ -67,6 +70,7 @@
         args="load pole_quad/PoleControllerNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/pole_controller.yaml" command="load"/>
     <param name="setpoint_source" value="$(arg setpoint_source)"/>
+    <param name="estimate_input" value="$(arg estimate_input)"/>
   </node>
 
   <include if="$(arg start_bridge)" file="$(find pole_quad)/launch/mikrokopter_bridge.launch">

@@ -21,6 +21,8 @@
   <arg name="camera_rate" default="100.0"/>
   <arg name="seed" default="1"/>
   <arg name="tracker_backend" default="ransac"/>
+  <!-- The controller's estimates: filter_state or odometry (onboard.launch) -->
+  <arg name="estimate_input" default="filter_state"/>
   <!-- The bridge's command watchdog in the SIL. Every trip is latched (the vehicle stays with
        the pilot until enabled again), and this host also renders the camera and runs the test
        load: a 50 ms scheduling stall here ended whole SIL flights (sil_hover, load ~10 on 2
@@ -53,6 +55,7 @@
   <include file="$(find pole_quad)/launch/onboard.launch">
     <arg name="serial_device" value="$(arg link_path)"/>
     <arg name="tracker_backend" value="$(arg tracker_backend)"/>
+    <arg name="estimate_input" value="$(arg estimate_input)"/>
   </include>
   <param name="/mikrokopter/mikrokopter_bridge/watchdog_timeout_s"
          value="$(arg bridge_watchdog_timeout_s)"/>

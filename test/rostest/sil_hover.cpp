@@ -3,6 +3,7 @@
 // the approach, 20 s of servoing scored against the simulator's exact truth: control RMS of x,
 // y and height within bounds set from repeated runs, no frame lost by the tracker, never
 // closer to the pole than the controller's 0.6 m envelope, the mode servoing throughout.
+// sil_hover_odometry.test flies the same from nav_msgs/Odometry (~estimate_input odometry).
 #include "sil_harness.h"
 
 using sil_test::kHeightM;
@@ -49,6 +50,16 @@ TEST(SilHover, ServoHoldsTheStandoffFor20Seconds) {
   // The FlightCtrl's own view: it applied ExternControl to the end and never handed back.
   EXPECT_TRUE(h.fcExternal());
   EXPECT_EQ(h.handBacksAtEnd(), 0) << "the FlightCtrl handed back to the pilot";
+  // The estimates the controller flew on (sil_hover_odometry.test: ~estimate_input odometry).
+  const std::string input = ros::param::param<std::string>("~estimate_input", "filter_state");
+  EXPECT_EQ(h.diag("pole_controller", "estimate_input"), input);
+  if (input == "odometry") {
+    EXPECT_EQ(h.diag("pole_controller", "odometry_refused_frame"), "0");
+    EXPECT_EQ(h.diag("pole_controller", "odometry_refused_non_finite"), "0");
+    EXPECT_EQ(h.diag("pole_controller", "odometry_refused_quaternion"), "0");
+    // One vision fix per tracked frame: at least the 100 Hz lines of the scored 20 s.
+    EXPECT_GT(std::atol(h.diag("pole_controller", "odometry_vision_fixes").c_str()), 1800);
+  }
 }
 
 int main(int argc, char** argv) {
