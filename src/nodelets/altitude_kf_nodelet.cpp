@@ -99,14 +99,8 @@ class AltitudeKfNodelet
   void publish(const ros::Time& stamp, const est::AltitudeEstimator::Update& u) {
     const est::AltitudeKf::State& x = u.x;
     const est::AltitudeKf::Covariance& P = u.P;
-    ros_conventions::PaperPose pose;
-    pose.position_m << 0.0, 0.0, x[0];
-    pose.velocity_mps << 0.0, 0.0, x[1];
-    pose.attitude_rad << estimator_.latestImu().attitude_rad.x(),
-        estimator_.latestImu().attitude_rad.y(), 0.0;
-    pose.position_cov = Eigen::Vector3d(1e6, 1e6, P(0, 0)).asDiagonal();
-    pose.velocity_cov = Eigen::Vector3d(1e6, 1e6, P(1, 1)).asDiagonal();
-    pose.attitude_var << 1e6, 1e6, 1e6;  // this filter does not estimate attitude
+    const ros_conventions::PaperPose pose =
+        nodelets_ros::altitudeOdometryPose(x, P, estimator_.latestImu().attitude_rad);
     output_.publish(stamp, {"z_m", "vz_mps"}, x, P, estimator_.filter().sonarCounters(), pose);
   }
 

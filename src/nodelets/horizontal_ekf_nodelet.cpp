@@ -162,17 +162,13 @@ class HorizontalEkfNodelet
     const est::HorizontalEkf& ekf = estimator_.filter();
     const est::HorizontalEkf::State& x = ekf.state();
     const est::HorizontalEkf::Covariance& P = ekf.covariance();
-    ros_conventions::PaperPose pose;
-    pose.position_m << x[0], x[1], have_altitude_ ? altitude_z_m_ : 0.0;
-    pose.velocity_mps << x[2], x[3], have_altitude_ ? altitude_vz_mps_ : 0.0;
-    pose.attitude_rad << x[4], x[5], estimator_.latestImu().attitude_rad.z();
-    pose.position_cov.setZero();
-    pose.position_cov.topLeftCorner<2, 2>() = P.topLeftCorner<2, 2>();
-    pose.position_cov(2, 2) = have_altitude_ ? altitude_var_ : 1e6;
-    pose.velocity_cov.setZero();
-    pose.velocity_cov.topLeftCorner<2, 2>() = P.block<2, 2>(2, 2);
-    pose.velocity_cov(2, 2) = 1e6;
-    pose.attitude_var << P(4, 4), P(5, 5), cycle_params_.use_imu_yaw ? 0.01 : 1e6;
+    nodelets_ros::AltitudeForPose alt;
+    alt.have = have_altitude_;
+    alt.z_m = altitude_z_m_;
+    alt.vz_mps = altitude_vz_mps_;
+    alt.z_var = altitude_var_;
+    const ros_conventions::PaperPose pose = nodelets_ros::horizontalOdometryPose(
+        x, P, alt, estimator_.latestImu().attitude_rad.z(), cycle_params_.use_imu_yaw ? 0.01 : 1e6);
     const nav_msgs::OdometryConstPtr o =
         output_.publish(stamp, est::HorizontalEkf::stateNames(), x, P, ekf.lineCounters(), pose);
     if (tf_broadcaster_) {

@@ -48,6 +48,47 @@ class ImuInput {
   uint64_t received_ = 0, refused_ = 0;
 };
 
+// The pose the horizontal EKF's odometry carries: x, y, their velocities, roll and pitch from
+// the EKF ([x, y, vx, vy, roll, pitch, ...]); z and vz from the altitude KF's latest estimate (0,
+// variance 1e6, before one arrived); yaw from the IMU. What the controller's odometry input reads
+// back (control/odometry_estimate_input.h).
+struct AltitudeForPose {
+  bool have = false;
+  double z_m = 0.0, vz_mps = 0.0, z_var = 1e6;
+};
+template <class State, class Covariance>
+ros_conventions::PaperPose horizontalOdometryPose(const State& x, const Covariance& P,
+                                                  const AltitudeForPose& alt, double imu_yaw_rad,
+                                                  double yaw_var) {
+  ros_conventions::PaperPose pose;
+  pose.position_m << x[0], x[1], alt.have ? alt.z_m : 0.0;
+  pose.velocity_mps << x[2], x[3], alt.have ? alt.vz_mps : 0.0;
+  pose.attitude_rad << x[4], x[5], imu_yaw_rad;
+  pose.position_cov.setZero();
+  pose.position_cov.template topLeftCorner<2, 2>() = P.template topLeftCorner<2, 2>();
+  pose.position_cov(2, 2) = alt.have ? alt.z_var : 1e6;
+  pose.velocity_cov.setZero();
+  pose.velocity_cov.template topLeftCorner<2, 2>() = P.template block<2, 2>(2, 2);
+  pose.velocity_cov(2, 2) = 1e6;
+  pose.attitude_var << P(4, 4), P(5, 5), yaw_var;
+  return pose;
+}
+
+// The altitude KF's odometry: z, vz ([z, vz]) and the IMU's roll and pitch (no yaw); x and y
+// unknown (variance 1e6), no attitude estimated.
+inline ros_conventions::PaperPose altitudeOdometryPose(const Eigen::Vector2d& x,
+                                                       const Eigen::Matrix2d& P,
+                                                       const Eigen::Vector3d& imu_attitude_rad) {
+  ros_conventions::PaperPose pose;
+  pose.position_m << 0.0, 0.0, x[0];
+  pose.velocity_mps << 0.0, 0.0, x[1];
+  pose.attitude_rad << imu_attitude_rad.x(), imu_attitude_rad.y(), 0.0;
+  pose.position_cov = Eigen::Vector3d(1e6, 1e6, P(0, 0)).asDiagonal();
+  pose.velocity_cov = Eigen::Vector3d(1e6, 1e6, P(1, 1)).asDiagonal();
+  pose.attitude_var << 1e6, 1e6, 1e6;
+  return pose;
+}
+
 // FilterState on `topic` (frame ~paper_frame) and Odometry on `topic`/odometry (~pole_frame ->
 // ~base_frame), both with the stamp of the input fused.
 class FilterOutput {

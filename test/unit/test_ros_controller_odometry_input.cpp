@@ -13,13 +13,16 @@
 
 #include "pole_quad/control/odometry_estimate_input.h"
 #include "pole_quad/control/servo_cycle.h"
+#include "pole_quad/estimation/horizontal_ekf.h"
 #include "ros_adapters/controller_estimate_msgs.h"
+#include "ros_adapters/filter_nodelet_io.h"
 #include "ros_adapters/filter_state_msg.h"
 #include "ros_adapters/ros_conventions.h"
 
 namespace ctl = pole_quad::control;
 namespace rc = pole_quad::ros_conventions;
 namespace nr = pole_quad::nodelets_ros;
+using pole_quad::estimation::HorizontalEkf;
 
 namespace {
 
@@ -28,27 +31,26 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // One instant of both filters, in the paper's W, as their nodelets hold it.
 struct FilterTruth {
   ros::Time stamp;
-  Eigen::Matrix<double, 6, 1> h = Eigen::Matrix<double, 6, 1>::Zero();  // x y vx vy roll pitch
+  HorizontalEkf::State h = HorizontalEkf::State::Zero();  // x y vx vy roll pitch (biases 0)
   double z_m = -0.6, vz_mps = 0.0, imu_yaw_rad = 0.0;
   std::uint32_t line_updates = 0;
   bool tracked = true;
 };
 
-// What horizontal_ekf_nodelet publish() and altitude_kf_nodelet publish() put in fillOdometry
-// (with an altitude estimate at hand; the covariances are not read back).
+// The poses the horizontal EKF and altitude KF nodelets give fillOdometry (filter_nodelet_io.h),
+// with an altitude estimate at hand; the IMU's roll and pitch taken equal to the EKF's.
+HorizontalEkf::Covariance covariance() { return HorizontalEkf::Covariance::Identity() * 1e-3; }
 rc::PaperPose horizontalPose(const FilterTruth& t) {
-  rc::PaperPose p;
-  p.position_m << t.h[0], t.h[1], t.z_m;
-  p.velocity_mps << t.h[2], t.h[3], t.vz_mps;
-  p.attitude_rad << t.h[4], t.h[5], t.imu_yaw_rad;
-  return p;
+  nr::AltitudeForPose alt;
+  alt.have = true;
+  alt.z_m = t.z_m;
+  alt.vz_mps = t.vz_mps;
+  alt.z_var = 1e-3;
+  return nr::horizontalOdometryPose(t.h, covariance(), alt, t.imu_yaw_rad, 0.01);
 }
 rc::PaperPose altitudePose(const FilterTruth& t) {
-  rc::PaperPose p;
-  p.position_m << 0.0, 0.0, t.z_m;
-  p.velocity_mps << 0.0, 0.0, t.vz_mps;
-  p.attitude_rad << t.h[4], t.h[5], 0.0;  // the IMU's roll and pitch, no yaw
-  return p;
+  return nr::altitudeOdometryPose(Eigen::Vector2d(t.z_m, t.vz_mps), Eigen::Matrix2d::Identity(),
+                                  Eigen::Vector3d(t.h[4], t.h[5], t.imu_yaw_rad));
 }
 
 nav_msgs::Odometry odometryMsg(const ros::Time& stamp, const rc::PaperPose& p) {
@@ -61,9 +63,9 @@ nav_msgs::Odometry odometryMsg(const ros::Time& stamp, const rc::PaperPose& p) {
 }
 
 pole_quad::FilterState horizontalState(const FilterTruth& t) {
-  const Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Identity() * 1e-3;
-  pole_quad::FilterStatePtr s = nr::makeFilterState<6>(t.stamp, "pole_ned", {}, t.h, P,
-                                                       pole_quad::estimation::OutcomeCounters());
+  pole_quad::FilterStatePtr s = nr::makeFilterState<HorizontalEkf::kStateSize>(
+      t.stamp, "pole_ned", HorizontalEkf::stateNames(), t.h, covariance(),
+      pole_quad::estimation::OutcomeCounters());
   s->updates = t.line_updates;
   return *s;
 }
