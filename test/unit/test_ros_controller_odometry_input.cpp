@@ -239,8 +239,20 @@ TEST(ControllerOdometryInput, OneFixPerTrackedFrameWhicheverArrivesFirst) {
   in.onLines(1.04, true);
   ASSERT_TRUE(in.horizontal(nr::poleFrameOdometryFromMsg(odometryMsg(ros::Time(1.10), p)), &h));
   updates.push_back(h.updates);
-  EXPECT_EQ(updates, (std::vector<std::uint64_t>{1, 1, 2, 2, 2}));
-  EXPECT_EQ(in.counters().fixes, 2u);
+  // The stalled tracker's 1.04 lines still make the next estimate near them a fix, once; a
+  // reordered older frame's lines (1.035) are no second one.
+  in.onLines(1.035, true);
+  for (double t : {1.05, 1.06}) {
+    ASSERT_TRUE(in.horizontal(nr::poleFrameOdometryFromMsg(odometryMsg(ros::Time(t), p)), &h));
+    updates.push_back(h.updates);
+  }
+  // Bad input: a clock stepped back by more than 1 s (a restarted simulator) starts over instead
+  // of waiting for the old time to come again.
+  in.onLines(0.01, true);
+  ASSERT_TRUE(in.horizontal(nr::poleFrameOdometryFromMsg(odometryMsg(ros::Time(0.01), p)), &h));
+  updates.push_back(h.updates);
+  EXPECT_EQ(updates, (std::vector<std::uint64_t>{1, 1, 2, 2, 2, 3, 3, 4}));
+  EXPECT_EQ(in.counters().fixes, 4u);
 }
 
 TEST(ControllerOdometryInput, BadInputIsACountedRejectionNeverANaNCommand) {

@@ -79,7 +79,9 @@ class OdometryEstimateInput {
   OdometryEstimateInput(std::string pole_frame = "pole", std::string base_frame = "base_link",
                         double fix_window_s = 0.05);
 
-  // pole/lines: the newest tracked frame's stamp (the vision fixes' source).
+  // pole/lines: the newest tracked frame's stamp (the vision fixes' source). Lines more than
+  // kLinesClockStepS older than the newest are a clock step back: they start over.
+  static constexpr double kLinesClockStepS = 1.0;
   void onLines(double stamp_s, bool tracked);
   // False (counted, *out untouched) for a refused odometry; lastRejection() says why.
   bool horizontal(const PoleFrameOdometry& o, HorizontalEstimate* out);

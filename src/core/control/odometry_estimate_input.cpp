@@ -54,7 +54,13 @@ OdometryEstimateInput::OdometryEstimateInput(std::string pole_frame, std::string
 
 void OdometryEstimateInput::onLines(double stamp_s, bool tracked) {
   if (!tracked || !std::isfinite(stamp_s)) return;
-  if (have_lines_ && stamp_s <= newest_lines_s_) return;
+  if (have_lines_ && stamp_s < newest_lines_s_ - kLinesClockStepS) {
+    // The clock stepped back (a restarted simulator or bag): start over from these lines, or
+    // the newest stamp would stay ahead and no frame would be a fix again.
+    have_fix_ = false;
+  } else if (have_lines_ && stamp_s <= newest_lines_s_) {
+    return;
+  }
   newest_lines_s_ = stamp_s;
   have_lines_ = true;
 }
