@@ -68,6 +68,11 @@ if(VISP_FOUND)
   target_link_libraries(${PROJECT_NAME}_core PUBLIC ${VISP_LIBRARIES})
   target_compile_definitions(${PROJECT_NAME}_core PUBLIC POLE_QUAD_HAVE_VISP=1)
 endif()
+# ViSP's config adds -fopenmp to every target's flags, and with it Eigen asks OpenMP for its
+# thread count in each matrix product it sends to GEMM. Our matrices are far too small for Eigen
+# to ever split a product across threads, so this only removes the asking. PUBLIC: every target
+# that includes the core's Eigen code compiles the same Eigen.
+target_compile_definitions(${PROJECT_NAME}_core PUBLIC EIGEN_DONT_PARALLELIZE)
 # ---------------------------------------------------------------- MAVLink (generated, not committed)
 # Only src/core/mavlink/*.cpp and the tests include the generated headers; the installed headers
 # do not.

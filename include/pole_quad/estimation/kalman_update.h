@@ -34,8 +34,12 @@ UpdateResult<N, M> kalmanUpdate(Eigen::Matrix<double, N, 1>* x, Eigen::Matrix<do
     result.outcome = Outcome::kNonFinite;
     return result;
   }
-  const Eigen::Matrix<double, N, M> PHt = (*P) * H.transpose();
-  const Eigen::Matrix<double, M, M> S = H * PHt + R;
+  // lazyProduct(): coefficient-based products. A plain product of fixed-size matrices whose
+  // rows + cols + depth reach 20 (here P H^T and K H at N = 9, the Joseph form's N x N ones) goes
+  // to Eigen's blocked GEMM kernel, whose packing costs more than the arithmetic at these sizes.
+  // None of these products writes into one of its operands.
+  const Eigen::Matrix<double, N, M> PHt = P->lazyProduct(H.transpose());
+  const Eigen::Matrix<double, M, M> S = H.lazyProduct(PHt) + R;
   const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(S);
   if (llt.info() != Eigen::Success) {
     result.outcome = Outcome::kNonFinite;
@@ -49,8 +53,11 @@ UpdateResult<N, M> kalmanUpdate(Eigen::Matrix<double, N, 1>* x, Eigen::Matrix<do
   Eigen::Matrix<double, N, M> K = llt.solve(PHt.transpose()).transpose();
   if (keep != nullptr) K = keep->asDiagonal() * K;
   *x += K * innovation;
-  const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
-  *P = IKH * (*P) * IKH.transpose() + K * R * K.transpose();
+  const Eigen::Matrix<double, N, N> IKH =
+      Eigen::Matrix<double, N, N>::Identity() - K.lazyProduct(H);
+  const Eigen::Matrix<double, N, N> IKHP = IKH.lazyProduct(*P);
+  const Eigen::Matrix<double, N, M> KR = K.lazyProduct(R);
+  *P = IKHP.lazyProduct(IKH.transpose()) + KR.lazyProduct(K.transpose());
   *P = 0.5 * (*P + P->transpose());
   return result;
 }

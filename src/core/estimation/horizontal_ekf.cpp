@@ -225,7 +225,7 @@ Outcome HorizontalEkf::propagate(double t, const Input& b,
   x_ = F * x_ + B * b;  // eq. 10
   Eigen::Matrix<double, 4, kStateSize> db_dx8 = Eigen::Matrix<double, 4, kStateSize>::Zero();
   db_dx8.leftCols<6>() = db_dx;
-  F += B * db_dx8;
+  F += B.lazyProduct(db_dx8);  // lazyProduct(): see kalman_update.h
   last_transition_ = F;
 
   // Eq. 13 from densities: white acceleration (integrated twice) and Euler-rate noise.
@@ -251,7 +251,8 @@ Outcome HorizontalEkf::propagate(double t, const Input& b,
       Q(bi, a) -= qb;
     }
   }
-  P_ = F * P_ * F.transpose() + Q;
+  const Covariance FP = F.lazyProduct(P_);
+  P_ = FP.lazyProduct(F.transpose()) + Q;
   P_ = 0.5 * (P_ + P_.transpose());
   time_ = t;
   return o;
