@@ -228,7 +228,8 @@ TEST(HorizontalEkf, CovarianceStaysSymmetricPositiveDefiniteOverTenMinutes) {
     }
   }
   EXPECT_GT(min_eig, 0.0);
-  EXPECT_LT(max_asym, 1e-15);
+  // Exactly: P is symmetrised as 0.5 (A + A^T) of a copy, and a + b == b + a in floating point.
+  EXPECT_EQ(max_asym, 0.0);
   EXPECT_TRUE(ekf.state().allFinite());
   EXPECT_NEAR(ekf.state()[HorizontalEkf::kX], -1.2, 0.05);
   // The filter keeps accepting: well under 1% of the lines gated over 10 minutes.

@@ -57,8 +57,11 @@ UpdateResult<N, M> kalmanUpdate(Eigen::Matrix<double, N, 1>* x, Eigen::Matrix<do
       Eigen::Matrix<double, N, N>::Identity() - K.lazyProduct(H);
   const Eigen::Matrix<double, N, N> IKHP = IKH.lazyProduct(*P);
   const Eigen::Matrix<double, N, M> KR = K.lazyProduct(R);
-  *P = IKHP.lazyProduct(IKH.transpose()) + KR.lazyProduct(K.transpose());
-  *P = 0.5 * (*P + P->transpose());
+  const Eigen::Matrix<double, N, N> joseph =
+      IKHP.lazyProduct(IKH.transpose()) + KR.lazyProduct(K.transpose());
+  // Symmetrised from a copy: in place, each upper coefficient would read the lower one already
+  // averaged, leaving a quarter of the asymmetry.
+  *P = 0.5 * (joseph + joseph.transpose());
   return result;
 }
 

@@ -252,8 +252,8 @@ Outcome HorizontalEkf::propagate(double t, const Input& b,
     }
   }
   const Covariance FP = F.lazyProduct(P_);
-  P_ = FP.lazyProduct(F.transpose()) + Q;
-  P_ = 0.5 * (P_ + P_.transpose());
+  const Covariance propagated = FP.lazyProduct(F.transpose()) + Q;
+  P_ = 0.5 * (propagated + propagated.transpose());  // from a copy: see kalman_update.h
   time_ = t;
   return o;
 }
