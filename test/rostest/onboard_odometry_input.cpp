@@ -17,7 +17,6 @@
 
 #include "pole_quad/AttitudeThrustCommand.h"
 #include "pole_quad/PoleLines.h"
-#include "pole_quad/geometry/pole_projection.h"
 #include "ros_adapters/ros_conventions.h"
 #include "ros_test_helpers.h"
 
@@ -118,20 +117,8 @@ class OdometryFeeder {
   // The edges seen from (-1.15, 0.02), level (the keep-out monitor and the pre-flight check
   // compare their range with the estimate's).
   void publishLines(const ros::Time& stamp) {
-    pole_quad::geometry::PoleView v;
-    if (!pole_quad::geometry::projectPoleEdges(pole_quad::geometry::CameraIntrinsics(),
-                                               pole_quad::geometry::PoleParams(), -1.15, 0.02, 0.0,
-                                               0.0, 0.0, &v)) {
-      return;
-    }
     pole_quad::PoleLines l;
-    l.header.stamp = stamp;
-    l.status = pole_quad::PoleLines::STATUS_TRACKING;
-    l.left.alpha = v.lines[0].alpha;
-    l.left.beta = v.lines[0].beta;
-    l.right.alpha = v.lines[1].alpha;
-    l.right.beta = v.lines[1].beta;
-    lines_pub_.publish(l);
+    if (ros_test::poleLinesSeenFrom(-1.15, 0.02, stamp, &l)) lines_pub_.publish(l);
   }
   void command(const pole_quad::AttitudeThrustCommand::ConstPtr& m) {
     std::lock_guard<std::mutex> l(mutex_);

@@ -21,7 +21,6 @@
 #include "pole_quad/FilterState.h"
 #include "pole_quad/PoleControllerConfig.h"
 #include "pole_quad/PoleLines.h"
-#include "pole_quad/geometry/pole_projection.h"
 #include "ros_test_helpers.h"
 
 namespace {
@@ -58,20 +57,8 @@ class Feeder {
   // The tracker's edges of the pole seen from the estimate's (-1.15, 0), level, facing it (the
   // controller's keep-out monitor and its pre-flight check compare them with the estimate).
   void publishLines(const ros::Time& stamp) {
-    pole_quad::geometry::PoleView v;
-    if (!pole_quad::geometry::projectPoleEdges(pole_quad::geometry::CameraIntrinsics(),
-                                               pole_quad::geometry::PoleParams(), -1.15, 0.0, 0.0,
-                                               0.0, 0.0, &v)) {
-      return;
-    }
     pole_quad::PoleLines l;
-    l.header.stamp = stamp;
-    l.status = pole_quad::PoleLines::STATUS_TRACKING;
-    l.left.alpha = v.lines[0].alpha;
-    l.left.beta = v.lines[0].beta;
-    l.right.alpha = v.lines[1].alpha;
-    l.right.beta = v.lines[1].beta;
-    lines_pub_.publish(l);
+    if (ros_test::poleLinesSeenFrom(-1.15, 0.0, stamp, &l)) lines_pub_.publish(l);
   }
 
   // The controller up: its enable service (false if it never came), then (up to 5 s) its

@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "pole_quad/FilterState.h"
+#include "pole_quad/PoleLines.h"
+#include "pole_quad/geometry/pole_projection.h"
 #include "pole_quad/sim/pole_renderer.h"
 
 namespace ros_test {
@@ -149,6 +151,27 @@ inline int runAllTests(int argc, char** argv, const std::string& node_name) {
   ros::init(argc, argv, node_name);
   ros::NodeHandle nh;
   return RUN_ALL_TESTS();
+}
+
+// The tracker's edges of the default pole seen by the default camera from (x_m, y_m) in W,
+// level and facing it, as pole/lines carries them; false when the pole is not in view. For the
+// tests that stand in for the tracker beside the controller's keep-out monitor and pre-flight
+// check, which compare the edges' range with the estimate's.
+inline bool poleLinesSeenFrom(double x_m, double y_m, const ros::Time& stamp,
+                              pole_quad::PoleLines* out) {
+  pole_quad::geometry::PoleView v;
+  if (!pole_quad::geometry::projectPoleEdges(pole_quad::geometry::CameraIntrinsics(),
+                                             pole_quad::geometry::PoleParams(), x_m, y_m, 0.0, 0.0,
+                                             0.0, &v)) {
+    return false;
+  }
+  out->header.stamp = stamp;
+  out->status = pole_quad::PoleLines::STATUS_TRACKING;
+  out->left.alpha = v.lines[0].alpha;
+  out->left.beta = v.lines[0].beta;
+  out->right.alpha = v.lines[1].alpha;
+  out->right.beta = v.lines[1].beta;
+  return true;
 }
 
 }  // namespace ros_test
