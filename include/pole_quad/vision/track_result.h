@@ -33,8 +33,8 @@ enum class Recovery : std::uint8_t {
   kWideSearch,     // a search at max_search_half_length_px around the same centres
   kBandBootstrap,  // the Hough bootstrap in a band around the predicted pair
   kFullBootstrap,  // the Hough bootstrap on the full frame
-  // After a loss: the bootstrap's pair had not the width of the caller's expected lines (the
-  // filter's), and a search around those lines found the pole.
+  // After a loss: the bootstrap found no pair, or one without the width of the caller's
+  // expected lines (the filter's), and a search around those lines found the pole.
   kExpectedSearch,
 };
 
