@@ -228,10 +228,13 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     }
     // The filter's lines for this frame: the search centres only with ~use_prediction, but
     // always the check of a pair bootstrapped after a loss (the false-lock guard), which must
-    // hold in flight whatever centres the search.
+    // hold in flight whatever centres the search. Without ~use_prediction a tracking frame
+    // does not use them, so they are not computed then.
     std::array<geometry::ImageLine, 2> predicted;
-    const bool have_estimate = predictor_.predict(msg->header.stamp.toSec(), &predicted) ==
-                               vision::PredictionOutcome::kPredicted;
+    const bool want_estimate = use_prediction_ || !tracker_->tracking();
+    const bool have_estimate =
+        want_estimate && predictor_.predict(msg->header.stamp.toSec(), &predicted) ==
+                             vision::PredictionOutcome::kPredicted;
     const bool have_prediction = use_prediction_ && have_estimate;
     // A failed conversion is handed to the core as an empty image: it counts it as kBadImage.
     vision::TrackResult r;
@@ -321,7 +324,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     st.add("recovered_expected_search", c.recovered_expected_search);
     st.add("widened_searches", c.widened_searches);
     st.add("predicted_frames", predicted_frames_);
-    // Why frames had no prediction from the filter (for the search or the re-lock check).
+    // Why frames that asked for the filter's lines had none (every frame with ~use_prediction,
+    // else the frames after a loss).
     for (int i = 1; i < vision::kPredictionOutcomeCount; ++i) {
       st.add(std::string("prediction_") +
                  vision::predictionOutcomeName(static_cast<vision::PredictionOutcome>(i)),
