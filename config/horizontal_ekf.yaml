@@ -9,6 +9,10 @@ pole_frame: pole           # REP-103 z-up pole frame of the odometry and tf
 paper_frame: pole_ned      # the paper's W (z down): frame_id of estimation/horizontal
 base_frame: base_link
 publish_tf: true
+# base_child: pole -> base_link (the pole frame is the tree's root); odom_child: odom -> pole,
+# for a vehicle whose autopilot or VIO already publishes odom -> base_link (docs/frames.md)
+tf_mode: base_child
+odom_frame: odom
 pole_diameter_m: 0.15
 # The calibration is camera/camera_info's (as the tracker's): no intrinsics here.
 # Noise (reconfigurable). Matched to the tracker's measured accuracy (0.09 px, 0.02 deg

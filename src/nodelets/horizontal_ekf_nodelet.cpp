@@ -13,14 +13,18 @@
 // frame ~paper_frame, stamp = the image stamp fused; updates/rejections count LINE updates;
 // the output predictor), estimation/horizontal_delayed (the same from the delayed core),
 // estimation/horizontal/odometry (nav_msgs/Odometry, REP-103 ~pole_frame -> ~base_frame) and
-// the same as a tf2 transform. Yaw: the filter does not estimate it; the line update uses 0
-// (the paper's assumption of a yaw held facing the pole) unless ~use_imu_yaw.
-// The calibration (fx, fy, u0, v0 of the line model) is camera/camera_info's, applied at the
-// next cycle; lines before the first valid one are not fused (an IMU-only step, counted).
+// the same as a tf2 transform, or with ~tf_mode odom_child the pole frame under ~odom_frame
+// (odom -> pole, from another source's odom -> base_link at the image's stamp; a stamp it has
+// no transform for publishes none and is counted). Yaw: the filter does not estimate it; the line
+// update uses 0 (the paper's assumption of a yaw held facing the pole) unless ~use_imu_yaw. The
+// calibration (fx, fy, u0, v0 of the line model) is camera/camera_info's, applied at the next
+// cycle; lines before the first valid one are not fused (an IMU-only step, counted).
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Imu.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/Marker.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -54,6 +58,11 @@ class HorizontalEkfNodelet
     const params::HorizontalEkfNodeSettings settings =
         nodelets_ros::load(pnh, params::horizontalEkfNodeSettingsTable());
     if (settings.publish_tf) tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+    if (settings.publish_tf && settings.tf_mode == "odom_child") {
+      odom_frame_ = settings.odom_frame;
+      tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+    }
 
     output_.advertise(nh, "estimation/horizontal", settings);
     delayed_output_.advertise(nh, "estimation/horizontal_delayed", settings.paper_frame);
@@ -171,13 +180,27 @@ class HorizontalEkfNodelet
         x, P, alt, estimator_.latestImu().attitude_rad.z(), cycle_params_.use_imu_yaw ? 0.01 : 1e6);
     const nav_msgs::OdometryConstPtr o =
         output_.publish(stamp, est::HorizontalEkf::stateNames(), x, P, ekf.lineCounters(), pose);
-    if (tf_broadcaster_) {
-      geometry_msgs::TransformStamped tf;
-      tf.header = o->header;
-      tf.child_frame_id = o->child_frame_id;
-      ros_conventions::fillTransform(pose, &tf);
-      tf_broadcaster_->sendTransform(tf);
+    if (!tf_broadcaster_) return;
+    geometry_msgs::TransformStamped tf;
+    tf.header = o->header;
+    tf.child_frame_id = o->child_frame_id;
+    ros_conventions::fillTransform(pose, &tf);
+    if (tf_buffer_) {
+      // odom -> pole = (odom -> base_link) (pole -> base_link)^-1 at the same stamp, so that
+      // base_link keeps its one parent, the other source's odom.
+      geometry_msgs::TransformStamped odom_base;
+      try {
+        // No waiting in the 100 Hz callback: a stamp the source has not reached yet is skipped.
+        odom_base = tf_buffer_->lookupTransform(odom_frame_, tf.child_frame_id, stamp);
+      } catch (const tf2::TransformException& e) {
+        ++odom_unavailable_;
+        NODELET_WARN_THROTTLE(5.0, "horizontal EKF: no %s -> %s for the pole frame's tf: %s",
+                              odom_frame_.c_str(), tf.child_frame_id.c_str(), e.what());
+        return;
+      }
+      tf = ros_conventions::parentOfSibling(odom_base, tf);
     }
+    tf_broadcaster_->sendTransform(tf);
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
@@ -208,6 +231,8 @@ class HorizontalEkfNodelet
     st.add("imu_refused", imu_.refused());
     st.add("published", n.published);
     st.add("lines_without_camera_info", lines_without_camera_info_);
+    // ~tf_mode odom_child: estimates without the other source's odom -> base_link at their stamp.
+    if (tf_buffer_) st.add("tf_odom_unavailable", odom_unavailable_);
     st.add("predict", ekf.predictCounters().summary());
     st.add("lines", ekf.lineCounters().summary());
     st.add("attitude", ekf.attitudeCounters().summary());
@@ -255,6 +280,10 @@ class HorizontalEkfNodelet
   ros::Publisher marker_pub_;
   ros::Subscriber imu_sub_, lines_sub_, altitude_sub_, camera_info_sub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;  // when ~publish_tf
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;                     // with ~tf_mode odom_child only
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::string odom_frame_;
+  uint64_t odom_unavailable_ = 0;
   nodelets_ros::ReconfigureServer<HorizontalEkfConfig> reconfigure_;
   nodelets_ros::PeriodicDiagnostics diagnostics_;
 };

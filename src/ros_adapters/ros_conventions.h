@@ -160,5 +160,35 @@ inline void fillTransform(const PaperPose& p, geometry_msgs::TransformStamped* t
   t->transform.rotation.z = q.z();
 }
 
+// Given parent -> child and frame -> child at one stamp (two trees' views of the same child),
+// the transform parent -> frame that joins them: parent_T_frame = parent_T_child
+// (frame_T_child)^-1. Header: parent's frame and the stamp of frame_to_child.
+inline geometry_msgs::TransformStamped parentOfSibling(
+    const geometry_msgs::TransformStamped& parent_to_child,
+    const geometry_msgs::TransformStamped& frame_to_child) {
+  const auto iso = [](const geometry_msgs::Transform& t) {
+    Eigen::Isometry3d i = Eigen::Isometry3d::Identity();
+    i.translate(Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z));
+    i.rotate(
+        Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized());
+    return i;
+  };
+  const Eigen::Isometry3d joined =
+      iso(parent_to_child.transform) * iso(frame_to_child.transform).inverse();
+  geometry_msgs::TransformStamped out;
+  out.header.stamp = frame_to_child.header.stamp;
+  out.header.frame_id = parent_to_child.header.frame_id;
+  out.child_frame_id = frame_to_child.header.frame_id;
+  out.transform.translation.x = joined.translation().x();
+  out.transform.translation.y = joined.translation().y();
+  out.transform.translation.z = joined.translation().z();
+  const Eigen::Quaterniond q(joined.rotation());
+  out.transform.rotation.w = q.w();
+  out.transform.rotation.x = q.x();
+  out.transform.rotation.y = q.y();
+  out.transform.rotation.z = q.z();
+  return out;
+}
+
 }  // namespace ros_conventions
 }  // namespace pole_quad

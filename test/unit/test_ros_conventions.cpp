@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
+#include <tf2/LinearMath/Transform.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "pole_quad/geometry/rotations.h"
 #include "ros_adapters/ros_conventions.h"
@@ -205,4 +208,48 @@ TEST(RosConventions, OdometryAndTransformOfAHover) {
   rc::fillTransform(p, &t);
   EXPECT_DOUBLE_EQ(t.transform.translation.z, 0.6);
   EXPECT_NEAR(t.transform.rotation.w, 1.0, 1e-12);
+}
+
+// ~tf_mode odom_child: odom -> pole joins another source's odom -> base_link and the filter's
+// pole -> base_link. Checked with tf2's own transform algebra (an independent implementation):
+// odom -> pole -> base_link must give back the source's odom -> base_link, at any pose.
+TEST(RosConventions, ThePoleFrameUnderOdomReproducesTheOdomSourcesBaseLink) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const auto random = [&](const std::string& parent, const std::string& child) {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = ros::Time(12.5);
+    t.header.frame_id = parent;
+    t.child_frame_id = child;
+    t.transform.translation.x = u(rng);
+    t.transform.translation.y = u(rng);
+    t.transform.translation.z = u(rng);
+    const Eigen::Quaterniond q = Eigen::AngleAxisd(u(rng), Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(0.1 * u(rng), Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(0.1 * u(rng), Eigen::Vector3d::UnitX());
+    t.transform.rotation.w = q.w();
+    t.transform.rotation.x = q.x();
+    t.transform.rotation.y = q.y();
+    t.transform.rotation.z = q.z();
+    return t;
+  };
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const geometry_msgs::TransformStamped odom_base = random("odom", "base_link");
+    const geometry_msgs::TransformStamped pole_base = random("pole", "base_link");
+    const geometry_msgs::TransformStamped odom_pole = rc::parentOfSibling(odom_base, pole_base);
+    ASSERT_EQ(odom_pole.header.frame_id, "odom");
+    ASSERT_EQ(odom_pole.child_frame_id, "pole");
+    ASSERT_EQ(odom_pole.header.stamp, pole_base.header.stamp);
+    tf2::Transform a, b, want;
+    tf2::fromMsg(odom_pole.transform, a);
+    tf2::fromMsg(pole_base.transform, b);
+    tf2::fromMsg(odom_base.transform, want);
+    const tf2::Transform got = a * b;
+    worst = std::max(worst, (got.getOrigin() - want.getOrigin()).length());
+    // The same rotation: q and -q are one.
+    worst = std::max(worst, 1.0 - std::abs(got.getRotation().dot(want.getRotation())));
+  }
+  // Double rounding over a few products of magnitude-3 terms.
+  EXPECT_LT(worst, 1e-12);
 }

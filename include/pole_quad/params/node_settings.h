@@ -25,6 +25,11 @@ struct HorizontalEkfNodeSettings {
   std::string paper_frame = "pole_ned";  // the paper's W (z down): frame_id of the estimate
   std::string base_frame = "base_link";
   bool publish_tf = true;
+  // Where the pole frame hangs in the tf tree: base_child (pole -> base_link, the pole frame the
+  // root) or odom_child (odom_frame -> pole, from another source's odom_frame -> base_link, so
+  // that the stack coexists with an autopilot's or a VIO's odometry).
+  std::string tf_mode = "base_child";
+  std::string odom_frame = "odom";
   double pole_marker_height_m = 3.0;  // the rviz cylinder [m]
 };
 

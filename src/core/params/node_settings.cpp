@@ -39,7 +39,13 @@ const Table<HorizontalEkfNodeSettings>& horizontalEkfNodeSettingsTable() {
           "The paper's W (z down): frame_id of estimation/horizontal");
     t.add("base_frame", POLE_QUAD_MEMBER(N, base_frame), {}, "", kS, "Vehicle frame of the tf");
     t.add("publish_tf", POLE_QUAD_MEMBER(N, publish_tf), {}, "", kS,
-          "Broadcast pole_frame -> base_frame");
+          "Broadcast the pole frame's transform (tf_mode says which)");
+    t.add("tf_mode", POLE_QUAD_MEMBER(N, tf_mode), {}, "", kS,
+          "base_child (pole_frame -> base_frame) or odom_child (odom_frame -> pole_frame, from "
+          "another source's odom_frame -> base_frame)",
+          {"base_child", "odom_child"});
+    t.add("odom_frame", POLE_QUAD_MEMBER(N, odom_frame), {}, "", kS,
+          "With tf_mode odom_child: the parent of pole_frame and of base_frame");
     t.add("pole_marker_height_m", POLE_QUAD_MEMBER(N, pole_marker_height_m), positive(100.0), "m",
           kS, "Height of the pole marker for rviz");
     return t;
