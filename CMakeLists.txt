@@ -29,7 +29,8 @@ find_package(yaml-cpp REQUIRED)
 #   test/rostest/<x>.test      -> rostest; with test/rostest/<x>.cpp as its gtest node
 #   bench/bench_<x>.cpp        -> Google Benchmark target bench_<x> (make bench)
 # Messages and reconfigure files are listed by name so that catkin_lint can follow them.
-set(POLE_QUAD_MSGS AttitudeThrustCommand.msg FilterState.msg PoleLine.msg PoleLines.msg)
+set(POLE_QUAD_MSGS AttitudeThrustCommand.msg FilterState.msg LookAlikeEdge.msg PoleLine.msg
+  PoleLines.msg)
 set(POLE_QUAD_CFGS cfg/CameraDriver.cfg cfg/MikroKopterBridge.cfg
   cfg/AltitudeKf.cfg cfg/HorizontalEkf.cfg cfg/PoleController.cfg cfg/PoleTracker.cfg)
 file(GLOB POLE_QUAD_FOUND_CFGS RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS cfg/*.cfg)

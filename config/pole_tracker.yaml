@@ -30,6 +30,13 @@ search_sigma_factor: 3.0
 max_search_half_length_px: 40
 recover_in_frame: true
 recovery_band_px: 80
+# Look-alike edge monitor (pole/look_alike_edge, diagnostics): a same-sign edge parallel to a
+# tracked one, within look_alike_window_px outside it and at least look_alike_min_strength_ratio
+# of its response, on look_alike_min_row_fraction of the sampled rows. The 0.85 separates the
+# SIL's distractor band (0.91-1.16) from its backgrounds' edges (0.64-0.82): check on your scene.
+look_alike_window_px: 30
+look_alike_min_strength_ratio: 0.85
+look_alike_min_row_fraction: 0.6
 # Bootstrap (canny_*, min_votes_fraction reconfigurable)
 canny_low: 25.0
 canny_high: 60.0

@@ -18,6 +18,10 @@
 // round(interval / nominal) - 1) and "images_out_of_order" (a stamp not newer than the newest
 // seen); a late image counts first as missing, then as out of order. While either grew in the
 // last ~fault_warn_s (2 s) the "Pole tracker" status is WARN and its summary names it.
+// Look-alike edges (vision/look_alike_edge_monitor.h): on every tracked frame the monitor looks
+// outwards beside both edges for a parallel same-sign edge as strong as the pole's; each frame
+// with one publishes pole/look_alike_edge (pole_quad/LookAlikeEdge, the image's header), is
+// counted, and keeps the status WARN for ~fault_warn_s.
 #include <cv_bridge/cv_bridge.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
@@ -34,6 +38,7 @@
 #include <stdexcept>
 
 #include "pole_quad/FilterState.h"
+#include "pole_quad/LookAlikeEdge.h"
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/PoleTrackerConfig.h"
 #include "pole_quad/camera/stamp_gap_counter.h"
@@ -41,6 +46,7 @@
 #include "pole_quad/vision/debug_overlay.h"
 #include "pole_quad/vision/line_predictor.h"
 #include "pole_quad/vision/line_tracker.h"
+#include "pole_quad/vision/look_alike_edge_monitor.h"
 #include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_tracker_params_ros.h"
 
@@ -54,6 +60,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     predictor_ = vision::LinePredictor(nodelets_ros::load(pnh, vision::linePredictorParamTable()),
                                        camera_, pole_);
     params_ = nodelets_ros::load(pnh, vision::visionParamTable());
+    look_alike_ = vision::LookAlikeEdgeMonitor(params_.look_alike);
     const params::TrackerNodeSettings settings =
         nodelets_ros::load(pnh, params::trackerNodeSettingsTable());
     camera::StampGapParams gap_params;
@@ -88,6 +95,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
       // Held while advertising: a connection callback on another thread reads lines_pub_.
       std::lock_guard<std::mutex> lock(subscription_mutex_);
       lines_pub_ = nh.advertise<PoleLines>("pole/lines", 5, connection, connection);
+      look_alike_pub_ = nh.advertise<LookAlikeEdge>("pole/look_alike_edge", 5);
       const image_transport::SubscriberStatusCallback debug_connection =
           [this](const image_transport::SingleSubscriberPublisher&) { updateImageSubscription(); };
       debug_pub_ =
@@ -256,7 +264,31 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     last_status_ = r.status;
     last_reason_ = r.reason;
     lines_pub_.publish(out);
+    checkLookAlike(msg->header, cv, r);
     publishDebugImage(msg->header, cv, r, have_prediction ? &predicted : nullptr, dt);
+  }
+
+  // Under mutex_. After the lines are out: the monitor is not on the path to the EKF.
+  void checkLookAlike(const std_msgs::Header& header, const cv_bridge::CvImageConstPtr& cv,
+                      const vision::TrackResult& r) {
+    if (!r.valid() || !cv) {
+      look_alike_.untracked();
+      return;
+    }
+    const vision::LookAlikeEdge e =
+        look_alike_.update(cv->image, {{r.lines[0].line, r.lines[1].line}},
+                           {{r.lines[0].sign, r.lines[1].sign}}, camera_.v0);
+    if (!e.found) return;
+    last_look_alike_ = e;
+    last_look_alike_wall_ = ros::WallTime::now();
+    LookAlikeEdgePtr m(new LookAlikeEdge);
+    m->header = header;
+    m->edge = static_cast<uint8_t>(e.edge);
+    m->offset_px = static_cast<float>(e.offset_px);
+    m->strength_ratio = static_cast<float>(e.strength_ratio);
+    m->rows_agreeing = static_cast<uint16_t>(e.rows_agreeing);
+    m->rows_measured = static_cast<uint16_t>(e.rows_measured);
+    look_alike_pub_.publish(m);
   }
 
   // Under mutex_. Rate-limited by the image stamps (replays and the simulator keep the rate).
@@ -344,6 +376,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     st.add("camera_u0", camera_.u0);
     st.add("camera_k1", camera_.distortion.k1);
     st.add("debug_images", debug_images_);
+    st.add("look_alike_frames", look_alike_.counters().frames_found);
+    st.add("look_alike_onsets", look_alike_.counters().onsets);
     st.add("nominal_interval_ms", 1e3 * gaps_.nominalInterval());
     if (span_.first() || frames_since_diag_ == 0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no images");
@@ -363,6 +397,12 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
                        static_cast<unsigned long>(gaps_.framesMissing()),
                        static_cast<unsigned long>(gaps_.outOfOrder()));
     }
+    if (!last_look_alike_wall_.isZero() &&
+        (ros::WallTime::now() - last_look_alike_wall_).toSec() < fault_warn_s_) {
+      st.mergeSummaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                       "look-alike edge %.0f px beside the %s edge", last_look_alike_.offset_px,
+                       last_look_alike_.edge == 0 ? "left" : "right");
+    }
     frames_since_diag_ = 0;
     processing_sum_s_ = 0.0;
     processing_max_s_ = 0.0;
@@ -381,6 +421,9 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   bool rebuild_ = false;
   bool use_prediction_ = false;
   vision::LinePredictor predictor_;
+  vision::LookAlikeEdgeMonitor look_alike_;
+  vision::LookAlikeEdge last_look_alike_;
+  ros::WallTime last_look_alike_wall_;
   vision::TrackStatus last_status_ = vision::TrackStatus::kLost;
   vision::RejectReason last_reason_ = vision::RejectReason::kNone;
   uint64_t frames_since_diag_ = 0, predicted_frames_ = 0, rebuilds_ = 0;
@@ -391,7 +434,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   double fault_warn_s_ = 2.0;
   std::atomic<bool> reset_gaps_{false};
 
-  ros::Publisher lines_pub_;
+  ros::Publisher lines_pub_, look_alike_pub_;
   ros::Subscriber state_sub_, camera_info_sub_;
   image_transport::Publisher debug_pub_;
   std::unique_ptr<image_transport::ImageTransport> it_;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "pole_quad/vision/look_alike_edge_monitor.h"
+
 namespace pole_quad {
 namespace vision {
 
@@ -99,6 +101,7 @@ struct VisionParams {
   TrackerBackend backend = TrackerBackend::kRansac;
   BootstrapParams bootstrap;
   TrackerParams tracker;
+  LookAlikeParams look_alike;  // the monitor beside the tracked edges (not the tracker itself)
 };
 
 // Configuration checks at start: one "name = value (must be ...)" message per wrong

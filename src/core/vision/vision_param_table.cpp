@@ -51,6 +51,14 @@ const params::Table<VisionParams>& visionParamTable() {
           "Before LOST: a wide search, the bootstrap near the prediction, on the full frame");
     t.add("recovery_band_px", POLE_QUAD_MEMBER(V, tracker.recovery_band_px), closed(0, 320), "px",
           kS, "Recovery bootstrap band either side of the predicted pair (0: skipped)");
+    t.add("look_alike_window_px", POLE_QUAD_MEMBER(V, look_alike.window_px), closed(0, 120), "px",
+          kS, "Look-alike edge monitor: searched outwards beside each edge (0: off)");
+    t.add("look_alike_min_strength_ratio", POLE_QUAD_MEMBER(V, look_alike.min_strength_ratio),
+          closed(0.1, 10.0), "-", kS,
+          "Look-alike edge monitor: weakest same-sign edge, against the pole edge's response");
+    t.add("look_alike_min_row_fraction", POLE_QUAD_MEMBER(V, look_alike.min_row_fraction),
+          closed(0.1, 1.0), "-", kS,
+          "Look-alike edge monitor: rows that must agree on one offset for a report");
     t.add("canny_low", POLE_QUAD_MEMBER(V, bootstrap.canny_low), closed(1.0, 1000.0), "-", kR,
           "Bootstrap Canny low threshold (at most canny_high)");
     t.add("canny_high", POLE_QUAD_MEMBER(V, bootstrap.canny_high), closed(1.0, 1000.0), "-", kR,
