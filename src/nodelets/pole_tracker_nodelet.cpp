@@ -1,4 +1,6 @@
-// Pole line tracker nodelet: a thin adapter over vision::LineTracker (section III-C).
+// Pole line tracker nodelet: a thin adapter over vision::PoleTrackingCycle (section III-C: the
+// predictor, the line tracker and the look-alike edge monitor, as the replay and the offline
+// closed loop run them).
 // Topics (node namespace): sub camera/image_raw (image_transport, mono8 shared without a copy
 // when the camera publishes mono8), optionally estimation/horizontal (pole_quad/FilterState)
 // for predicted search lines; pub pole/lines (pole_quad/PoleLines) with the IMAGE'S header
@@ -44,9 +46,7 @@
 #include "pole_quad/camera/stamp_gap_counter.h"
 #include "pole_quad/geometry/lens_model.h"
 #include "pole_quad/vision/debug_overlay.h"
-#include "pole_quad/vision/line_predictor.h"
-#include "pole_quad/vision/line_tracker.h"
-#include "pole_quad/vision/look_alike_edge_monitor.h"
+#include "pole_quad/vision/pole_tracking_cycle.h"
 #include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_tracker_params_ros.h"
 
@@ -57,10 +57,9 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
  private:
   void start(ros::NodeHandle& nh, ros::NodeHandle& pnh) override {
     pole_ = nodelets_ros::load(pnh, geometry::poleParamTable());
-    predictor_ = vision::LinePredictor(nodelets_ros::load(pnh, vision::linePredictorParamTable()),
-                                       camera_, pole_);
+    const vision::LinePredictorParams prediction =
+        nodelets_ros::load(pnh, vision::linePredictorParamTable());
     params_ = nodelets_ros::load(pnh, vision::visionParamTable());
-    look_alike_ = vision::LookAlikeEdgeMonitor(params_.look_alike);
     const params::TrackerNodeSettings settings =
         nodelets_ros::load(pnh, params::trackerNodeSettingsTable());
     camera::StampGapParams gap_params;
@@ -74,12 +73,12 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     debug_image_rate_hz_ = settings.debug_image_rate_hz;
     gaps_ = camera::StampGapCounter(gap_params);
     try {
-      tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
+      cycle_ = std::make_unique<vision::PoleTrackingCycle>(params_, prediction, camera_, pole_);
     } catch (const std::invalid_argument& e) {
       // A vehicle without ViSP still tracks: fall back to our backend, loudly.
       NODELET_ERROR("pole tracker: %s; using the ransac backend", e.what());
       params_.backend = vision::TrackerBackend::kRansac;
-      tracker_ = std::make_unique<vision::LineTracker>(params_, camera_, pole_.diameter_m);
+      cycle_ = std::make_unique<vision::PoleTrackingCycle>(params_, prediction, camera_, pole_);
     }
 
     it_ = std::make_unique<image_transport::ImageTransport>(nh);
@@ -125,7 +124,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     diagnostics_.start(nh, pnh, getName(), "pole_tracker", "Pole tracker", this,
                        &PoleTrackerNodelet::diagnose);
     NODELET_INFO("pole tracker: %s backend; waiting for camera/camera_info",
-                 tracker_->backendName().c_str());
+                 cycle_->tracker().backendName().c_str());
   }
 
   void cameraInfoCallback(const sensor_msgs::CameraInfo::ConstPtr& m) {
@@ -162,14 +161,13 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     if (!camera_pending_) return;
     camera_pending_ = false;
     try {
-      tracker_->setCamera(pending_camera_);
+      cycle_->setCamera(pending_camera_);
     } catch (const std::invalid_argument& e) {
       ++camera_info_refused_;
       NODELET_ERROR("pole tracker: calibration refused by the tracker (%s)", e.what());
       return;
     }
     camera_ = pending_camera_;
-    predictor_.setCamera(camera_);
     have_camera_ = true;
     ++camera_infos_applied_;
     NODELET_INFO("pole tracker: calibration %dx%d fx %.1f fy %.1f u0 %.1f v0 %.1f, k1 %.3f k2 %.3f",
@@ -188,7 +186,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     e.roll_rad = m->state[4];
     e.pitch_rad = m->state[5];
     std::lock_guard<std::mutex> lock(mutex_);
-    predictor_.setEstimate(e);
+    cycle_->setEstimate(e);
   }
 
   void updateImageSubscription() {
@@ -228,30 +226,22 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     if (rebuild_) {
       rebuild_ = false;
       try {
-        tracker_->setParams(params_);
+        cycle_->setParams(params_);
         ++rebuilds_;
       } catch (const std::invalid_argument& e) {
         NODELET_ERROR("pole tracker: new parameters refused (%s); keeping the old ones", e.what());
       }
     }
-    // The filter's lines for this frame: the search centres only with ~use_prediction, but
-    // always the check of a pair bootstrapped after a loss (the false-lock guard), which must
-    // hold in flight whatever centres the search. Without ~use_prediction a tracking frame
-    // does not use them, so they are not computed then.
-    std::array<geometry::ImageLine, 2> predicted;
-    const bool want_estimate = use_prediction_ || !tracker_->tracking();
-    const bool have_estimate =
-        want_estimate && predictor_.predict(msg->header.stamp.toSec(), &predicted) ==
-                             vision::PredictionOutcome::kPredicted;
-    const bool have_prediction = use_prediction_ && have_estimate;
     // A failed conversion is handed to the core as an empty image: it counts it as kBadImage.
-    vision::TrackResult r;
+    vision::TrackingCycleResult f;
     if (have_camera_) {
-      r = tracker_->update(cv ? cv->image : cv::Mat(), have_prediction ? &predicted : nullptr,
-                           have_estimate ? &predicted : nullptr);
+      cycle_->setUsePrediction(use_prediction_);
+      f = cycle_->process(msg->header.stamp.toSec(), cv ? cv->image : cv::Mat());
     } else {
       ++frames_without_camera_info_;
     }
+    const vision::TrackResult& r = f.track;
+    const bool have_prediction = f.used_prediction;
     out->status = static_cast<uint8_t>(r.status);
     fillLine(r.lines[0], &out->left);
     fillLine(r.lines[1], &out->right);
@@ -264,20 +254,12 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     last_status_ = r.status;
     last_reason_ = r.reason;
     lines_pub_.publish(out);
-    checkLookAlike(msg->header, cv, r);
-    publishDebugImage(msg->header, cv, r, have_prediction ? &predicted : nullptr, dt);
+    publishLookAlike(msg->header, f.look_alike);
+    publishDebugImage(msg->header, cv, r, have_prediction ? &f.predicted : nullptr, dt);
   }
 
-  // Under mutex_. After the lines are out: the monitor is not on the path to the EKF.
-  void checkLookAlike(const std_msgs::Header& header, const cv_bridge::CvImageConstPtr& cv,
-                      const vision::TrackResult& r) {
-    if (!r.valid() || !cv) {
-      look_alike_.untracked();
-      return;
-    }
-    const vision::LookAlikeEdge e =
-        look_alike_.update(cv->image, {{r.lines[0].line, r.lines[1].line}},
-                           {{r.lines[0].sign, r.lines[1].sign}}, camera_.v0);
+  // Under mutex_.
+  void publishLookAlike(const std_msgs::Header& header, const vision::LookAlikeEdge& e) {
     if (!e.found) return;
     last_look_alike_ = e;
     last_look_alike_wall_ = ros::WallTime::now();
@@ -314,7 +296,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     out.header = header;
     out.encoding = sensor_msgs::image_encodings::BGR8;
     out.image = vision::drawTrackerOverlay(cv ? cv->image : cv::Mat(), camera_,
-                                           tracker_->params().tracker, r, predicted, text);
+                                           cycle_->tracker().params().tracker, r, predicted, text);
     debug_pub_.publish(out.toImageMsg());
     ++debug_images_;
   }
@@ -331,8 +313,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     std::lock_guard<std::mutex> lock(mutex_);
     span_.begin();
     const double rate = span_.perSecond(frames_since_diag_);
-    const vision::TrackerCounters& c = tracker_->counters();
-    st.add("backend", tracker_->backendName());
+    const vision::TrackerCounters& c = cycle_->tracker().counters();
+    st.add("backend", cycle_->tracker().backendName());
     st.add("frame_rate_hz", rate);
     st.add("mean_processing_ms",
            frames_since_diag_ > 0 ? 1e3 * processing_sum_s_ / frames_since_diag_ : 0.0);
@@ -361,7 +343,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     for (int i = 1; i < vision::kPredictionOutcomeCount; ++i) {
       st.add(std::string("prediction_") +
                  vision::predictionOutcomeName(static_cast<vision::PredictionOutcome>(i)),
-             predictor_.counters()[i]);
+             cycle_->predictor().counters()[i]);
     }
     st.add("reconfigures_applied", rebuilds_);
     st.add("frames_missing", gaps_.framesMissing());
@@ -376,8 +358,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
     st.add("camera_u0", camera_.u0);
     st.add("camera_k1", camera_.distortion.k1);
     st.add("debug_images", debug_images_);
-    st.add("look_alike_frames", look_alike_.counters().frames_found);
-    st.add("look_alike_onsets", look_alike_.counters().onsets);
+    st.add("look_alike_frames", cycle_->lookAlike().counters().frames_found);
+    st.add("look_alike_onsets", cycle_->lookAlike().counters().onsets);
     st.add("nominal_interval_ms", 1e3 * gaps_.nominalInterval());
     if (span_.first() || frames_since_diag_ == 0) {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no images");
@@ -417,11 +399,9 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   uint64_t debug_images_ = 0;
   geometry::PoleParams pole_;
   vision::VisionParams params_;
-  std::unique_ptr<vision::LineTracker> tracker_;
+  std::unique_ptr<vision::PoleTrackingCycle> cycle_;
   bool rebuild_ = false;
   bool use_prediction_ = false;
-  vision::LinePredictor predictor_;
-  vision::LookAlikeEdgeMonitor look_alike_;
   vision::LookAlikeEdge last_look_alike_;
   ros::WallTime last_look_alike_wall_;
   vision::TrackStatus last_status_ = vision::TrackStatus::kLost;

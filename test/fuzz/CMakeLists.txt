@@ -49,7 +49,8 @@ file(GLOB FUZZ_CORE_SRCS CONFIGURE_DEPENDS
   ${POLE_QUAD_ROOT}/src/core/camera/pixel_conversion.cpp
   ${POLE_QUAD_ROOT}/src/core/camera/calibration_file_check.cpp
   ${POLE_QUAD_ROOT}/src/core/evaluation/replay_config.cpp ${POLE_QUAD_ROOT}/src/core/bag/*.cpp
-  ${POLE_QUAD_ROOT}/src/core/params/param_table.cpp ${POLE_QUAD_ROOT}/src/core/params/param_yaml.cpp)
+  ${POLE_QUAD_ROOT}/src/core/params/param_table.cpp ${POLE_QUAD_ROOT}/src/core/params/param_yaml.cpp
+  ${POLE_QUAD_ROOT}/src/core/params/node_settings.cpp)
 add_library(fuzz_core STATIC ${FUZZ_CORE_SRCS})
 target_compile_options(fuzz_core PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(fuzz_core PUBLIC ${POLE_QUAD_ROOT}/include ${EIGEN3_INCLUDE_DIR})

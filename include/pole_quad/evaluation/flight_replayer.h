@@ -20,7 +20,7 @@
 #include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/estimation/imu_sample.h"
 #include "pole_quad/evaluation/replay_config.h"
-#include "pole_quad/vision/line_tracker.h"
+#include "pole_quad/vision/pole_tracking_cycle.h"
 #include "pole_quad/vision/track_result.h"
 
 namespace pole_quad {
@@ -74,7 +74,9 @@ class FlightReplayer {
   // mikrokopter/sonar: raw range along body z [m].
   void sonar(double t, double raw_range_m);
   // camera/image_raw (CV_8UC1; anything else is counted by the tracker as a bad image):
-  // re-tracks, then runs the EKF cycle on the new lines.
+  // re-tracks (vision::PoleTrackingCycle, with the replay's own latest horizontal estimate as
+  // the filter's lines, as estimation/horizontal reaches the onboard tracker), then runs the
+  // EKF cycle on the new lines.
   void image(double t, const cv::Mat& mono8);
   // pole/lines as recorded (no re-tracking): the EKF cycle on them.
   void lines(const estimation::LineMeasurement& z, bool have_lines);
@@ -97,7 +99,8 @@ class FlightReplayer {
   const estimation::AltitudeKf& altitude() const { return altitude_.filter(); }
   const estimation::HorizontalEstimator& horizontalEstimator() const { return horizontal_; }
   const estimation::AltitudeEstimator& altitudeEstimator() const { return altitude_; }
-  const vision::LineTracker& tracker() const { return *tracker_; }
+  const vision::LineTracker& tracker() const { return tracking_->tracker(); }
+  const vision::PoleTrackingCycle& trackingCycle() const { return *tracking_; }
 
  private:
   void horizontalCycle(const estimation::LineMeasurement& z, bool have_lines);
@@ -105,7 +108,7 @@ class FlightReplayer {
   void publishDelayed();
 
   ReplayParams params_;
-  std::unique_ptr<vision::LineTracker> tracker_;
+  std::unique_ptr<vision::PoleTrackingCycle> tracking_;
   estimation::HorizontalEstimator horizontal_;
   estimation::AltitudeEstimator altitude_;
   ReplayCounters counters_;

@@ -19,6 +19,9 @@ struct ReplayParams {
   geometry::CameraIntrinsics camera;  // camera/* of pole_tracker.yaml
   double pole_diameter_m = 0.15;      // [m]
   vision::VisionParams vision;
+  // The tracker nodelet's prediction settings (prediction_max_age_s; ~use_prediction).
+  vision::LinePredictorParams prediction;
+  bool use_prediction = false;
   estimation::HorizontalEkfParams ekf;
   estimation::AltitudeKfParams altitude;
   // The horizontal EKF nodelet's cycle settings (config/horizontal_ekf.yaml): the same table.

@@ -6,10 +6,13 @@ namespace evaluation {
 namespace est = pole_quad::estimation;
 
 FlightReplayer::FlightReplayer(const ReplayParams& params)
-    : params_(params),
-      tracker_(new vision::LineTracker(params.vision, params.camera, params.pole_diameter_m)),
-      horizontal_(params.ekf, params.cycle),
-      altitude_(params.altitude) {}
+    : params_(params), horizontal_(params.ekf, params.cycle), altitude_(params.altitude) {
+  geometry::PoleParams pole;
+  pole.diameter_m = params.pole_diameter_m;
+  tracking_.reset(
+      new vision::PoleTrackingCycle(params.vision, params.prediction, params.camera, pole));
+  tracking_->setUsePrediction(params.use_prediction);
+}
 
 void FlightReplayer::imu(const est::ImuSample& s) {
   ++counters_.imu;
@@ -58,7 +61,7 @@ void FlightReplayer::image(double t, const cv::Mat& mono8) {
   ++counters_.images;
   ReplayLines out;
   out.t = t;
-  out.result = tracker_->update(mono8);
+  out.result = tracking_->process(t, mono8).track;
   if (on_lines) on_lines(out);
   est::LineMeasurement z;
   z.stamp_s = t;
@@ -83,8 +86,19 @@ void FlightReplayer::horizontalCycle(const est::LineMeasurement& z, bool have_li
   counters_.init_failures = n.init_failures;
   counters_.horizontal_published = n.published;
   publishDelayed();
-  if (!r.publish() || !on_horizontal) return;
+  if (!r.publish()) return;
   const est::HorizontalEkf& ekf = horizontal_.filter();
+  // What estimation/horizontal carries to the tracker: the estimate at this frame's stamp.
+  vision::PredictorEstimate e;
+  e.stamp_s = z.stamp_s;
+  e.x_m = ekf.state()[0];
+  e.y_m = ekf.state()[1];
+  e.vx_mps = ekf.state()[2];
+  e.vy_mps = ekf.state()[3];
+  e.roll_rad = ekf.state()[4];
+  e.pitch_rad = ekf.state()[5];
+  tracking_->setEstimate(e);
+  if (!on_horizontal) return;
   ReplayHorizontal h;
   h.t = z.stamp_s;
   h.x = ekf.state();

@@ -2,6 +2,7 @@
 
 #include "pole_quad/estimation/estimation_param_table.h"
 #include "pole_quad/geometry/geometry_param_table.h"
+#include "pole_quad/params/node_settings.h"
 #include "pole_quad/params/param_yaml.h"
 #include "pole_quad/vision/vision_param_table.h"
 
@@ -23,11 +24,18 @@ bool loadReplayConfig(const std::string& dir, ReplayParams* p, std::string* erro
   // The tracker: camera/*, pole_diameter_m and the vision parameters (pole_tracker_nodelet).
   geometry::PoleParams pole;
   pole.diameter_m = p->pole_diameter_m;
+  params::TrackerNodeSettings settings;
+  settings.use_prediction = p->use_prediction;
   if (!params::loadYaml(tracker, tracker_path, geometry::prefixedCameraParamTable(), &p->camera,
                         error) ||
       !params::loadYaml(tracker, tracker_path, geometry::poleParamTable(), &pole, error) ||
-      !params::loadYaml(tracker, tracker_path, vision::visionParamTable(), &p->vision, error))
+      !params::loadYaml(tracker, tracker_path, vision::visionParamTable(), &p->vision, error) ||
+      !params::loadYaml(tracker, tracker_path, vision::linePredictorParamTable(), &p->prediction,
+                        error) ||
+      !params::loadYaml(tracker, tracker_path, params::trackerNodeSettingsTable(), &settings,
+                        error))
     return false;
+  p->use_prediction = settings.use_prediction;
   p->pole_diameter_m = pole.diameter_m;
 
   // The horizontal EKF: its own camera block and diameter, the tracker's where it has none.

@@ -15,7 +15,7 @@
 #include "pole_quad/sim/pole_renderer.h"
 #include "pole_quad/sim/quadrotor_plant.h"
 #include "pole_quad/sim/sensor_models.h"
-#include "pole_quad/vision/line_tracker.h"
+#include "pole_quad/vision/pole_tracking_cycle.h"
 
 namespace pole_quad {
 namespace sim {
@@ -93,7 +93,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
 
   std::unique_ptr<PoleRenderer> renderer;
   std::unique_ptr<LensPostProcess> lens;
-  std::unique_ptr<vision::LineTracker> tracker;
+  std::unique_ptr<vision::PoleTrackingCycle> tracking;
   if (c.vision == VisionMode::kRendered) {
     geometry::CameraIntrinsics tracker_camera = c.camera;
     if (c.camera.distortion.any()) {
@@ -102,7 +102,14 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
     }
     renderer.reset(
         new PoleRenderer(lens ? lens->renderCamera() : c.camera, c.pole, c.render, seed));
-    tracker.reset(new vision::LineTracker(c.vision_params, tracker_camera, c.pole.diameter_m));
+    // The onboard vision cycle (the filter's lines after a loss, as the tracker nodelet gets them
+    // on estimation/horizontal). Its look-alike monitor reads beside the edges, beyond the
+    // columns a band render draws: it runs on whole frames only (it reports, it decides
+    // nothing the loop uses).
+    vision::VisionParams vision = c.vision_params;
+    if (c.render_search_band) vision.look_alike.window_px = 0;
+    tracking.reset(new vision::PoleTrackingCycle(vision, vision::LinePredictorParams(),
+                                                 tracker_camera, c.pole));
   }
   estimation::HorizontalEkfParams ekf_params = c.ekf;
   ekf_params.camera = c.camera;
@@ -238,7 +245,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
           if (f.blank) {
             cols = cv::Range(0, 0);  // nothing drawn; the generator still advances
           } else if (c.render_search_band) {
-            cols = tracker->nextSearchColumns();
+            cols = tracking->tracker().nextSearchColumns();
           }
           const std::mt19937 rng_before = rng;
           renderer->render(f.pose, f.pose, rng, &rf, cols);
@@ -248,7 +255,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
             // A failed search recovers on the whole frame: drawn then, into the same buffer,
             // from the generator's state before the band (the band's pixels come out the same,
             // and rng ends where the band left it).
-            tracker->setBeforeRecovery([&, rng_before]() {
+            tracking->tracker().setBeforeRecovery([&, rng_before]() {
               std::mt19937 again = rng_before;
               RenderedFrame whole;
               whole.image = image;
@@ -257,8 +264,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
             });
           }
         }
-        const vision::TrackResult tr = tracker->update(image);
-        tracker->setBeforeRecovery(nullptr);
+        const vision::TrackResult tr = tracking->process(f.stamp_s, image).track;
+        tracking->tracker().setBeforeRecovery(nullptr);
         status = tr.status;
         if (tr.valid()) {
           for (int i = 0; i < 2; ++i) {
@@ -298,6 +305,17 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         h.velocity_mps = ekf.state().segment<2>(2);
         h.updates = ekf.lineCounters().count(estimation::Outcome::kAccepted);
         trigger = servo.onHorizontal(h, t);
+        if (tracking) {
+          vision::PredictorEstimate e;
+          e.stamp_s = ekf.time();
+          e.x_m = ekf.state()[0];
+          e.y_m = ekf.state()[1];
+          e.vx_mps = ekf.state()[2];
+          e.vy_mps = ekf.state()[3];
+          e.roll_rad = ekf.state()[4];
+          e.pitch_rad = ekf.state()[5];
+          tracking->setEstimate(e);
+        }
       }
       servo.onSetpoint(setpointAt(c.setpoints, t));
       const control::CycleResult cycle = servo.cycle(trigger, t);
