@@ -8,7 +8,8 @@
 // IMU sample of its own stamp, which the bridge publishes from one FlightCtrl frame on another
 // topic), a pure function of the stamped inputs that a replay reproduces bit for bit
 // (takeDelayed()); the output predictor, a copy of it taken through the inputs still waiting,
-// serves the controller at every input (filter(), the updates addImu and addSonar return).
+// serves the controller at every input (filter(), the updates addImu and addSonar return). As
+// there, the copy is kept from input to input while it is what the copy would be again.
 #pragma once
 
 #include <cstdint>
@@ -76,6 +77,11 @@ class AltitudeEstimator {
   // The output predictor's view, with the arrivals counted as received.
   const Counters& counters() const { return counters_; }
   std::size_t pending() const { return horizon_.pending().size(); }
+  // true: the output predictor copies the delayed core and re-runs every waiting input at each
+  // input (the reference the carried output is tested against).
+  void setRerunOutputEveryInput(bool rerun) { rerun_output_ = rerun; }
+  // Inputs at which the output predictor copied the delayed core again.
+  std::uint64_t outputCopies() const { return output_copies_; }
 
  private:
   struct Input {
@@ -100,6 +106,7 @@ class AltitudeEstimator {
   void syncCounters();
   void joinIfDue(double next_stamp_s);
   void restartIfClockStepped();
+  void admitted(double stamp_s, int stream, std::uint64_t seq);
 
   AltitudeKfParams params_;
   bool params_pending_ = false;
@@ -117,6 +124,13 @@ class AltitudeEstimator {
   double frontier_s_ = 0.0;
   int frontier_stream_ = 0;
   std::uint64_t frontier_seq_ = 0;
+  // output_ is the delayed core taken through every input up to output_key_ in stamp order,
+  // and the delayed core has fused none after it: the next input steps it with the later ones
+  // only (as HorizontalEstimator's output_carried_).
+  bool output_carried_ = false;
+  Horizon::Key output_key_;
+  bool rerun_output_ = false;
+  std::uint64_t output_copies_ = 0;
   Counters counters_;
 };
 

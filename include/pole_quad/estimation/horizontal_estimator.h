@@ -9,7 +9,9 @@
 // with the previous sample and fuses its lines. It is a pure function of the stamped inputs, so
 // a replay reproduces it bit for bit (takeDelayed()). The output predictor serves the
 // controller at every frame without that delay: a copy of the delayed core taken through the
-// inputs still waiting, up to the frame (filter(), the FrameResult of addFrame).
+// inputs still waiting, up to the frame (filter(), the FrameResult of addFrame). That copy is
+// kept from frame to frame and stepped with the new inputs only, as long as it is what the
+// copy would be again: see addFrame.
 #pragma once
 
 #include <cstdint>
@@ -124,6 +126,12 @@ class HorizontalEstimator {
   const Counters& counters() const { return counters_; }
   // Inputs waiting for the delayed core.
   std::size_t pending() const { return horizon_.pending().size(); }
+  // true: the output predictor copies the delayed core and re-runs every waiting input at each
+  // frame, never carrying its state forward (the reference the carried output is tested
+  // against; the same outputs to the last bit, ~2.5x the EKF cycles).
+  void setRerunOutputEveryFrame(bool rerun) { rerun_output_ = rerun; }
+  // Frames at which the output predictor copied the delayed core again (the rest carried it on).
+  std::uint64_t outputCopies() const { return output_copies_; }
 
  private:
   struct Input {
@@ -154,6 +162,7 @@ class HorizontalEstimator {
   void syncCounters();
   void joinIfDue(double next_stamp_s);
   void restartIfClockStepped();
+  void admitted(double stamp_s, int stream, std::uint64_t seq);
 
   HorizontalEkfParams ekf_params_;
   HorizontalCycleParams cycle_params_;
@@ -169,6 +178,15 @@ class HorizontalEstimator {
   HorizontalEkf::Covariance join_P_ = HorizontalEkf::Covariance::Identity();
   bool have_frame_ = false;
   double newest_frame_s_ = 0.0;
+  // output_ is the delayed core taken through every input up to output_key_ in stamp order,
+  // none left out, and the delayed core has fused none after output_key_: the next frame steps
+  // it with the later inputs only. Anything else (an input stamped before output_key_, the
+  // delayed core passing it, a restart, a join, new parameters, a sample left out under
+  // imu_delay_s) clears it: that frame copies the delayed core and re-runs the waiting inputs.
+  bool output_carried_ = false;
+  Horizon::Key output_key_;
+  bool rerun_output_ = false;
+  std::uint64_t output_copies_ = 0;
   Counters counters_;
 };
 

@@ -35,6 +35,19 @@ class StampOrderedHorizon {
     T value;
   };
   enum class Admission { kPending, kTooLate, kNonFinite };
+  // Where an entry stands in stamp order (without its value).
+  struct Key {
+    double stamp_s = 0.0;
+    int stream = 0;
+    std::uint64_t seq = 0;
+  };
+  static Key keyOf(const Entry& e) { return {e.stamp_s, e.stream, e.seq}; }
+  // a comes after b in the order entries leave in.
+  static bool after(const Key& a, const Key& b) {
+    if (a.stamp_s != b.stamp_s) return a.stamp_s > b.stamp_s;
+    if (a.stream != b.stream) return a.stream > b.stream;
+    return a.seq > b.seq;
+  }
 
   // Far beyond any transport delay or camera period, far below a step worth noticing [s].
   static constexpr double kDefaultMaxClockStepS = 1.0;
@@ -67,7 +80,7 @@ class StampOrderedHorizon {
     Entry e{stamp_s, stream, next_seq_++, std::move(value)};
     if (seq != nullptr) *seq = e.seq;
     auto it = pending_.end();
-    while (it != pending_.begin() && after(*(it - 1), e)) --it;
+    while (it != pending_.begin() && after(keyOf(*(it - 1)), keyOf(e))) --it;
     pending_.insert(it, std::move(e));
     if (!have_newest_ || stamp_s > newest_s_) newest_s_ = stamp_s;
     have_newest_ = true;
@@ -102,11 +115,6 @@ class StampOrderedHorizon {
   std::uint64_t droppedAtClockSteps() const { return dropped_at_steps_; }
 
  private:
-  static bool after(const Entry& a, const Entry& b) {
-    if (a.stamp_s != b.stamp_s) return a.stamp_s > b.stamp_s;
-    if (a.stream != b.stream) return a.stream > b.stream;
-    return a.seq > b.seq;
-  }
   // The old time line's entries (stamped beyond the step after t_s) will never be in order
   // with the new one's; entries near t_s are of the new line and stay.
   void restartAt(double t_s) {

@@ -14,6 +14,7 @@ AltitudeEstimator::AltitudeEstimator(const AltitudeKfParams& params)
 void AltitudeEstimator::setParams(const AltitudeKfParams& params) {
   params_ = params;
   params_pending_ = true;
+  output_carried_ = false;
 }
 
 void AltitudeEstimator::applyPendingParams() {
@@ -72,6 +73,8 @@ void AltitudeEstimator::syncCounters() {
 }
 
 bool AltitudeEstimator::deliverDelayed(const Horizon::Entry& e) {
+  // An input the output has not run: the delayed core is no longer behind the output.
+  if (Horizon::after(Horizon::keyOf(e), output_key_)) output_carried_ = false;
   joinIfDue(e.stamp_s);
   if (e.value.echo && latest_imu_.stamp_s < e.stamp_s - kSameTimeS) {
     // No sample at or after it has come in a whole horizon: the IMU stopped.
@@ -92,13 +95,22 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::afterInput(std::uint64_
   });
   // The output predictor. An echo newer than every sample received waits for the sample of its
   // stamp (it would be corrected with an older tilt, predicted over with an older input), and
-  // so does everything after it.
-  output_ = delayed_;
-  if (join_pending_) output_.kf.initialize(join_t_, join_x_, join_P_);
+  // so does everything after it. Usually the copy made at the last input, taken through the
+  // new ones, is the same copy.
+  const bool carry = output_carried_ && !rerun_output_;
+  if (!carry) {
+    ++output_copies_;
+    output_ = delayed_;
+    if (join_pending_) output_.kf.initialize(join_t_, join_x_, join_P_);
+  }
+  bool ran_any = carry;
   std::deque<Update> out;
   bool reported_this = false;
   for (const Horizon::Entry& e : horizon_.pending()) {
     if (e.value.echo && latest_imu_.stamp_s < e.stamp_s - kSameTimeS) break;
+    if (carry && !Horizon::after(Horizon::keyOf(e), output_key_)) continue;  // ran already
+    output_key_ = Horizon::keyOf(e);
+    ran_any = true;
     bool init = false;
     const bool moved = process(&output_, e, &init);
     if (e.seq == seq) this_moved = moved;
@@ -119,9 +131,17 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::afterInput(std::uint64_
     // now, at the output's time.
     out.push_back(snapshot(output_, output_.kf.time(), false));
   }
+  // While a join is pending the output starts from the given estimate, not the delayed core's:
+  // a copy at every input until the join and once after it.
+  output_carried_ = ran_any && !join_pending_;
   counters_.published += out.size();
   syncCounters();
   return out;
+}
+
+// An input entered the horizon: one stamped before what the output ran is not in it.
+void AltitudeEstimator::admitted(double stamp_s, int stream, std::uint64_t seq) {
+  if (Horizon::after(output_key_, {stamp_s, stream, seq})) output_carried_ = false;
 }
 
 // After a push: the horizon counts its restarts, and clock_steps is how many were handled here.
@@ -136,6 +156,7 @@ void AltitudeEstimator::restartIfClockStepped() {
   have_imu_ = false;
   have_frontier_ = false;
   join_pending_ = false;
+  output_carried_ = false;
 }
 
 std::deque<AltitudeEstimator::Update> AltitudeEstimator::addImu(const ImuSample& s) {
@@ -151,6 +172,7 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::addImu(const ImuSample&
   if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   if (a != Horizon::Admission::kPending) return {};
+  admitted(s.stamp_s, kImuStream, seq);
   return afterInput(seq);
 }
 
@@ -168,6 +190,7 @@ std::deque<AltitudeEstimator::Update> AltitudeEstimator::addSonar(double stamp_s
   if (a == Horizon::Admission::kTooLate) ++counters_.too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   if (a != Horizon::Admission::kPending) return {};
+  admitted(stamp_s, kSonarStream, seq);
   return afterInput(seq);
 }
 
@@ -185,6 +208,7 @@ void AltitudeEstimator::startFrom(double t, const AltitudeKf::State& x,
                                   const AltitudeKf::Covariance& P) {
   applyPendingParams();
   join_pending_ = true;
+  output_carried_ = false;
   join_t_ = t;
   join_x_ = x;
   join_P_ = P;

@@ -19,6 +19,7 @@ void HorizontalEstimator::setParams(const HorizontalEkfParams& ekf,
   ekf_params_ = ekf;
   cycle_params_ = cycle;
   params_pending_ = true;
+  output_carried_ = false;  // what the output ran was run with the old parameters
 }
 
 void HorizontalEstimator::applyPendingParams() {
@@ -112,6 +113,8 @@ HorizontalEstimator::FrameResult HorizontalEstimator::processFrame(Core* c,
 }
 
 HorizontalEstimator::FrameResult HorizontalEstimator::deliverDelayed(const Horizon::Entry& e) {
+  // An input the output has not run: the delayed core is no longer behind the output.
+  if (Horizon::after(Horizon::keyOf(e), output_key_)) output_carried_ = false;
   joinIfDue(e.stamp_s);
   if (!e.value.frame) {
     processImu(&delayed_, e.value.imu);
@@ -165,8 +168,10 @@ void HorizontalEstimator::addImu(const ImuSample& s) {
   have_imu_ = true;
   Input in;
   in.imu = ruled;
-  const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in);
+  std::uint64_t seq = 0;
+  const Horizon::Admission a = horizon_.push(s.stamp_s, kImuStream, in, &seq);
   restartIfClockStepped();
+  if (a == Horizon::Admission::kPending) admitted(s.stamp_s, kImuStream, seq);
   if (a == Horizon::Admission::kTooLate) ++counters_.imu_too_late;
   if (a == Horizon::Admission::kNonFinite) ++counters_.non_finite_stamps;
   releaseToDelayed();
@@ -189,6 +194,7 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
     r.outcome = FrameOutcome::kRefused;
     return r;
   }
+  admitted(z.stamp_s, kFrameStream, seq);
   bool found = false;
   horizon_.release([&](const Horizon::Entry& e) {
     if (e.value.frame && e.seq == seq) {
@@ -202,22 +208,32 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
   // The output predictor: a copy of the delayed core through the inputs still waiting, up to
   // the newest frame. With imu_delay_s > 0 it leaves out samples younger than that (so that its
   // choice does not depend on whether they arrived before the frame), unless it has no other.
+  // Usually (every input newer than what it ran) the copy made at the last frame, taken through
+  // the new inputs, is the same copy: the same inputs in the same order from the same state.
   if (!have_frame_ || z.stamp_s > newest_frame_s_) newest_frame_s_ = z.stamp_s;
   have_frame_ = true;
   const double target_s = newest_frame_s_;
   r.late = z.stamp_s < target_s;
-  output_ = delayed_;
-  if (join_pending_) {
-    // Not joined yet (the delayed core has not passed t): the output starts from the estimate.
-    output_.ekf.initialize(join_t_, join_x_, join_P_);
-    output_.last_lines_s = join_t_;
-    output_.have_lines_stamp = true;
-    output_.gap_restart = false;
+  const bool carry = output_carried_ && !rerun_output_;
+  if (!carry) {
+    ++output_copies_;
+    output_ = delayed_;
+    if (join_pending_) {
+      // Not joined yet (the delayed core has not passed t): the output starts from the estimate.
+      output_.ekf.initialize(join_t_, join_x_, join_P_);
+      output_.last_lines_s = join_t_;
+      output_.have_lines_stamp = true;
+      output_.gap_restart = false;
+    }
   }
+  bool ran_any = carry;
   const double newest_imu_allowed_s = target_s - cycle_params_.imu_delay_s;
   const ImuSample* oldest_left_out = nullptr;
   for (const Horizon::Entry& e : horizon_.pending()) {
     if (e.stamp_s > target_s) break;
+    if (carry && !Horizon::after(Horizon::keyOf(e), output_key_)) continue;  // ran already
+    output_key_ = Horizon::keyOf(e);
+    ran_any = true;
     if (!e.value.frame) {
       if (cycle_params_.imu_delay_s > 0.0 && e.stamp_s > newest_imu_allowed_s) {
         if (oldest_left_out == nullptr) oldest_left_out = &e.value.imu;
@@ -239,14 +255,23 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
     }
   }
   if (!found) r.outcome = FrameOutcome::kRefused;
+  // While a join is pending the output starts from the given estimate, not the delayed core's:
+  // a copy at every input until the join and once after it.
+  output_carried_ = ran_any && oldest_left_out == nullptr && !join_pending_;
   syncCounters();
   return r;
+}
+
+// An input entered the horizon: one stamped before what the output ran is not in it.
+void HorizontalEstimator::admitted(double stamp_s, int stream, std::uint64_t seq) {
+  if (Horizon::after(output_key_, {stamp_s, stream, seq})) output_carried_ = false;
 }
 
 void HorizontalEstimator::startFrom(double t, const HorizontalEkf::State& x,
                                     const HorizontalEkf::Covariance& P) {
   applyPendingParams();
   join_pending_ = true;
+  output_carried_ = false;
   join_t_ = t;
   join_x_ = x;
   join_P_ = P;
@@ -277,6 +302,7 @@ void HorizontalEstimator::restartIfClockStepped() {
   }
   have_frame_ = false;
   join_pending_ = false;
+  output_carried_ = false;
 }
 
 const char* frameOutcomeName(HorizontalEstimator::FrameOutcome o) {
