@@ -48,8 +48,9 @@ struct Event {
 // precedes), 100 Hz frames 0.5-9 ms late (neighbours swap), 16 Hz echoes. Into it: frames
 // and samples later than the 40 ms horizon (refused), non-finite stamps, vision lost 1.3 s
 // (longer than reinit_after_lost_s), 0.7 s without any input (longer than max_predict_dt_s),
-// 0.2 s without frames and (with echoes) 0.2 s without IMU samples, so that the delayed core
-// passes the output, new parameters, a join, and from 7.5 s a clock 3 s behind.
+// twice 0.2 s without frames (IMU samples arriving at once, then late, so that the delayed
+// core passes the output and the samples it missed) and, with echoes, 0.2 s without IMU
+// samples, new parameters, a join, and from 7.5 s a clock 3 s behind.
 std::vector<Event> flight(unsigned seed, bool sonar) {
   Lcg g{seed};
   std::vector<Event> ev;
@@ -72,7 +73,7 @@ std::vector<Event> flight(unsigned seed, bool sonar) {
   if (!sonar) {
     for (int k = 3; 0.01 * k < 9.0; ++k) {
       const double t = 0.01 * k;
-      if (inGap(t) || (t > 6.2 && t < 6.4)) continue;
+      if (inGap(t) || (t > 6.2 && t < 6.4) || (t > 6.6 && t < 6.75)) continue;
       double d = 0.0005 + 0.0085 * g.uniform();
       if (k % 131 == 70) d = 0.06;  // too late
       if (k % 53 == 20) d = 0.025;  // late, within the horizon
@@ -153,7 +154,7 @@ void expectSameFrameResult(const HorizontalEstimator::FrameResult& a,
 
 struct HorizontalRun {
   HorizontalEstimator::Counters counters;
-  std::uint64_t frames = 0, copies = 0, carried = 0;
+  std::uint64_t frames = 0, copies = 0, resumes = 0, carried = 0;
 };
 
 // Runs the flight through `carried` (the default output) and `rerun` (re-run at every frame);
@@ -207,8 +208,9 @@ HorizontalRun compareHorizontal(double imu_delay_s, unsigned seed) {
   }
   run.counters = carried.counters();
   run.copies = carried.outputCopies();
+  run.resumes = carried.outputResumes();
   // Frames refused at the door (too late, the one NaN stamp) reach neither output.
-  run.carried = run.frames - run.copies - run.counters.frames_too_late - 1;
+  run.carried = run.frames - run.copies - run.resumes - run.counters.frames_too_late - 1;
   return run;
 }
 
@@ -227,14 +229,16 @@ TEST(HorizontalOutputPredictor, CarriedOnIsBitIdenticalToReRunEveryFrame) {
     EXPECT_GE(c.restarts_after_gap, 1u);
     EXPECT_EQ(c.clock_steps, 1u);
     EXPECT_GE(c.initialisations, 3u);
-    // And it carried the output on at most frames: the comparison covers that path. (The IMU
-    // arrives up to 24 ms late, so about a third of the frames see one stamped before them.)
-    std::printf("seed %u: %llu frames, output copied at %llu, carried on at %llu\n", seed,
-                static_cast<unsigned long long>(run.frames),
-                static_cast<unsigned long long>(run.copies),
-                static_cast<unsigned long long>(run.carried));
+    // And every path was taken: carried on, resumed after an earlier frame (the IMU arrives up
+    // to 24 ms late, so about a third of the frames see one stamped before what the output ran)
+    // and copied again.
+    std::printf(
+        "seed %u: %llu frames, output copied at %llu, resumed at %llu, carried on at %llu\n", seed,
+        static_cast<unsigned long long>(run.frames), static_cast<unsigned long long>(run.copies),
+        static_cast<unsigned long long>(run.resumes), static_cast<unsigned long long>(run.carried));
     EXPECT_GT(run.carried, run.frames / 3) << "seed " << seed;
-    EXPECT_GT(run.copies, run.frames / 10) << "seed " << seed;
+    EXPECT_GT(run.resumes, run.frames / 10) << "seed " << seed;
+    EXPECT_GE(run.copies, 5u) << "seed " << seed;  // the restarts, the join, the parameters
   }
 }
 
@@ -243,11 +247,11 @@ TEST(HorizontalOutputPredictor, CarriedOnIsBitIdenticalWithImuDelay) {
   // copies again whenever one was left out.
   const HorizontalRun run = compareHorizontal(0.02, 3u);
   ASSERT_FALSE(::testing::Test::HasFailure());
-  std::printf("imu_delay_s 0.02: %llu frames, output copied at %llu, carried on at %llu\n",
-              static_cast<unsigned long long>(run.frames),
-              static_cast<unsigned long long>(run.copies),
-              static_cast<unsigned long long>(run.carried));
-  EXPECT_GT(run.carried, 0u);
+  std::printf(
+      "imu_delay_s 0.02: %llu frames, output copied at %llu, resumed at %llu, carried on at %llu\n",
+      static_cast<unsigned long long>(run.frames), static_cast<unsigned long long>(run.copies),
+      static_cast<unsigned long long>(run.resumes), static_cast<unsigned long long>(run.carried));
+  EXPECT_GT(run.resumes, run.frames / 2);
 }
 
 namespace {

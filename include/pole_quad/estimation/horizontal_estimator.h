@@ -130,8 +130,10 @@ class HorizontalEstimator {
   // frame, never carrying its state forward (the reference the carried output is tested
   // against; the same outputs to the last bit, ~2.5x the EKF cycles).
   void setRerunOutputEveryFrame(bool rerun) { rerun_output_ = rerun; }
-  // Frames at which the output predictor copied the delayed core again (the rest carried it on).
+  // Frames at which the output predictor copied the delayed core again, and at which it resumed
+  // from its state after an earlier frame (the rest carried it on).
   std::uint64_t outputCopies() const { return output_copies_; }
+  std::uint64_t outputResumes() const { return output_resumes_; }
 
  private:
   struct Input {
@@ -163,6 +165,7 @@ class HorizontalEstimator {
   void joinIfDue(double next_stamp_s);
   void restartIfClockStepped();
   void admitted(double stamp_s, int stream, std::uint64_t seq);
+  void missed(const Horizon::Key& k);
 
   HorizontalEkfParams ekf_params_;
   HorizontalCycleParams cycle_params_;
@@ -178,15 +181,26 @@ class HorizontalEstimator {
   HorizontalEkf::Covariance join_P_ = HorizontalEkf::Covariance::Identity();
   bool have_frame_ = false;
   double newest_frame_s_ = 0.0;
-  // output_ is the delayed core taken through every input up to output_key_ in stamp order,
-  // none left out, and the delayed core has fused none after output_key_: the next frame steps
-  // it with the later inputs only. Anything else (an input stamped before output_key_, the
-  // delayed core passing it, a restart, a join, new parameters, a sample left out under
-  // imu_delay_s) clears it: that frame copies the delayed core and re-runs the waiting inputs.
+  // output_ is the delayed core taken through every input up to output_key_ in stamp order
+  // but the missed ones, and the delayed core has fused none after output_key_ or missed_: the
+  // next frame steps it with the later inputs only. Missed: an input that arrived stamped before
+  // output_key_ (the IMU samples arrive after a frame or two stamped later), a sample left out
+  // under imu_delay_s; the next frame resumes from the output after the last frame before the
+  // earliest one (output_trail_), or copies the delayed core when there is none. Anything else
+  // (the delayed core passing the output, a restart, a join, new parameters) clears
+  // output_carried_: that frame copies the delayed core and re-runs the waiting inputs.
   bool output_carried_ = false;
   Horizon::Key output_key_;
+  bool have_missed_ = false;
+  Horizon::Key missed_;  // the earliest
+  // The output after each frame it ran that the delayed core has not fused yet, stamp order.
+  struct Checkpoint {
+    Horizon::Key key;
+    Core core;
+  };
+  std::deque<Checkpoint> output_trail_;
   bool rerun_output_ = false;
-  std::uint64_t output_copies_ = 0;
+  std::uint64_t output_copies_ = 0, output_resumes_ = 0;
   Counters counters_;
 };
 

@@ -114,7 +114,13 @@ HorizontalEstimator::FrameResult HorizontalEstimator::processFrame(Core* c,
 
 HorizontalEstimator::FrameResult HorizontalEstimator::deliverDelayed(const Horizon::Entry& e) {
   // An input the output has not run: the delayed core is no longer behind the output.
-  if (Horizon::after(Horizon::keyOf(e), output_key_)) output_carried_ = false;
+  const Horizon::Key k = Horizon::keyOf(e);
+  if (Horizon::after(k, output_key_)) output_carried_ = false;
+  // Nor behind the output's states up to k: the inputs after them that it fuses are no longer
+  // waiting to be run again (once it fuses a missed input, no state before that one is left).
+  while (!output_trail_.empty() && !Horizon::after(output_trail_.front().key, k)) {
+    output_trail_.pop_front();
+  }
   joinIfDue(e.stamp_s);
   if (!e.value.frame) {
     processImu(&delayed_, e.value.imu);
@@ -208,15 +214,30 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
   // The output predictor: a copy of the delayed core through the inputs still waiting, up to
   // the newest frame. With imu_delay_s > 0 it leaves out samples younger than that (so that its
   // choice does not depend on whether they arrived before the frame), unless it has no other.
-  // Usually (every input newer than what it ran) the copy made at the last frame, taken through
-  // the new inputs, is the same copy: the same inputs in the same order from the same state.
+  // The copy made at the last frame, taken through the new inputs, is the same copy (the same
+  // inputs in the same order from the same state); after an input stamped before what it ran,
+  // so is its state after the last frame before that input, taken through the inputs since.
   if (!have_frame_ || z.stamp_s > newest_frame_s_) newest_frame_s_ = z.stamp_s;
   have_frame_ = true;
   const double target_s = newest_frame_s_;
   r.late = z.stamp_s < target_s;
-  const bool carry = output_carried_ && !rerun_output_;
+  bool carry = output_carried_ && !rerun_output_;
+  if (carry && have_missed_) {
+    // Resume after the last frame before the missed input: the inputs since, in order.
+    while (!output_trail_.empty() && !Horizon::after(missed_, output_trail_.back().key)) {
+      output_trail_.pop_back();
+    }
+    carry = !output_trail_.empty();
+    if (carry) {
+      ++output_resumes_;
+      output_ = output_trail_.back().core;
+      output_key_ = output_trail_.back().key;
+    }
+  }
+  have_missed_ = false;
   if (!carry) {
     ++output_copies_;
+    output_trail_.clear();
     output_ = delayed_;
     if (join_pending_) {
       // Not joined yet (the delayed core has not passed t): the output starts from the estimate.
@@ -237,6 +258,7 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
     if (!e.value.frame) {
       if (cycle_params_.imu_delay_s > 0.0 && e.stamp_s > newest_imu_allowed_s) {
         if (oldest_left_out == nullptr) oldest_left_out = &e.value.imu;
+        missed(output_key_);
         continue;
       }
       processImu(&output_, e.value.imu);
@@ -247,6 +269,8 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
       ++output_.counters.frames_with_recent_imu;
     }
     const FrameResult fr = processFrame(&output_, e.value.z, e.value.have_lines);
+    // (One after a sample left out here is dropped at the next frame, which resumes before it.)
+    output_trail_.push_back({output_key_, output_});
     if (e.seq == seq) {
       const bool late = r.late;
       r = fr;
@@ -257,14 +281,20 @@ HorizontalEstimator::FrameResult HorizontalEstimator::addFrame(const LineMeasure
   if (!found) r.outcome = FrameOutcome::kRefused;
   // While a join is pending the output starts from the given estimate, not the delayed core's:
   // a copy at every input until the join and once after it.
-  output_carried_ = ran_any && oldest_left_out == nullptr && !join_pending_;
+  output_carried_ = ran_any && !join_pending_;
   syncCounters();
   return r;
 }
 
 // An input entered the horizon: one stamped before what the output ran is not in it.
 void HorizontalEstimator::admitted(double stamp_s, int stream, std::uint64_t seq) {
-  if (Horizon::after(output_key_, {stamp_s, stream, seq})) output_carried_ = false;
+  const Horizon::Key k{stamp_s, stream, seq};
+  if (Horizon::after(output_key_, k)) missed(k);
+}
+
+void HorizontalEstimator::missed(const Horizon::Key& k) {
+  if (!have_missed_ || Horizon::after(missed_, k)) missed_ = k;
+  have_missed_ = true;
 }
 
 void HorizontalEstimator::startFrom(double t, const HorizontalEkf::State& x,
