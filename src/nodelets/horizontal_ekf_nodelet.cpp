@@ -34,6 +34,7 @@
 #include "pole_quad/PoleLines.h"
 #include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/geometry/lens_model.h"
+#include "ros_adapters/camera_info_unchanged.h"
 #include "ros_adapters/filter_nodelet_io.h"
 #include "ros_adapters/horizontal_ekf_params_ros.h"
 #include "ros_adapters/nodelet_setup.h"
@@ -108,6 +109,11 @@ class HorizontalEkfNodelet
   }
 
   void cameraInfoCallback(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    {
+      // The camera repeats its calibration with every image: the applied one, nothing to do.
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (nodelets_ros::repeatsCalibration(camera_info_, *m)) return;
+    }
     geometry::CameraIntrinsics c;
     const std::string error = geometry::cameraFromCalibration(
         m->K.data(), m->D, m->distortion_model, static_cast<int>(m->width),
@@ -118,6 +124,7 @@ class HorizontalEkfNodelet
       return;
     }
     const geometry::CameraIntrinsics& p = params_.camera;
+    camera_info_ = m;  // what params_.camera is (from now on)
     if (have_camera_ && p.fx == c.fx && p.fy == c.fy && p.u0 == c.u0 && p.v0 == c.v0) return;
     params_.camera = c;
     estimator_.setParams(params_, cycle_params_);  // applied at the next cycle
@@ -245,6 +252,7 @@ class HorizontalEkfNodelet
   est::HorizontalEstimator estimator_;
   nodelets_ros::ImuInput imu_;
   bool have_altitude_ = false, have_camera_ = false;
+  sensor_msgs::CameraInfo::ConstPtr camera_info_;  // params_.camera's message (null before)
   uint64_t lines_without_camera_info_ = 0;
   double altitude_z_m_ = 0.0, altitude_vz_mps_ = 0.0, altitude_var_ = 1e6;
   uint64_t last_cycles_ = 0, last_imu_ = 0;

@@ -41,6 +41,7 @@
 #include "pole_quad/vision/debug_overlay.h"
 #include "pole_quad/vision/line_predictor.h"
 #include "pole_quad/vision/line_tracker.h"
+#include "ros_adapters/camera_info_unchanged.h"
 #include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_tracker_params_ros.h"
 
@@ -121,6 +122,11 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   }
 
   void cameraInfoCallback(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    {
+      // The camera repeats its calibration with every image: the applied one, nothing to do.
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (nodelets_ros::repeatsCalibration(camera_info_, *m)) return;
+    }
     geometry::CameraIntrinsics c;
     std::string error = geometry::cameraFromCalibration(m->K.data(), m->D, m->distortion_model,
                                                         static_cast<int>(m->width),
@@ -136,8 +142,12 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
                              error.c_str(), have_camera_ ? "the last calibration" : "no lines");
       return;
     }
-    if (have_camera_ && sameCalibration(c, camera_)) return;
+    if (have_camera_ && sameCalibration(c, camera_)) {
+      camera_info_ = m;
+      return;
+    }
     pending_camera_ = c;
+    pending_camera_info_ = m;
     camera_pending_ = true;
   }
 
@@ -161,6 +171,7 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
       return;
     }
     camera_ = pending_camera_;
+    camera_info_ = pending_camera_info_;
     predictor_.setCamera(camera_);
     have_camera_ = true;
     ++camera_infos_applied_;
@@ -371,6 +382,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
   std::mutex mutex_;  // guards everything below against the manager's callback threads
   geometry::CameraIntrinsics camera_;  // the nominal camera until the first camera_info
   geometry::CameraIntrinsics pending_camera_;
+  // The messages camera_ and pending_camera_ were converted from (null before the first).
+  sensor_msgs::CameraInfo::ConstPtr camera_info_, pending_camera_info_;
   bool have_camera_ = false, camera_pending_ = false;
   uint64_t camera_infos_applied_ = 0, camera_info_refused_ = 0, frames_without_camera_info_ = 0;
   double debug_image_rate_hz_ = 10.0, last_debug_stamp_s_ = -1.0;
