@@ -20,6 +20,7 @@
 #include <deque>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "pole_quad/AltitudeKfConfig.h"
 #include "pole_quad/estimation/altitude_estimator.h"
@@ -76,10 +77,16 @@ class AltitudeKfNodelet
     publishDelayed();
   }
 
+  // Built once, not at every update (81/s): each message copies them anyway.
+  static const std::vector<std::string>& stateNames() {
+    static const std::vector<std::string> names = {"z_m", "vz_mps"};
+    return names;
+  }
+
   void publishDelayed() {
     const est::OutcomeCounters& sonar = estimator_.delayedFilter().sonarCounters();
     for (const est::AltitudeEstimator::Update& u : estimator_.takeDelayed()) {
-      delayed_output_.publish(u.stamp_s, {"z_m", "vz_mps"}, u.x, u.P,
+      delayed_output_.publish(u.stamp_s, stateNames(), u.x, u.P,
                               sonar.count(est::Outcome::kAccepted), sonar.rejected());
     }
   }
@@ -101,7 +108,7 @@ class AltitudeKfNodelet
     const est::AltitudeKf::Covariance& P = u.P;
     const ros_conventions::PaperPose pose =
         nodelets_ros::altitudeOdometryPose(x, P, estimator_.latestImu().attitude_rad);
-    output_.publish(stamp, {"z_m", "vz_mps"}, x, P, estimator_.filter().sonarCounters(), pose);
+    output_.publish(stamp, stateNames(), x, P, estimator_.filter().sonarCounters(), pose);
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
