@@ -128,7 +128,7 @@ class HorizontalEstimator {
   std::size_t pending() const { return horizon_.pending().size(); }
   // true: the output predictor copies the delayed core and re-runs every waiting input at each
   // frame, never carrying its state forward (the reference the carried output is tested
-  // against; the same outputs to the last bit, ~2.5x the EKF cycles).
+  // against; the same outputs to the last bit, 1.8x the EKF steps on hover_100hz.bag).
   void setRerunOutputEveryFrame(bool rerun) { rerun_output_ = rerun; }
   // Frames at which the output predictor copied the delayed core again, and at which it resumed
   // from its state after an earlier frame (the rest carried it on).
@@ -182,8 +182,8 @@ class HorizontalEstimator {
   bool have_frame_ = false;
   double newest_frame_s_ = 0.0;
   // output_ is the delayed core taken through every input up to output_key_ in stamp order
-  // but the missed ones, and the delayed core has fused none after output_key_ or missed_: the
-  // next frame steps it with the later inputs only. Missed: an input that arrived stamped before
+  // but the missed ones, and the delayed core has fused none after output_key_: the next frame
+  // steps it with the later inputs only. Missed: an input that arrived stamped before
   // output_key_ (the IMU samples arrive after a frame or two stamped later), a sample left out
   // under imu_delay_s; the next frame resumes from the output after the last frame before the
   // earliest one (output_trail_), or copies the delayed core when there is none. Anything else
