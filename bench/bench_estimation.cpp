@@ -4,6 +4,7 @@
 
 #include "pole_quad/estimation/altitude_kf.h"
 #include "pole_quad/estimation/horizontal_ekf.h"
+#include "pole_quad/estimation/horizontal_estimator.h"
 #include "pole_quad/geometry/pole_projection.h"
 
 using namespace pole_quad;
@@ -70,6 +71,28 @@ void BM_EkfFullCycle(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EkfFullCycle);
+
+// One camera frame of the onboard cycle: HorizontalEstimator::addFrame and the 61 Hz IMU
+// samples that arrived since, 16.5 ms after their stamps as from the FlightCtrl, so that each
+// arrives after one or two frames stamped later (as on hover_100hz.bag). Arg 1: the output
+// predictor re-run from the delayed core at every frame (the old path, kept for the tests).
+void BM_HorizontalEstimatorFrame(benchmark::State& state) {
+  estimation::HorizontalCycleParams cycle;
+  cycle.imu_delay_s = 0.0;
+  estimation::HorizontalEstimator h(estimation::HorizontalEkfParams(), cycle);
+  h.setRerunOutputEveryFrame(state.range(0) == 1);
+  const double imu_period_s = 1.0 / 61, latency_s = 0.0165;
+  int next_imu = 0;
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 0.01;
+    for (; next_imu * imu_period_s + latency_s <= t; ++next_imu)
+      h.addImu(imu(next_imu * imu_period_s));
+    benchmark::DoNotOptimize(h.addFrame(lines(t), true));
+  }
+  state.counters["copies"] = benchmark::Counter(static_cast<double>(h.outputCopies()));
+}
+BENCHMARK(BM_HorizontalEstimatorFrame)->Arg(0)->Arg(1);
 
 void BM_LineModelAndJacobian(benchmark::State& state) {
   geometry::PoleView view;
