@@ -52,6 +52,7 @@ TEST(FaultCommand, ParsesTheStaleSensorDistractorAndTakeoverFaults) {
       {"freeze_imu 0.5", FaultKind::kFreezeImu, "freeze_imu"},
       {"distractor_edge 0.5", FaultKind::kDistractor, "distractor_edge"},
       {"rc_takeover 0.5", FaultKind::kRcTakeover, "rc_takeover"},
+      {"rc_mode_switch 0.5", FaultKind::kRcModeSwitch, "rc_mode_switch"},
       {"drift_blackout 0.5", FaultKind::kDriftBlackout, "drift_blackout"},
   };
   for (const auto& c : cases) {

@@ -32,6 +32,9 @@ enum class FaultKind : std::uint8_t {
   // fc_attitude_bias ROLL_DEG PITCH_DEG: a constant error added to the FlightCtrl's reported
   // roll and pitch from now on, signed, each within +-10 deg (0 0 = off)
   kFcAttitudeBias,
+  // rc_mode_switch S: the pilot flips his mode switch out of OFFBOARD (to POSCTL) and holds it
+  // there S seconds (the MAVLink autopilot; on the MikroKopter the same as rc_takeover)
+  kRcModeSwitch,
 };
 const char* faultKindName(FaultKind k);
 

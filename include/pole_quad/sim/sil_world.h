@@ -55,6 +55,15 @@ struct SilWorldStats {
   std::uint64_t drift_blackouts = 0;     // fault "drift_blackout": blackouts begun
 };
 
+// An autopilot's attitude set-point (sim::SimulatedMavlinkAutopilot in OFFBOARD): roll and
+// pitch relative to the heading (the paper's eq. 1 with yaw 0), a yaw rate, normalised thrust.
+struct AttitudeTargetInput {
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double yaw_rate_radps = 0.0;  // not flown: the plant holds yaw at zero, as the paper assumes
+  double thrust = 0.5;          // normalised collective [0..1]
+};
+
 class SilWorld {
  public:
   SilWorld(const SilWorldParams& params, std::uint32_t seed);
@@ -64,12 +73,20 @@ class SilWorld {
 
   // The FlightCtrl's latest ExternControl frame (applied while external control is active).
   void setExternControl(const mikrokopter::ExternControl& e);
+  // Instead of ExternControl: an autopilot's attitude target, applied while external control is
+  // active and replacing the pilot's sticks (PX4's OFFBOARD ignores them; no stock-firmware
+  // mixing). Once set, the world flies attitude targets until setExternControl is called.
+  void setAttitudeTarget(const AttitudeTargetInput& a);
+  const AttitudeTargetInput& attitudeTarget() const { return attitude_target_; }
   // Advances to t_s (non-decreasing) in steps of at most params.step_s. external_active: the
   // FlightCtrl applies the ExternControl (mixed with the pilot's sticks as the stock firmware
   // does, params.external_adds_to_sticks) while the pilot's RC switch is on; else the pilot's
   // sticks alone.
   void step(double t_s, bool external_active);
 
+  // The newest sonar reading (0 = no echo) and when it was taken (-1: none yet).
+  double sonarRange() const { return sonar_raw_m_; }
+  double sonarTime() const { return sonar_t_; }
   // What the FlightCtrl reports in its D frame now: the IMU model's attitude, rates and
   // specific force (mean acceleration since the previous sample, like the accelerometer's
   // anti-aliasing filter), the last sonar reading (20 Hz, 0 = no echo), battery, throttle.
@@ -149,6 +166,7 @@ class SilWorld {
  private:
   static double clamp01(double f) { return f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f); }
   StickCommand externSticks() const;
+  StickCommand attitudeTargetSticks() const;
 
   SilWorldParams p_;
   QuadrotorPlant plant_;
@@ -162,6 +180,8 @@ class SilWorld {
   double t_ = 0.0;
   bool external_active_ = false;
   mikrokopter::ExternControl extern_;
+  AttitudeTargetInput attitude_target_;
+  bool fly_attitude_target_ = false;  // the external input is attitude_target_, not extern_
   StickCommand applied_;
   Eigen::Vector3d accel_integral_ = Eigen::Vector3d::Zero();  // sum of a dt since the sample
   double accel_time_s_ = 0.0;
@@ -170,6 +190,7 @@ class SilWorld {
   std::normal_distribution<double> n01_{0.0, 1.0};
   double next_sonar_s_ = 0.0;
   double sonar_raw_m_ = 0.0;
+  double sonar_t_ = -1.0;
   double blank_until_s_ = -1e9, occlude_until_s_ = -1e9;
   double drop_fraction_ = 0.0, delay_max_s_ = 0.0;
   int absurd_pending_ = 0;

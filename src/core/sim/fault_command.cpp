@@ -28,6 +28,7 @@ const Entry kEntries[] = {
     {"freeze_imu", FaultKind::kFreezeImu, false, false},
     {"distractor_edge", FaultKind::kDistractor, false, false},
     {"rc_takeover", FaultKind::kRcTakeover, false, false},
+    {"rc_mode_switch", FaultKind::kRcModeSwitch, false, false},
     {"garbage", FaultKind::kGarbage, false, true},
     {"bad_crc", FaultKind::kBadCrc, false, true},
     {"truncated", FaultKind::kTruncated, false, true},

@@ -52,6 +52,7 @@ void SilWorld::reset(const Eigen::Vector3d& position_m, double t_s) {
                         : Eigen::Vector3d::Zero();
   next_sonar_s_ = t_s;
   sonar_raw_m_ = 0.0;
+  sonar_t_ = -1.0;
 }
 
 void SilWorld::driftBlackout(double speed_mps, double blackout_s) {
@@ -68,7 +69,29 @@ void SilWorld::rcTakeover(double duration_s) {
   ++stats_.rc_takeovers;
 }
 
-void SilWorld::setExternControl(const mk::ExternControl& e) { extern_ = e; }
+void SilWorld::setExternControl(const mk::ExternControl& e) {
+  extern_ = e;
+  fly_attitude_target_ = false;
+}
+
+void SilWorld::setAttitudeTarget(const AttitudeTargetInput& a) {
+  attitude_target_ = a;
+  fly_attitude_target_ = true;
+}
+
+StickCommand SilWorld::attitudeTargetSticks() const {
+  // Eq. 23 is the closed attitude loop of the FlightCtrl; here it stands for the autopilot's
+  // attitude controller: an angle target becomes the stick input whose steady state is that
+  // angle (stickPerRadian = 1 / DC gain), so the target is reached with eq. 23's dynamics.
+  // The thrust is the plant's normalised throttle as it is: thrust = k V^2 u is linear in u at
+  // a given voltage, as PX4's normalised collective thrust is (no thrust curve), and the
+  // battery's sag is left to the controller's hover-thrust model, as on the MikroKopter path.
+  StickCommand s;
+  s.roll_stick = attitude_target_.roll_rad * plant_.stickPerRadian();
+  s.pitch_stick = attitude_target_.pitch_rad * plant_.stickPerRadian();
+  s.thrust = attitude_target_.thrust;
+  return s;
+}
 
 StickCommand SilWorld::externSticks() const {
   // The FlightCtrl's side of the bridge's scaling: ExternControl units -> angles -> eq. 23's
@@ -101,7 +124,9 @@ void SilWorld::step(double t_s, bool external_active) {
                                    ? pilot_.handsOff(plant_.state())
                                    : pilot_.step(t_, dt, plant_.state(), plant_.stickPerRadian());
     StickCommand cmd = pilot;
-    if (external_active_) {
+    if (external_active_ && fly_attitude_target_) {
+      cmd = attitudeTargetSticks();
+    } else if (external_active_) {
       const StickCommand ext = externSticks();
       cmd = ext;
       if (p_.external_adds_to_sticks) {
@@ -154,6 +179,7 @@ void SilWorld::step(double t_s, bool external_active) {
     ++stats_.steps;
     if (t_ + 1e-9 >= next_sonar_s_) {
       sonar_raw_m_ = sensors_.sonarRaw(plant_.state());
+      sonar_t_ = t_;
       next_sonar_s_ += 1.0 / p_.sonar.rate_hz;
       if (next_sonar_s_ < t_) next_sonar_s_ = t_ + 1.0 / p_.sonar.rate_hz;
     }
