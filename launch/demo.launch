@@ -17,21 +17,26 @@
   <arg name="mission" default="$(find pole_quad)/config/missions/demo.yaml"/>
   <arg name="end_s" default=""/>
   <arg name="record" default="true"/>
+  <!-- mikrokopter | mavlink (sim.launch: the simulated PX4 and the MAVLink bridge) -->
+  <arg name="autopilot" default="mikrokopter"/>
+  <arg name="bridge" value="$(eval 'mavlink_bridge' if autopilot == 'mavlink' else 'mikrokopter_bridge')"/>
 
   <include file="$(find pole_quad)/launch/sim.launch">
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="start_x" value="-2.0"/>
     <arg name="start_height" value="1.0"/>
+    <arg name="autopilot" value="$(arg autopilot)"/>
   </include>
   <include if="$(arg record)" file="$(find pole_quad)/launch/record.launch">
     <arg name="prefix" value="$(arg prefix)"/>
     <arg name="images" value="$(arg images)"/>
-    <arg name="extra" value="mission/phase mikrokopter/mikrokopter_bridge/latency_s"/>
+    <arg name="extra" value="mission/phase mikrokopter/$(arg bridge)/latency_s"/>
   </include>
   <node pkg="pole_quad" type="mission" name="mission" output="screen" required="true">
     <rosparam file="$(arg mission)" command="load"/>
     <param name="result_file" value="$(arg result_file)"/>
+    <param name="bridge_enable_service" value="mikrokopter/$(arg bridge)/enable_external_control"/>
     <param if="$(eval arg('end_s') != '')" name="end_s" value="$(arg end_s)"/>
   </node>
 </launch>

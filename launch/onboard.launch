@@ -24,6 +24,14 @@
      with a wrong value does not respawn-loop: it logs FATAL and loads without advertising
      (the load succeeds, the loader stays). -->
 <launch>
+  <!-- mikrokopter (mikrokopter_bridge.launch) or mavlink (mavlink_bridge.launch, a PX4 over
+       MAVLink 2: the filters then read its REP-103 IMU, imu_frame rep103_flu; its enable
+       service is mikrokopter/mavlink_bridge/enable_external_control) -->
+  <arg name="autopilot" default="mikrokopter"/>
+  <arg name="mavlink_transport" default="udp"/>
+  <arg name="mavlink_udp_port" default="14540"/>
+  <arg name="mavlink_serial_device" default="/dev/ttyACM0"/>
+  <arg name="mavlink_serial_baud" default="921600"/>
   <arg name="manager" default="onboard_manager"/>
   <arg name="bridge_manager" default="mikrokopter_manager"/>
   <arg name="start_bridge" default="true"/>
@@ -59,11 +67,13 @@
         respawn="true" respawn_delay="$(arg respawn_delay)"
         args="load pole_quad/HorizontalEkfNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/horizontal_ekf.yaml" command="load"/>
+    <param if="$(eval autopilot == 'mavlink')" name="imu_frame" value="rep103_flu"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="altitude_kf" output="screen"
         respawn="true" respawn_delay="$(arg respawn_delay)"
         args="load pole_quad/AltitudeKfNodelet $(arg manager)">
     <rosparam file="$(find pole_quad)/config/altitude_kf.yaml" command="load"/>
+    <param if="$(eval autopilot == 'mavlink')" name="imu_frame" value="rep103_flu"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="pole_controller" output="screen"
         respawn="true" respawn_delay="$(arg respawn_delay)"
@@ -73,11 +83,21 @@
     <param name="estimate_input" value="$(arg estimate_input)"/>
   </node>
 
-  <include if="$(arg start_bridge)" file="$(find pole_quad)/launch/mikrokopter_bridge.launch">
+  <include if="$(eval start_bridge and autopilot == 'mikrokopter')"
+           file="$(find pole_quad)/launch/mikrokopter_bridge.launch">
     <arg name="manager" value="$(arg bridge_manager)"/>
     <arg name="start_manager" value="true"/>
     <arg name="device" value="$(arg serial_device)"/>
     <arg name="baud" value="$(arg baud)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
+  </include>
+  <include if="$(eval start_bridge and autopilot == 'mavlink')"
+           file="$(find pole_quad)/launch/mavlink_bridge.launch">
+    <arg name="autopilot" value="px4"/>
+    <arg name="transport" value="$(arg mavlink_transport)"/>
+    <arg name="udp_local_port" value="$(arg mavlink_udp_port)"/>
+    <arg name="serial_device" value="$(arg mavlink_serial_device)"/>
+    <arg name="serial_baud" value="$(arg mavlink_serial_baud)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay)"/>
   </include>
   <!-- camera, IMU, sonar and the paper's z-down frames as static tf (docs/frames.md) -->

@@ -10,8 +10,18 @@
        rosservice call /pole_controller/enable true
        rosservice call /mikrokopter/mikrokopter_bridge/enable_external_control true
      Faults: rostopic pub -1 /sil_simulator/inject_fault std_msgs/String "blank_camera 1"
-     (see src/nodes/sil_simulator.cpp for the list). Headless unless rviz:=true. -->
+     (see src/nodes/sil_simulator.cpp for the list). Headless unless rviz:=true.
+     autopilot:=mavlink: the simulator plays a PX4 (sim::SimulatedMavlinkAutopilot) instead of
+     the FlightCtrl, and onboard.launch starts the MAVLink bridge (mavlink_bridge.launch) with
+     the filters on its REP-103 IMU; the link is UDP on loopback (mavlink_link:=udp, ports
+     mavlink_bridge_port, mavlink_sim_port) or the PTY at link_path (mavlink_link:=pty). Enable
+     with rosservice call /mikrokopter/mavlink_bridge/enable_external_control true. -->
 <launch>
+  <!-- mikrokopter | mavlink -->
+  <arg name="autopilot" default="mikrokopter"/>
+  <arg name="mavlink_link" default="udp"/>
+  <arg name="mavlink_bridge_port" default="14540"/>
+  <arg name="mavlink_sim_port" default="14580"/>
   <arg name="rviz" default="false"/>
   <arg name="record" default="false"/>
   <arg name="link_path" default="/tmp/pole_quad_sil_tty"/>
@@ -50,14 +60,25 @@
     <param name="extern_timeout_s" value="$(arg fc_timeout_s)"/>
     <param name="extern_timeout_any_frame" value="$(arg fc_timeout_any_frame)"/>
     <param name="pole_diameter_m" value="$(arg true_pole_diameter)"/>
+    <param name="autopilot" value="$(arg autopilot)"/>
+    <param name="mavlink_link" value="$(arg mavlink_link)"/>
+    <param name="mavlink_udp_port" value="$(arg mavlink_sim_port)"/>
+    <param name="mavlink_bridge_port" value="$(arg mavlink_bridge_port)"/>
   </node>
 
   <include file="$(find pole_quad)/launch/onboard.launch">
     <arg name="serial_device" value="$(arg link_path)"/>
     <arg name="tracker_backend" value="$(arg tracker_backend)"/>
     <arg name="estimate_input" value="$(arg estimate_input)"/>
+    <arg name="autopilot" value="$(arg autopilot)"/>
+    <arg name="mavlink_transport" value="$(eval 'serial' if mavlink_link == 'pty' else 'udp')"/>
+    <arg name="mavlink_udp_port" value="$(arg mavlink_bridge_port)"/>
+    <arg name="mavlink_serial_device" value="$(arg link_path)"/>
   </include>
   <param name="/mikrokopter/mikrokopter_bridge/watchdog_timeout_s"
+         value="$(arg bridge_watchdog_timeout_s)"/>
+  <!-- The MAVLink bridge's set-point staleness, for the same reason as the watchdog above. -->
+  <param if="$(eval autopilot == 'mavlink')" name="/mikrokopter/mavlink_bridge/command_timeout_s"
          value="$(arg bridge_watchdog_timeout_s)"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

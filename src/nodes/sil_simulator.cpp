@@ -1,8 +1,12 @@
 // Software-in-the-loop simulator (launch/sim.launch): one node that IS the vehicle's sensors
 // and flight controller for the unchanged onboard stack. A ROS shell around the core's
-// sim::SilWorld (plant, IMU, sonar, camera, RC pilot, Vicon) and sim::SimulatedFlightCtrl on a
-// pseudo-terminal (sim::SilPtyLink) that the MikroKopter bridge opens as its serial port,
-// stepped at ~tick_s (1 kHz) in real time on the steady clock.
+// sim::SilWorld (plant, IMU, sonar, camera, RC pilot, Vicon) and, with ~autopilot mikrokopter
+// (the default), sim::SimulatedFlightCtrl on a pseudo-terminal (sim::SilPtyLink) that the
+// MikroKopter bridge opens as its serial port; with ~autopilot mavlink,
+// sim::SimulatedMavlinkAutopilot (a PX4) that the MAVLink bridge reaches over UDP on loopback
+// (~mavlink_link udp: ~mavlink_udp_port ours, ~mavlink_bridge_port the bridge's) or on the same
+// kind of pseudo-terminal (~mavlink_link pty, at ~link_path). Stepped at ~tick_s (1 kHz) in real
+// time on the steady clock.
 //
 // Topics (node namespace unless ~):
 //   pub camera/image_raw + camera/camera_info (image_transport; mono8, ~frame_id, stamp = the
@@ -14,7 +18,10 @@
 //     blank_camera S | occlude S | drop_frames FRACTION | delay_frames MAX_S |
 //     corrupt_serial FRACTION | disconnect S | imu_absurd N | garbage N | bad_crc N |
 //     truncated N | hang S | imu_spike N | freeze_camera S | freeze_imu S |
-//     distractor_edge S | rc_takeover S | drift_blackout S (fractions and delays 0 = off)
+//     distractor_edge S | rc_takeover S | rc_mode_switch S | drift_blackout S (fractions and
+//     delays 0 = off). With ~autopilot mavlink: disconnect S drops the link both ways (UDP) or
+//     closes the PTY, rc_mode_switch S (= rc_takeover S) takes OFFBOARD away; the FlightCtrl's
+//     wire faults (corrupt_serial, garbage, bad_crc, truncated, hang) are refused.
 #include <camera_info_manager/camera_info_manager.h>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -24,8 +31,16 @@
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -36,6 +51,7 @@
 #include "pole_quad/sim/sil_pty_link.h"
 #include "pole_quad/sim/sil_world.h"
 #include "pole_quad/sim/simulated_flight_ctrl.h"
+#include "pole_quad/sim/simulated_mavlink_autopilot.h"
 #include "ros_adapters/calibration_url_ros.h"
 #include "ros_adapters/mikrokopter_params_ros.h"
 #include "ros_adapters/ros_conventions.h"
@@ -54,6 +70,51 @@ Eigen::Vector3d readVector(const ros::NodeHandle& pnh, const std::string& name,
   pnh.param(name + "/z", v.z(), v.z());
   return v;
 }
+
+// The MAVLink autopilot's UDP end on loopback: bound to our port, every message one datagram to
+// the bridge's port; non-blocking.
+class UdpLink {
+ public:
+  ~UdpLink() { close(); }
+  bool open(int local_port, int remote_port, std::string* error) {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(local_port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
+        ::fcntl(fd_, F_SETFL, O_NONBLOCK) != 0) {
+      *error = "UDP 127.0.0.1:" + std::to_string(local_port) + ": " + std::strerror(errno);
+      close();
+      return false;
+    }
+    remote_.sin_family = AF_INET;
+    remote_.sin_port = htons(static_cast<uint16_t>(remote_port));
+    remote_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    return true;
+  }
+  void close() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  // One datagram (0: none waiting).
+  std::size_t read(uint8_t* buf, std::size_t capacity) {
+    const ssize_t n = fd_ >= 0 ? ::recv(fd_, buf, capacity, 0) : -1;
+    return n > 0 ? static_cast<std::size_t>(n) : 0;
+  }
+  void send(const std::vector<uint8_t>& m) {
+    // ECONNREFUSED while the bridge is not up yet: nothing to do, the next one tries again.
+    if (fd_ >= 0 && ::sendto(fd_, m.data(), m.size(), 0, reinterpret_cast<sockaddr*>(&remote_),
+                             sizeof(remote_)) < 0) {
+      ++send_errors;
+    }
+  }
+  uint64_t send_errors = 0;
+
+ private:
+  int fd_ = -1;
+  sockaddr_in remote_{};
+};
 
 struct PendingImage {
   double release_s = 0.0;
@@ -176,22 +237,34 @@ class SilSimulator {
     fp.analog = pole_quad::mikrokopter_ros::loadAnalogMap(pnh_);
     wp.command = pole_quad::mikrokopter_ros::loadCommandScaling(pnh_);
 
-    world_ = std::make_unique<sim::SilWorld>(wp, static_cast<std::uint32_t>(seed));
-    fc_ = std::make_unique<sim::SimulatedFlightCtrl>(fp);
-    fc_->setCommandHandler([this](const mk::ExternControl& e, double t) {
-      world_->setExternControl(e);
-      ++commands_;
-      if (e.valid()) last_command_t_ = t;
-    });
-    fc_->setSampleSource([this](double) { return world_->flightCtrlSample(); });
-    std::string link_path;
-    pnh_.param<std::string>("link_path", link_path, "/tmp/pole_quad_mk_sim_tty");
-    pty_ = std::make_unique<sim::SilPtyLink>(link_path);
-    if (!pty_->open()) {
-      ROS_FATAL("sil_simulator: %s", pty_->error().c_str());
+    pnh_.param<std::string>("autopilot", autopilot_, "mikrokopter");
+    if (autopilot_ != "mikrokopter" && autopilot_ != "mavlink") {
+      ROS_FATAL("sil_simulator: ~autopilot '%s' is neither mikrokopter nor mavlink",
+                autopilot_.c_str());
       return false;
     }
-    pnh_.setParam("slave_path", pty_->slavePath());
+    world_ = std::make_unique<sim::SilWorld>(wp, static_cast<std::uint32_t>(seed));
+    std::string link_path;
+    pnh_.param<std::string>("link_path", link_path, "/tmp/pole_quad_mk_sim_tty");
+    if (autopilot_ == "mikrokopter") {
+      fc_ = std::make_unique<sim::SimulatedFlightCtrl>(fp);
+      fc_->setCommandHandler([this](const mk::ExternControl& e, double t) {
+        world_->setExternControl(e);
+        ++commands_;
+        if (e.valid()) last_command_t_ = t;
+      });
+      fc_->setSampleSource([this](double) { return world_->flightCtrlSample(); });
+    } else if (!initMavlink()) {
+      return false;
+    }
+    if (!udp_) {
+      pty_ = std::make_unique<sim::SilPtyLink>(link_path);
+      if (!pty_->open()) {
+        ROS_FATAL("sil_simulator: %s", pty_->error().c_str());
+        return false;
+      }
+      pnh_.setParam("slave_path", pty_->slavePath());
+    }
     // The Vicon world -> pole transform, for tools and tests that check against it (the
     // evaluator is meant to estimate it, not read it).
     const Eigen::Isometry3d vp = world_->vicon().viconFromPole();
@@ -208,11 +281,57 @@ class SilSimulator {
     diag_.setHardwareID("sil_simulator");  // period: ~diagnostic_period (diagnostic_updater's)
     diag_.add("sil_simulator", this, &SilSimulator::diagnose);
 
+    const std::string where = udp_ ? "UDP 127.0.0.1:" + std::to_string(udp_port_) +
+                                         " -> bridge port " + std::to_string(bridge_port_)
+                                   : pty_->slavePath() + " (link " + link_path + ")";
     ROS_INFO(
-        "sil_simulator: FlightCtrl on %s (link %s), camera %dx%d at %.0f Hz, start "
-        "(%.2f, %.2f) m, height %.2f m, seed %d",
-        pty_->slavePath().c_str(), link_path.c_str(), wp.camera.width, wp.camera.height,
-        camera_rate_hz_, sx, sy, sh, seed);
+        "sil_simulator: %s on %s, camera %dx%d at %.0f Hz, start (%.2f, %.2f) m, height %.2f m,"
+        " seed %d",
+        fc_ ? "FlightCtrl" : "MAVLink autopilot (PX4)", where.c_str(), wp.camera.width,
+        wp.camera.height, camera_rate_hz_, sx, sy, sh, seed);
+    return true;
+  }
+
+  // ~autopilot mavlink: the simulated PX4 and its link.
+  bool initMavlink() {
+    sim::SimulatedMavlinkAutopilotParams ap;
+    std::string link = "udp";
+    pnh_.param<std::string>("mavlink_link", link, link);
+    pnh_.param("mavlink_udp_port", udp_port_, udp_port_);
+    pnh_.param("mavlink_bridge_port", bridge_port_, bridge_port_);
+    pnh_.param("mavlink/offboard_loss_timeout_s", ap.offboard_loss_timeout_s,
+               ap.offboard_loss_timeout_s);
+    pnh_.param("mavlink/offboard_stream_min_s", ap.offboard_stream_min_s, ap.offboard_stream_min_s);
+    pnh_.param("mavlink/boot_offset_s", ap.boot_offset_s, ap.boot_offset_s);
+    if (link != "udp" && link != "pty") {
+      ROS_FATAL("sil_simulator: ~mavlink_link '%s' is neither udp nor pty", link.c_str());
+      return false;
+    }
+    if (!(ap.offboard_loss_timeout_s > 0.0) || !(ap.offboard_stream_min_s >= 0.0) ||
+        !(ap.boot_offset_s >= 0.0)) {
+      ROS_FATAL(
+          "sil_simulator: ~mavlink/offboard_loss_timeout_s (%g, want > 0),"
+          " ~mavlink/offboard_stream_min_s (%g) or ~mavlink/boot_offset_s (%g, want >= 0) out of"
+          " range",
+          ap.offboard_loss_timeout_s, ap.offboard_stream_min_s, ap.boot_offset_s);
+      return false;
+    }
+    mav_ = std::make_unique<sim::SimulatedMavlinkAutopilot>(world_.get(), ap);
+    if (link == "pty") return true;
+    if (udp_port_ < 1 || udp_port_ > 65535 || bridge_port_ < 1 || bridge_port_ > 65535 ||
+        udp_port_ == bridge_port_) {
+      ROS_FATAL(
+          "sil_simulator: ~mavlink_udp_port %d and ~mavlink_bridge_port %d: want two"
+          " different ports in [1, 65535]",
+          udp_port_, bridge_port_);
+      return false;
+    }
+    udp_ = std::make_unique<UdpLink>();
+    std::string error;
+    if (!udp_->open(udp_port_, bridge_port_, &error)) {
+      ROS_FATAL("sil_simulator: %s", error.c_str());
+      return false;
+    }
     return true;
   }
 
@@ -241,10 +360,11 @@ class SilSimulator {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         t_ = t;
-        if (!pty_->isOpen() && reopen_at_s_ >= 0.0 && t >= reopen_at_s_) {
+        if (pty_ && !pty_->isOpen() && reopen_at_s_ >= 0.0 && t >= reopen_at_s_) {
           reopen_at_s_ = -1.0;
           if (pty_->open()) {
-            fc_->resetLink();
+            if (fc_) fc_->resetLink();
+            if (mav_) mav_->resetLink();
             pnh_.setParam("slave_path", pty_->slavePath());
             ROS_WARN("sil_simulator: serial link back on %s", pty_->slavePath().c_str());
           } else {
@@ -252,19 +372,25 @@ class SilSimulator {
             reopen_at_s_ = t + 0.5;
           }
         }
-        const std::size_t n = pty_->read(rx.data(), rx.size());
-        if (n > 0) fc_->receive(rx.data(), n, t);
-        // The firmware reads the pilot's external-control switch from the RC receiver.
-        fc_->setRcSwitch(world_->rcSwitchOn());
         const std::uint64_t hand_backs = world_->stats().hand_backs;
-        world_->step(t, fc_->externalActive());
+        if (fc_) {
+          const std::size_t n = pty_->read(rx.data(), rx.size());
+          if (n > 0) fc_->receive(rx.data(), n, t);
+          // The firmware reads the pilot's external-control switch from the RC receiver.
+          fc_->setRcSwitch(world_->rcSwitchOn());
+          world_->step(t, fc_->externalActive());
+        } else {
+          stepMavlink(t, &rx);  // steps the world too
+        }
         if (world_->stats().hand_backs != hand_backs) {
           last_hand_back_t_ = t;
           hand_back_latency_s_ = last_command_t_ >= 0.0 ? t - last_command_t_ : -1.0;
         }
-        tx.clear();
-        fc_->step(t, tx);
-        pty_->write(tx);
+        if (fc_) {
+          tx.clear();
+          fc_->step(t, tx);
+          pty_->write(tx);
+        }
 
         if (t + 1e-9 >= next_frame_s) {
           // A hardware-timed camera: after a stall of this process the frames that fell due
@@ -304,6 +430,42 @@ class SilSimulator {
 
  private:
   ros::Time rosTime(double t_s) const { return ros_start_ + ros::Duration(t_s); }
+
+  // Called with mutex_ held: the MAVLink link's bytes in, the autopilot (and the world) to t,
+  // its messages out. While a disconnect fault holds the UDP link down both directions drop.
+  void stepMavlink(double t, std::vector<uint8_t>* rx) {
+    const bool down = t < link_down_until_s_;
+    if (udp_) {
+      for (;;) {
+        const std::size_t n = udp_->read(rx->data(), rx->size());
+        if (n == 0) break;
+        if (down) {
+          ++datagrams_dropped_;
+        } else {
+          mav_->receive(rx->data(), n, t);
+        }
+      }
+    } else {
+      const std::size_t n = pty_->read(rx->data(), rx->size());
+      if (n > 0) mav_->receive(rx->data(), n, t);
+    }
+    mav_out_.clear();
+    mav_->step(t, &mav_out_);
+    last_command_t_ = mav_->lastSetpointS();
+    if (udp_) {
+      for (const auto& m : mav_out_) {
+        if (down) {
+          ++datagrams_dropped_;
+        } else {
+          udp_->send(m);
+        }
+      }
+    } else {
+      std::string bytes;
+      for (const auto& m : mav_out_) bytes.append(m.begin(), m.end());
+      pty_->write(bytes);
+    }
+  }
 
   // Called with mutex_ held, at the exposure instant t.
   void renderFrame(double t, double* last_release_s) {
@@ -365,7 +527,18 @@ class SilSimulator {
     const double value = p.command.value;
     const int n = static_cast<int>(p.command.count);
     std::lock_guard<std::mutex> lock(mutex_);
-    switch (p.command.kind) {
+    const sim::FaultKind k = p.command.kind;
+    if (!fc_ && (k == sim::FaultKind::kCorruptSerial || k == sim::FaultKind::kGarbage ||
+                 k == sim::FaultKind::kBadCrc || k == sim::FaultKind::kTruncated ||
+                 k == sim::FaultKind::kHang)) {
+      ROS_ERROR(
+          "sil_simulator: fault '%s' refused: the MikroKopter FlightCtrl's, not simulated"
+          " by the MAVLink autopilot",
+          msg->data.c_str());
+      ++faults_refused_;
+      return;
+    }
+    switch (k) {
       case sim::FaultKind::kBlankCamera:
         world_->blankCamera(value);
         break;
@@ -382,8 +555,12 @@ class SilSimulator {
         fc_->setByteCorruption(value);
         break;
       case sim::FaultKind::kDisconnect:
-        pty_->close();
-        reopen_at_s_ = t_ + value;
+        if (udp_) {
+          link_down_until_s_ = t_ + value;
+        } else {
+          pty_->close();
+          reopen_at_s_ = t_ + value;
+        }
         break;
       case sim::FaultKind::kImuAbsurd:
         world_->injectAbsurdImu(n);
@@ -413,6 +590,9 @@ class SilSimulator {
         world_->showDistractor(value);
         break;
       case sim::FaultKind::kRcTakeover:
+      case sim::FaultKind::kRcModeSwitch:
+        // The MikroKopter's external-control switch, or PX4's mode switch out of OFFBOARD
+        // (SimulatedMavlinkAutopilot reads the same RC switch).
         world_->rcTakeover(value);
         break;
       case sim::FaultKind::kDriftBlackout:
@@ -435,21 +615,63 @@ class SilSimulator {
       return span > 0.0 ? static_cast<double>(now - before) / span : 0.0;
     };
     const sim::SilWorldStats& w = world_->stats();
-    const sim::SimulatedFlightCtrlStats& f = fc_->stats();
+    const sim::SimulatedFlightCtrlStats f = fc_ ? fc_->stats() : sim::SimulatedFlightCtrlStats();
+    const bool external = fc_ ? fc_->externalActive() : world_->externalActive();
+    st.add("autopilot", autopilot_);
     st.add("sim_time_s", t_);
     st.add("step_rate_hz", rate(w.steps, diag_steps_));
     st.add("late_ticks", late_ticks_);
     st.add("camera_rate_hz", rate(images_published_, diag_images_));
     st.add("vicon_rate_hz", rate(vicon_published_, diag_vicon_));
-    st.add("debug_frame_rate_hz", rate(f.debug_frames_sent, diag_d_));
-    st.add("commands_received", f.commands_received);
-    st.add("external_control_active", fc_->externalActive());
+    st.add("external_control_active", external);
     st.add("hand_backs_to_pilot", w.hand_backs);
-    // The firmware's own state, for tests that assert what the FlightCtrl did, not only what
-    // the stack believed.
-    st.add("fc_rc_switch", fc_->rcSwitch());
-    st.add("fc_watchdog_age_s", fc_->watchdogAgeS(t_));
-    st.add("fc_extern_timeout_s", fc_->params().extern_timeout_s);
+    if (fc_) {
+      st.add("debug_frame_rate_hz", rate(f.debug_frames_sent, diag_d_));
+      st.add("commands_received", f.commands_received);
+      // The firmware's own state, for tests that assert what the FlightCtrl did, not only what
+      // the stack believed.
+      st.add("fc_rc_switch", fc_->rcSwitch());
+      st.add("fc_watchdog_age_s", fc_->watchdogAgeS(t_));
+      st.add("fc_extern_timeout_s", fc_->params().extern_timeout_s);
+      st.add("serial_link", pty_->isOpen() ? (pty_->peerSeen() ? "open, bridge talking"
+                                                               : "open, "
+                                                                 "silent")
+                                           : "closed (fault disconnect)");
+      st.add("serial_opens", pty_->opens());
+      st.add("fc_rx_rejected_frames", fc_->rxStats().totalRejectedFrames());
+    } else {
+      // The autopilot's own state (PX4's main mode, its failsafes), whatever the bridge believed.
+      const sim::SimulatedMavlinkAutopilotStats& a = mav_->stats();
+      st.add("px4_main_mode", mav_->mainMode());
+      st.add("offboard", mav_->offboard());
+      st.add("imu_rate_hz", rate(a.imu_sent, diag_d_));
+      st.add("setpoints_received", a.setpoints_received);
+      st.add("setpoint_stream_start_t_s", mav_->streamStartS());
+      st.add("offboard_entry_t_s", mav_->lastOffboardEntryS());
+      st.add("mode_requests", a.mode_requests);
+      st.add("offboard_refused", a.offboard_refused);
+      st.add("offboard_entries", a.offboard_entries);
+      st.add("offboard_loss_failsafes", a.offboard_loss_failsafes);
+      st.add("rc_mode_switch_hand_backs", a.rc_mode_switch_hand_backs);
+      st.add("mode_hand_backs", a.mode_hand_backs);
+      st.add("stream_restarts", a.stream_restarts);
+      st.add("interval_requests", a.interval_requests);
+      st.add("timesync_answered", a.timesync_answered);
+      st.add("mavlink_frames_received", a.frames_received);
+      st.add("mavlink_rejected_bad_crc", a.rejected_bad_crc);
+      st.add("mavlink_rejected_unknown_id", a.rejected_unknown_id);
+      st.add("mavlink_rejected_bad_value", a.rejected_bad_value);
+      st.add("mavlink_not_for_us", a.not_for_us);
+      const bool up = udp_ ? t_ >= link_down_until_s_ : pty_->isOpen();
+      st.add("mavlink_link",
+             std::string(udp_ ? "udp " : "pty ") + (up ? "up" : "down (fault disconnect)"));
+      if (udp_) {
+        st.add("datagrams_dropped", datagrams_dropped_);
+        st.add("udp_send_errors", udp_->send_errors);
+      } else {
+        st.add("serial_opens", pty_->opens());
+      }
+    }
     st.add("fc_last_command_t_s", last_command_t_);
     st.add("fc_last_hand_back_t_s", last_hand_back_t_);
     st.add("fc_hand_back_after_last_command_s", hand_back_latency_s_);
@@ -461,12 +683,6 @@ class SilSimulator {
     st.add("drift_onset_t_s", world_->driftOnsetTime());
     st.add("drift_onset_distance_m", world_->driftOnsetDistance());
     st.add("drift_onset_speed_mps", world_->driftOnsetSpeed());
-    st.add("serial_link", pty_->isOpen() ? (pty_->peerSeen() ? "open, bridge talking"
-                                                             : "open, "
-                                                               "silent")
-                                         : "closed (fault disconnect)");
-    st.add("serial_opens", pty_->opens());
-    st.add("fc_rx_rejected_frames", fc_->rxStats().totalRejectedFrames());
     st.add("images_blanked", w.images_blanked);
     st.add("images_occluded", w.images_occluded);
     st.add("frames_dropped", w.frames_dropped);
@@ -490,8 +706,8 @@ class SilSimulator {
     if (world_->poleOccluded()) active += "occlude ";
     if (world_->frameDropFraction() > 0.0) active += "drop_frames ";
     if (world_->frameDelayMaxS() > 0.0) active += "delay_frames ";
-    if (fc_->byteCorruption() > 0.0) active += "corrupt_serial ";
-    if (!pty_->isOpen()) active += "disconnect ";
+    if (fc_ && fc_->byteCorruption() > 0.0) active += "corrupt_serial ";
+    if ((pty_ && !pty_->isOpen()) || (udp_ && t_ < link_down_until_s_)) active += "disconnect ";
     if (world_->absurdImuPending() > 0) active += "imu_absurd ";
     if (world_->imuSpikePending() > 0) active += "imu_spike ";
     if (world_->cameraFrozen()) active += "freeze_camera ";
@@ -508,13 +724,13 @@ class SilSimulator {
       st.summary(diagnostic_msgs::DiagnosticStatus::WARN, "faults active: " + active);
     } else {
       st.summary(diagnostic_msgs::DiagnosticStatus::OK,
-                 fc_->externalActive() ? "flying, external control" : "flying, RC pilot");
+                 external ? "flying, external control" : "flying, RC pilot");
     }
     diag_t_ = t_;
     diag_steps_ = w.steps;
     diag_images_ = images_published_;
     diag_vicon_ = vicon_published_;
-    diag_d_ = f.debug_frames_sent;
+    diag_d_ = fc_ ? f.debug_frames_sent : mav_->stats().imu_sent;
   }
 
   ros::NodeHandle nh_, pnh_;
@@ -527,7 +743,15 @@ class SilSimulator {
   sensor_msgs::CameraInfo info_;
   std::unique_ptr<sim::SilWorld> world_;
   std::unique_ptr<sim::SimulatedFlightCtrl> fc_;
-  std::unique_ptr<sim::SilPtyLink> pty_;
+  std::unique_ptr<sim::SilPtyLink>
+      pty_;  // the FlightCtrl's, or the autopilot's with mavlink_link pty
+  std::unique_ptr<sim::SimulatedMavlinkAutopilot> mav_;
+  std::unique_ptr<UdpLink> udp_;
+  std::vector<sim::SimulatedMavlinkAutopilot::Message> mav_out_;
+  std::string autopilot_ = "mikrokopter";
+  int udp_port_ = 14580, bridge_port_ = 14540;
+  double link_down_until_s_ = -1.0;
+  uint64_t datagrams_dropped_ = 0;
   std::deque<PendingImage> pending_;
   std::mutex mutex_;  // world_, fc_, pty_ and the counters between the loop and callbacks
   std::string frame_id_, vicon_child_, last_fault_;
