@@ -1,5 +1,6 @@
 // sil_mavlink.test: the software-in-the-loop flight with ~autopilot mavlink. The simulator plays
-// a PX4 (sim::SimulatedMavlinkAutopilot) over UDP on loopback, the onboard stack flies it through
+// a PX4 (sim::SimulatedMavlinkAutopilot) over UDP on loopback (sil_mavlink_pty.test: on a
+// pseudo-terminal, the bridge's serial transport), the onboard stack flies it through
 // the real MAVLink bridge with the filters on its REP-103 IMU. Asserted from the autopilot's own
 // counters (sil_simulator's diagnostics), not only from what the bridge believed:
 //  1. engage: the set-points streamed first and OFFBOARD entered no sooner than 1 s after they
@@ -105,7 +106,8 @@ TEST(SilMavlink, EngagesAfterTheStreamServosAndHandsBackOnTheModeSwitchAndTheOff
   EXPECT_EQ(num(h, "hand_backs_to_pilot"), 2);
   // The link back, the bridge's hand-back latched: the pilot keeps it.
   h.sleep(std::max(0.0, t_drop + 4.5 - h.now()));
-  EXPECT_EQ(h.diag("sil_simulator", "mavlink_link"), "udp up");
+  const std::string link = ros::param::param<std::string>("~link", "udp");
+  EXPECT_EQ(h.diag("sil_simulator", "mavlink_link"), link + " up");
   EXPECT_EQ(h.diag("sil_simulator", "offboard"), "False");
   EXPECT_EQ(num(h, "offboard_entries"), 2);
   EXPECT_EQ(num(h, "offboard_loss_failsafes"), 1);
