@@ -79,12 +79,15 @@ fault_campaign: build
 # nodelets (launch/demo.launch: servo in from 2 m to 1.2 m, side-step, climb, hand back),
 # recorded and evaluated against the simulator's exact truth (scripts/run_demo); then the paper's
 # Fig. 6 and the offline closed-loop hover of Fig. 12 (pole_quad_sim, no ROS master).
+# AUTOPILOT=mavlink flies the simulated PX4 through the MAVLink bridge instead of the MikroKopter.
+AUTOPILOT ?= mikrokopter
+DEMO_OUT ?= $(ROOT)/demo_output
 demo: build
-	@mkdir -p $(ROOT)/demo_output
-	bash $(ROOT)/scripts/run_demo $(WS_ABS) $(ROOT)/demo_output
-	$(DEVEL) && $(SIM) --scenario fig6 --seed 1 --runs 50 --out $(ROOT)/demo_output/fig6 > $(ROOT)/demo_output/fig6.log
-	$(DEVEL) && $(SIM) --scenario hover --seed 1 --duration 70 --out $(ROOT)/demo_output/hover > $(ROOT)/demo_output/hover.log
-	@echo "demo outputs: $(ROOT)/demo_output/report.md (the mission: Tables I and II, latency, CPU),"
+	@mkdir -p $(DEMO_OUT)
+	bash $(ROOT)/scripts/run_demo $(WS_ABS) $(DEMO_OUT) $(AUTOPILOT)
+	$(DEVEL) && $(SIM) --scenario fig6 --seed 1 --runs 50 --out $(DEMO_OUT)/fig6 > $(DEMO_OUT)/fig6.log
+	$(DEVEL) && $(SIM) --scenario hover --seed 1 --duration 70 --out $(DEMO_OUT)/hover > $(DEMO_OUT)/hover.log
+	@echo "demo outputs: $(DEMO_OUT)/report.md (the mission: Tables I and II, latency, CPU),"
 	@echo "  evaluation_mission/ and evaluation_hold/ (tables, Fig. 12-style plots), the bag demo_*.bag,"
 	@echo "  fig6/ and hover/ (offline simulator: metrics.json, PNG figures)"
 
