@@ -121,9 +121,12 @@ TEST(SilMavlink, EngagesAfterTheStreamServosAndHandsBackOnTheModeSwitchAndTheOff
   std::printf(
       "sil_mavlink: OFFBOARD %.2f s after the stream began; stand-off held 5 s: RMS x %.4f y "
       "%.4f z %.4f m; mode switch -> re-enabled after %.1f s, OFFBOARD again %.2f s later; "
-      "offboard-loss failsafe %.2f s after the link dropped; distance to the pole %.3f..%.3f m\n",
+      "offboard-loss failsafe %.2f s after the link dropped; distance to the pole %.3f..%.3f m "
+      "(closest: approach %.3f, after the mode switch %.3f, after the link loss %.3f m)\n",
       entry - stream_start, hold.rms_x, hold.rms_y, hold.rms_z, t_reenable - t_switch,
-      t_back - t_reenable, t_failsafe - t_drop, all.min_distance, all.max_distance);
+      t_back - t_reenable, t_failsafe - t_drop, all.min_distance, all.max_distance,
+      h.minDistance(t_enable, t_switch), h.minDistance(t_switch, t_drop),
+      h.minDistance(t_drop, h.now()));
   std::fflush(stdout);
   EXPECT_GT(all.min_distance, kSafetyRadiusM);
   // The 8 cm arrival bound, with the 5 s hold's disturbance: RMS within it.
