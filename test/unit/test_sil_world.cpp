@@ -71,6 +71,32 @@ TEST(SilWorld, ExternControlReachesThePlantThroughTheFlightCtrlScaling) {
   EXPECT_LT(w.truth().velocity_mps.y(), -0.25);  // roll -0.035 rad: a_y = g sin(roll) < 0
 }
 
+TEST(SilWorld, AnAttitudeTargetReplacesTheSticksWhileExternalAndExternControlTakesOverAgain) {
+  SilWorld w(SilWorldParams(), 7);
+  int k = 1;
+  for (; k <= 500; ++k) w.step(k * 0.001, false);
+  sim::AttitudeTargetInput a;
+  a.roll_rad = 0.04;
+  a.pitch_rad = -0.03;
+  a.thrust = 0.9;  // above the pilot's resting throttle (hover + 0.1): no min() in OFFBOARD
+  w.setAttitudeTarget(a);
+  w.step(k++ * 0.001, false);  // not external: the pilot's sticks
+  EXPECT_LT(w.appliedSticks().thrust, 0.7);
+  for (; k <= 600; ++k) w.step(k * 0.001, true);
+  EXPECT_DOUBLE_EQ(w.appliedSticks().thrust, 0.9);
+  EXPECT_DOUBLE_EQ(w.appliedSticks().roll_stick, 0.04 * w.stickPerRadian());
+  EXPECT_DOUBLE_EQ(w.appliedSticks().pitch_stick, -0.03 * w.stickPerRadian());
+  // ExternControl again: the stock firmware's mixing, gas = min(external, stick throttle).
+  mikrokopter::AttitudeThrust c;
+  c.thrust = 0.9;
+  c.valid = true;
+  w.setExternControl(mikrokopter::externControlFromCommand(c, w.params().command, 0));
+  w.step(k++ * 0.001, true);
+  EXPECT_LT(w.appliedSticks().thrust, 0.7);
+  EXPECT_EQ(w.stats().hand_backs, 0u);
+  EXPECT_EQ(w.stats().non_finite_inputs, 0u);
+}
+
 TEST(SilWorld, HandBackGivesThePilotTheVehicleAfterHisReactionTime) {
   SilWorld w(SilWorldParams(), 5);
   mikrokopter::AttitudeThrust c;
