@@ -20,8 +20,8 @@
 //     truncated N | hang S | imu_spike N | freeze_camera S | freeze_imu S |
 //     distractor_edge S | rc_takeover S | rc_mode_switch S | drift_blackout S (fractions and
 //     delays 0 = off). With ~autopilot mavlink: disconnect S drops the link both ways (UDP) or
-//     closes the PTY, rc_mode_switch S (= rc_takeover S) takes OFFBOARD away; the FlightCtrl's
-//     wire faults (corrupt_serial, garbage, bad_crc, truncated, hang) are refused.
+//     closes the PTY, rc_mode_switch S (= rc_takeover S) takes OFFBOARD away, bad_crc N and
+//     garbage N act on the autopilot's frames; corrupt_serial, truncated and hang are refused.
 #include <camera_info_manager/camera_info_manager.h>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -528,8 +528,7 @@ class SilSimulator {
     const int n = static_cast<int>(p.command.count);
     std::lock_guard<std::mutex> lock(mutex_);
     const sim::FaultKind k = p.command.kind;
-    if (!fc_ && (k == sim::FaultKind::kCorruptSerial || k == sim::FaultKind::kGarbage ||
-                 k == sim::FaultKind::kBadCrc || k == sim::FaultKind::kTruncated ||
+    if (!fc_ && (k == sim::FaultKind::kCorruptSerial || k == sim::FaultKind::kTruncated ||
                  k == sim::FaultKind::kHang)) {
       ROS_ERROR(
           "sil_simulator: fault '%s' refused: the MikroKopter FlightCtrl's, not simulated"
@@ -569,10 +568,18 @@ class SilSimulator {
         world_->injectImuSpike(n);
         break;
       case sim::FaultKind::kGarbage:
-        fc_->injectGarbage(static_cast<std::size_t>(p.command.count));
+        if (fc_) {
+          fc_->injectGarbage(static_cast<std::size_t>(p.command.count));
+        } else {
+          mav_->injectGarbage(static_cast<std::size_t>(p.command.count));
+        }
         break;
       case sim::FaultKind::kBadCrc:
-        fc_->injectBadCrc(n);
+        if (fc_) {
+          fc_->injectBadCrc(n);
+        } else {
+          mav_->injectBadCrc(n);
+        }
         break;
       case sim::FaultKind::kTruncated:
         fc_->injectTruncated(n);
@@ -690,8 +697,8 @@ class SilSimulator {
     st.add("absurd_imu_samples", w.absurd_samples);
     st.add("spike_imu_samples", w.spike_samples);
     st.add("corrupted_bytes_sent", f.corrupted_bytes_sent);
-    st.add("garbage_bytes_sent", f.garbage_bytes_sent);
-    st.add("bad_crc_frames_sent", f.bad_crc_frames_sent);
+    st.add("garbage_bytes_sent", fc_ ? f.garbage_bytes_sent : mav_->stats().garbage_bytes_sent);
+    st.add("bad_crc_frames_sent", fc_ ? f.bad_crc_frames_sent : mav_->stats().bad_crc_frames_sent);
     st.add("truncated_frames_sent", f.truncated_frames_sent);
     st.add("faults_injected", faults_injected_);
     st.add("faults_refused", faults_refused_);

@@ -4,7 +4,8 @@
 // the real MAVLink bridge with the filters on its REP-103 IMU. Asserted from the autopilot's own
 // counters (sil_simulator's diagnostics), not only from what the bridge believed:
 //  1. engage: the set-points streamed first and OFFBOARD entered no sooner than 1 s after they
-//     began, never refused; the vehicle servos to the 1.2 m stand-off; no hand-back;
+//     began, never refused; the vehicle servos to the 1.2 m stand-off; three corrupted frames
+//     and 50 noise bytes from the autopilot are exactly what the bridge counts; no hand-back;
 //  2. the pilot flips his mode switch during servoing (rc_mode_switch 1): one hand-back, and it
 //     stays handed back after he lets go, until the operator enables again; then OFFBOARD again;
 //  3. the link dropped for 2 s (disconnect 2): no set-point for COM_OF_LOSS_T (1 s), the
@@ -67,7 +68,16 @@ TEST(SilMavlink, EngagesAfterTheStreamServosAndHandsBackOnTheModeSwitchAndTheOff
   EXPECT_EQ(num(h, "offboard_entries"), 1);
   ASSERT_TRUE(h.waitForArrival(kStandoffM, kHeightM, 0.08, 30.0));
   const double t_arrived = h.now();
+  // Three corrupted frames and 50 bytes of noise from the autopilot while holding: the bridge
+  // counts exactly those three and flies on.
+  const std::string bad_crc_before = h.diag("MAVLink link", "rejected_bad_crc");
+  h.inject("bad_crc 3");
+  h.inject("garbage 50");
   h.sleep(5.0);
+  EXPECT_EQ(bad_crc_before, "0");
+  EXPECT_EQ(h.diag("MAVLink link", "rejected_bad_crc"), "3");
+  EXPECT_EQ(num(h, "bad_crc_frames_sent"), 3);
+  EXPECT_EQ(num(h, "garbage_bytes_sent"), 50);
   const sil_test::SilHarness::Score hold = h.score(t_arrived, h.now());
   EXPECT_EQ(num(h, "hand_backs_to_pilot"), 0);
   EXPECT_EQ(h.mode(), "servoing");

@@ -298,6 +298,22 @@ TEST(SimulatedMavlinkAutopilot, BadFramesAreCountedAndChangeNothing) {
   EXPECT_EQ(r.world.stats().non_finite_inputs, 0u);
 }
 
+TEST(SimulatedMavlinkAutopilot, ItsWireFaultsAreWhatTheBridgesParserCounts) {
+  Rig r;
+  r.run(0.5);
+  const uint64_t frames = r.parser.stats().frames;
+  r.ap.injectBadCrc(3);
+  r.ap.injectGarbage(40);
+  r.run(1.0);
+  EXPECT_EQ(r.ap.stats().bad_crc_frames_sent, 3u);
+  EXPECT_EQ(r.ap.stats().garbage_bytes_sent, 40u);
+  // Exactly the three frames refused for their checksum; the garbage holds no start byte, so
+  // it frames nothing and every other frame still arrives.
+  EXPECT_EQ(r.parser.stats().count(mav::Rejection::kBadCrc), 3u);
+  EXPECT_EQ(r.parser.stats().totalRejected(), 3u);
+  EXPECT_GT(r.parser.stats().frames, frames + 20);
+}
+
 TEST(SimulatedMavlinkAutopilot, TheAttitudeTargetReachesThePlant) {
   Rig r;
   r.run(1.0);  // the pilot settles

@@ -64,6 +64,8 @@ struct SimulatedMavlinkAutopilotStats {
   std::uint64_t timesync_answered = 0;
   std::uint64_t heartbeats_sent = 0, attitude_sent = 0, imu_sent = 0, range_sent = 0;
   std::uint64_t battery_sent = 0, acks_sent = 0;
+  std::uint64_t bad_crc_frames_sent = 0;  // fault: frames sent with a corrupted checksum
+  std::uint64_t garbage_bytes_sent = 0;   // fault: random bytes between the frames
 };
 
 class SimulatedMavlinkAutopilot {
@@ -85,6 +87,11 @@ class SimulatedMavlinkAutopilot {
   void step(double t_s, std::vector<Message>* out);
   // A new wire (the pseudo-terminal reopened): forgets a half-received frame.
   void resetLink();
+  // Faults on what it sends: the next n frames other than HEARTBEAT with a corrupted checksum
+  // (the bridge must count and drop them), and n random bytes (never a MAVLink start byte) as
+  // one message of their own.
+  void injectBadCrc(int n) { bad_crc_pending_ += n > 0 ? n : 0; }
+  void injectGarbage(std::size_t n) { garbage_pending_ += n; }
 
   std::uint32_t mainMode() const { return main_mode_; }
   bool offboard() const { return main_mode_ == px4_mode::kOffboard; }
@@ -118,6 +125,7 @@ class SimulatedMavlinkAutopilot {
   Stream* streamFor(std::uint32_t message_id, double* default_rate_hz);
   static bool due(Stream* s, double t_s);
   void sendSample(bool attitude, bool imu, double t_s, std::vector<Message>* out);
+  void applyWireFaults(std::size_t first, std::vector<Message>* out);
 
   SilWorld* world_;
   SimulatedMavlinkAutopilotParams p_;
@@ -129,6 +137,9 @@ class SimulatedMavlinkAutopilot {
   double range_sent_t_ = -1e9;
   double last_voltage_v_ = 0.0;
   std::vector<Message> replies_;
+  int bad_crc_pending_ = 0;
+  std::size_t garbage_pending_ = 0;
+  std::uint32_t garbage_state_ = 0x2545F491u;  // xorshift32: the fault's bytes, reproducible
   SimulatedMavlinkAutopilotStats stats_;
 };
 

@@ -295,6 +295,7 @@ void SimulatedMavlinkAutopilot::sendSample(bool attitude, bool imu, double t_s,
 
 void SimulatedMavlinkAutopilot::step(double t_s, std::vector<Message>* out) {
   if (!std::isfinite(t_s)) return;
+  const std::size_t first = out->size();
   if (offboard() && !world_->rcSwitchOn()) {
     main_mode_ = px4_mode::kPosctl;
     ++stats_.rc_mode_switch_hand_backs;
@@ -337,6 +338,32 @@ void SimulatedMavlinkAutopilot::step(double t_s, std::vector<Message>* out) {
     out->push_back(e.sysStatus(last_voltage_v_, -1.0, -1));
     ++stats_.battery_sent;
   }
+  applyWireFaults(first, out);
+}
+
+void SimulatedMavlinkAutopilot::applyWireFaults(std::size_t first, std::vector<Message>* out) {
+  for (std::size_t i = first; i < out->size() && bad_crc_pending_ > 0; ++i) {
+    Message& m = (*out)[i];
+    // Not a HEARTBEAT: one lost is a 2 s gap, past the bridge's 1.5 s link timeout, which is
+    // the link-loss test's business, not this one's. MAVLink 2: the message id in bytes 7-9.
+    const bool heartbeat = m.size() > 9 && m[7] == 0 && m[8] == 0 && m[9] == 0;
+    if (m.size() < 12 || heartbeat) continue;
+    m[m.size() - 2] ^= 0x5a;  // the checksum's low byte (MAVLink 2 unsigned: the last two)
+    --bad_crc_pending_;
+    ++stats_.bad_crc_frames_sent;
+  }
+  if (garbage_pending_ == 0) return;
+  Message g;
+  while (g.size() < garbage_pending_) {
+    garbage_state_ ^= garbage_state_ << 13;
+    garbage_state_ ^= garbage_state_ >> 17;
+    garbage_state_ ^= garbage_state_ << 5;
+    const std::uint8_t b = static_cast<std::uint8_t>(garbage_state_);
+    if (b != MAVLINK_STX && b != MAVLINK_STX_MAVLINK1) g.push_back(b);
+  }
+  stats_.garbage_bytes_sent += g.size();
+  garbage_pending_ = 0;
+  out->push_back(std::move(g));
 }
 
 }  // namespace sim
