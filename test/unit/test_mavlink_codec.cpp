@@ -188,6 +188,22 @@ TEST(MavlinkCodec, ACorruptedByteIsCountedAndTheNextFrameStillArrives) {
   EXPECT_EQ(c.got[0].heartbeat.autopilot, ids::kAutopilotPx4);
 }
 
+// The generated parser reports a frame flagged as signed whose CRC is wrong twice (at its CRC and
+// after its signature); it is one rejected frame.
+TEST(MavlinkCodec, ACorruptedFrameFlaggedAsSignedIsCountedOnce) {
+  Encoder ap(1, 1);
+  StreamParser parser;
+  Collector c(&parser);
+  Bytes bad = ap.autopilotHeartbeat(ids::kAutopilotPx4, 0x81, 6u << 16);
+  bad[2] |= MAVLINK_IFLAG_SIGNED;         // incompat_flags: the CRC no longer matches
+  bad.insert(bad.end(), 13, uint8_t{0});  // the signature block the flag announces
+  parser.feed(bad);
+  parser.feed(ap.autopilotHeartbeat(ids::kAutopilotPx4, 0x81, 6u << 16));
+  EXPECT_EQ(parser.stats().count(Rejection::kBadCrc), 1u);
+  EXPECT_EQ(parser.stats().totalRejected(), 1u);
+  EXPECT_EQ(c.got.size(), 1u);
+}
+
 TEST(MavlinkCodec, AnIdOfNoDialectIsCountedAsUnknown) {
   Encoder ap(1, 1);
   StreamParser parser;

@@ -300,7 +300,10 @@ void StreamParser::feed(const uint8_t* data, std::size_t n) {
       if (s.out.magic == MAVLINK_STX_MAVLINK1) ++stats_.mavlink1;
       if (observer_) observer_(s.out.msgid);
       if (acceptSequence(s.out.sysid, s.out.compid, s.out.seq)) dispatch(&s.out);
-    } else if (r == MAVLINK_FRAMING_BAD_CRC || r == MAVLINK_FRAMING_BAD_SIGNATURE) {
+    } else if ((r == MAVLINK_FRAMING_BAD_CRC || r == MAVLINK_FRAMING_BAD_SIGNATURE) &&
+               s.status.parse_state != MAVLINK_PARSE_STATE_SIGNATURE_WAIT_BAD_CRC) {
+      // A frame flagged as signed whose CRC is wrong is reported twice by the generated parser:
+      // at its CRC and again after its 13 signature bytes; it is counted at the second.
       // Without an entry the parser has no CRC_EXTRA to check against: an id of another dialect.
       ++stats_.rejected[static_cast<int>(mavlink_get_msg_entry(s.rx.msgid) == nullptr
                                              ? Rejection::kUnknownId
