@@ -93,26 +93,43 @@ std::string floatBits(float f) {
 
 // One expected-fields line of check-sent: NAME SEQ SYSID COMPID field=value ...
 struct Line {
-  std::ostringstream s;
-  Line(const std::string& name, uint8_t seq, int sysid, int compid) {
-    s << name << ' ' << int(seq) << ' ' << sysid << ' ' << compid;
-  }
-  Line& i(const char* field, long long v) {
-    s << ' ' << field << '=' << v;
+  std::string s;
+  Line(const std::string& name, uint8_t seq, int sysid, int compid)
+      : s(name + ' ' + std::to_string(seq) + ' ' + std::to_string(sysid) + ' ' +
+          std::to_string(compid)) {}
+  Line& raw(const char* field, const std::string& v) {
+    s += std::string(" ") + field + "=" + v;
     return *this;
   }
+  Line& i(const char* field, long long v) { return raw(field, std::to_string(v)); }
   Line& f(const char* field, std::initializer_list<float> v) {
-    s << ' ' << field << "=f:";
-    bool first = true;
-    for (float x : v) {
-      s << (first ? "" : ",") << floatBits(x);
-      first = false;
-    }
-    return *this;
+    std::string bits = "f:";
+    for (float x : v) bits += (bits.size() > 2 ? "," : "") + floatBits(x);
+    return raw(field, bits);
   }
 };
 
 double hexDouble(const std::string& t) { return std::strtod(t.c_str(), nullptr); }
+
+// check-sent on DIR/sent.bin and DIR/sent.txt: no error of any kind, perType frames of each type.
+void expectPymavlinkAgrees(const std::string& dir, const std::vector<std::string>& types,
+                           int per_type) {
+  const PythonRun r = runPymavlinkSide("check-sent " + dir + "/sent.bin " + dir + "/sent.txt", dir);
+  ASSERT_NE(r.exit_code, 3) << r.output;  // pymavlink missing
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  auto counts = summaryCounts(r.output);
+  EXPECT_EQ(counts["frames"], static_cast<long>(types.size()) * per_type) << r.output;
+  for (const char* c : {"crc_errors", "length_errors", "other_errors", "lost", "unknown",
+                        "field_mismatches", "repack_mismatches"}) {
+    ASSERT_EQ(counts.count(c), 1u) << c << "\n" << r.output;
+    EXPECT_EQ(counts[c], 0) << c << "\n" << r.output;
+  }
+  for (const std::string& t : types) {
+    EXPECT_NE(r.output.find("type " + t + " " + std::to_string(per_type) + "\n"), std::string::npos)
+        << t << "\n"
+        << r.output;
+  }
+}
 
 }  // namespace
 
@@ -149,7 +166,7 @@ TEST(MavlinkPymavlink, EveryFrameTheBridgeSendsDecodesInPymavlink) {
                  .i("autopilot", 8)
                  .i("system_status", 4)
                  .i("mavlink_version", 3)
-                 .s.str();
+                 .s;
     } else if (kind == 1) {
       AttitudeTarget t;
       do {
@@ -170,7 +187,7 @@ TEST(MavlinkPymavlink, EveryFrameTheBridgeSendsDecodesInPymavlink) {
                  .f("q", {float(q.w()), float(q.x()), float(q.y()), float(q.z())})
                  .f("body_yaw_rate", {float(t.body_yaw_rate_radps)})
                  .f("thrust", {float(t.thrust)})
-                 .s.str();
+                 .s;
     } else if (kind == 2) {
       const uint8_t ts = u8(), tc = u8();
       const uint32_t mode = u32(), sub = u32();
@@ -183,7 +200,7 @@ TEST(MavlinkPymavlink, EveryFrameTheBridgeSendsDecodesInPymavlink) {
                  .f("param1", {1.0f})
                  .f("param2", {float(mode)})
                  .f("param3", {float(sub)})
-                 .s.str();
+                 .s;
     } else if (kind == 3) {
       const uint8_t ts = u8(), tc = u8();
       const uint32_t id = u32() & 0xffffff;  // MAVLink 2 ids have 24 bits
@@ -199,38 +216,140 @@ TEST(MavlinkPymavlink, EveryFrameTheBridgeSendsDecodesInPymavlink) {
                  .i("command", 511)
                  .f("param1", {float(id)})
                  .f("param2", {interval})
-                 .s.str();
+                 .s;
     } else {
       Timesync t;
       t.tc1 = static_cast<int64_t>(rng());
       t.ts1 = static_cast<int64_t>(rng());
       b = enc.timesync(t);
-      line = Line("TIMESYNC", seq, kSys, kComp).i("tc1", t.tc1).i("ts1", t.ts1).s.str();
+      line = Line("TIMESYNC", seq, kSys, kComp).i("tc1", t.tc1).i("ts1", t.ts1).s;
     }
     frames.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
     expected << line << '\n';
   }
   frames.close();
   expected.close();
+  expectPymavlinkAgrees(dir.path,
+                        {"HEARTBEAT", "SET_ATTITUDE_TARGET", "COMMAND_LONG:do_set_mode",
+                         "COMMAND_LONG:set_message_interval", "TIMESYNC"},
+                        kPerType);
+}
 
-  const PythonRun r =
-      runPymavlinkSide("check-sent " + dir.path + "/sent.bin " + dir.path + "/sent.txt", dir.path);
-  ASSERT_NE(r.exit_code, 3) << r.output;  // pymavlink missing
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  auto counts = summaryCounts(r.output);
-  EXPECT_EQ(counts["frames"], 5 * kPerType) << r.output;
-  for (const char* c : {"crc_errors", "length_errors", "other_errors", "lost", "unknown",
-                        "field_mismatches", "repack_mismatches"}) {
-    ASSERT_EQ(counts.count(c), 1u) << c << "\n" << r.output;
-    EXPECT_EQ(counts[c], 0) << c << "\n" << r.output;
+// The messages the Encoder writes for the simulated autopilot (sim::SimulatedMavlinkAutopilot,
+// the SIL's PX4), so that what the bridge is tested against in the SIL is MAVLink as pymavlink
+// reads it. Arguments random within what the encoder's integer fields hold.
+TEST(MavlinkPymavlink, EveryFrameTheSimulatedAutopilotSendsDecodesInPymavlink) {
+  TempDir dir;
+  ASSERT_FALSE(dir.path.empty());
+  const int kSys = 1, kComp = 1;
+  Encoder enc(kSys, kComp);
+  std::mt19937_64 rng(20261226);
+  auto u32 = [&] { return static_cast<uint32_t>(rng()); };
+  auto u8 = [&] { return static_cast<uint8_t>(rng()); };
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<>(lo, hi)(rng);
+  };
+  auto vec = [&](double r) {
+    return Eigen::Vector3d(uniform(-r, r), uniform(-r, r), uniform(-r, r));
+  };
+  const int kPerType = 2000, kTypes = 9;
+  std::vector<int> kinds;
+  for (int k = 0; k < kTypes; ++k) kinds.insert(kinds.end(), kPerType, k);
+  std::shuffle(kinds.begin(), kinds.end(), rng);
+  auto f = [](double x) { return static_cast<float>(x); };
+  std::ofstream frames(dir.path + "/sent.bin", std::ios::binary);
+  std::ofstream expected(dir.path + "/sent.txt");
+  for (int kind : kinds) {
+    Line l("", enc.nextSequence(), kSys, kComp);
+    Bytes b;
+    const uint32_t ms = u32();
+    if (kind == 0) {
+      const uint8_t ap = u8(), base = u8();
+      const uint32_t custom = u32();
+      b = enc.autopilotHeartbeat(ap, base, custom);
+      l = Line("HEARTBEAT", enc.nextSequence() - 1, kSys, kComp);
+      l.i("type", 2).i("autopilot", ap).i("base_mode", base).i("custom_mode", custom);
+      l.i("system_status", 4).i("mavlink_version", 3);  // MAV_TYPE_QUADROTOR, MAV_STATE_ACTIVE
+    } else if (kind == 1) {
+      const Eigen::Quaterniond q(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+      const Eigen::Vector3d w = vec(10);
+      b = enc.attitudeQuaternion(ms, q, w);
+      l = Line("ATTITUDE_QUATERNION", enc.nextSequence() - 1, kSys, kComp);
+      l.i("time_boot_ms", ms).f("q1", {f(q.w())}).f("q2", {f(q.x())}).f("q3", {f(q.y())});
+      l.f("q4", {f(q.z())}).f("rollspeed", {f(w.x())}).f("pitchspeed", {f(w.y())});
+      l.f("yawspeed", {f(w.z())});
+    } else if (kind == 2) {
+      const Eigen::Vector3d e = vec(3.2), w = vec(10);
+      b = enc.attitude(ms, e.x(), e.y(), e.z(), w);
+      l = Line("ATTITUDE", enc.nextSequence() - 1, kSys, kComp);
+      l.i("time_boot_ms", ms).f("roll", {f(e.x())}).f("pitch", {f(e.y())}).f("yaw", {f(e.z())});
+      l.f("rollspeed", {f(w.x())}).f("pitchspeed", {f(w.y())}).f("yawspeed", {f(w.z())});
+    } else if (kind == 3) {
+      const uint64_t us = rng();
+      const Eigen::Vector3d a = vec(100), w = vec(30);
+      b = enc.highresImu(us, a, w);
+      l = Line("HIGHRES_IMU", enc.nextSequence() - 1, kSys, kComp);
+      l.raw("time_usec", std::to_string(us)).f("xacc", {f(a.x())}).f("yacc", {f(a.y())});
+      l.f("zacc", {f(a.z())}).f("xgyro", {f(w.x())}).f("ygyro", {f(w.y())});
+      l.f("zgyro", {f(w.z())}).i("fields_updated", 0x3f);
+    } else if (kind == 4) {
+      // +-300 m/s^2 and +-30 rad/s stay inside int16 as mg and mrad/s.
+      const Eigen::Vector3d a = vec(300), w = vec(30);
+      b = enc.scaledImu(ms, a, w);
+      const double mg = 1000.0 / 9.80665;
+      l = Line("SCALED_IMU", enc.nextSequence() - 1, kSys, kComp);
+      l.i("time_boot_ms", ms).i("xacc", std::lround(a.x() * mg)).i("yacc", std::lround(a.y() * mg));
+      l.i("zacc", std::lround(a.z() * mg)).i("xgyro", std::lround(w.x() * 1e3));
+      l.i("ygyro", std::lround(w.y() * 1e3)).i("zgyro", std::lround(w.z() * 1e3));
+    } else if (kind == 5) {
+      const double r = uniform(0, 600), lo = uniform(0, 1), hi = uniform(1, 600);
+      const double var = rng() % 4 == 0 ? -1.0 : uniform(0, 0.03);
+      const uint8_t orient = u8(), id = u8();
+      b = enc.distanceSensor(ms, r, lo, hi, orient, var, id);
+      l = Line("DISTANCE_SENSOR", enc.nextSequence() - 1, kSys, kComp);
+      l.i("time_boot_ms", ms).i("current_distance", std::lround(r * 100));
+      l.i("min_distance", std::lround(lo * 100)).i("max_distance", std::lround(hi * 100));
+      l.i("type", 1).i("id", id).i("orientation", orient);  // MAV_DISTANCE_SENSOR_ULTRASOUND
+      l.i("covariance", var < 0 ? 255 : std::min(254L, std::lround(var * 1e4)));
+    } else if (kind == 6) {
+      std::vector<double> cells(rng() % 11);
+      for (double& c : cells) c = uniform(0, 6);
+      const double amps = rng() % 4 == 0 ? -1.0 : uniform(0, 300);
+      const int remaining = static_cast<int>(rng() % 102) - 1;
+      b = enc.batteryStatus(cells, amps, remaining);
+      std::ostringstream mv;
+      for (std::size_t i = 0; i < 10; ++i)
+        mv << (i ? "," : "") << (i < cells.size() ? std::lround(cells[i] * 1000) : 65535);
+      l = Line("BATTERY_STATUS", enc.nextSequence() - 1, kSys, kComp);
+      l.raw("voltages", mv.str());
+      l.i("current_battery", amps < 0 ? -1 : std::lround(amps * 100));
+      l.i("battery_remaining", remaining).i("temperature", 32767);  // INT16_MAX: unknown
+      l.i("current_consumed", -1).i("energy_consumed", -1);
+    } else if (kind == 7) {
+      const double v = uniform(0, 65), amps = rng() % 4 == 0 ? -1.0 : uniform(0, 300);
+      const int remaining = static_cast<int>(rng() % 102) - 1;
+      b = enc.sysStatus(v, amps, remaining);
+      l = Line("SYS_STATUS", enc.nextSequence() - 1, kSys, kComp);
+      l.i("voltage_battery", std::lround(v * 1000));
+      l.i("current_battery", amps < 0 ? -1 : std::lround(amps * 100));
+      l.i("battery_remaining", remaining);
+    } else {
+      const uint16_t cmd = static_cast<uint16_t>(rng());
+      const uint8_t result = u8();
+      b = enc.commandAck(cmd, result);
+      l = Line("COMMAND_ACK", enc.nextSequence() - 1, kSys, kComp);
+      l.i("command", cmd).i("result", result);
+    }
+    frames.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    expected << l.s << '\n';
   }
-  for (const char* t : {"HEARTBEAT", "SET_ATTITUDE_TARGET", "COMMAND_LONG:do_set_mode",
-                        "COMMAND_LONG:set_message_interval", "TIMESYNC"}) {
-    EXPECT_NE(r.output.find(std::string("type ") + t + " " + std::to_string(kPerType) + "\n"),
-              std::string::npos)
-        << t << "\n"
-        << r.output;
-  }
+  frames.close();
+  expected.close();
+  expectPymavlinkAgrees(
+      dir.path,
+      {"HEARTBEAT", "ATTITUDE_QUATERNION", "ATTITUDE", "HIGHRES_IMU", "SCALED_IMU",
+       "DISTANCE_SENSOR", "BATTERY_STATUS", "SYS_STATUS", "COMMAND_ACK"},
+      kPerType);
 }
 
 // Frames of every message the StreamParser reads, encoded by pymavlink with random fields, fed in
