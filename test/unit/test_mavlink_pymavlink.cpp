@@ -1,10 +1,11 @@
-// The MAVLink codec against pymavlink, an implementation that shares no code with the C headers
-// codec.cpp is built on: every frame the bridge's Encoder sends is decoded by pymavlink's parser
-// (no CRC or length error, nothing lost, every field what was meant, byte-identical to pymavlink's
-// own encoding of it), and frames pymavlink encodes with random fields arrive through the
-// StreamParser as the values pymavlink's side expects after the parser's conversions. The
-// pymavlink side is test/tools/mavlink_pymavlink_crosscheck.py, run with /usr/bin/python3
-// (scripts/install_deps installs pymavlink for it); without pymavlink these tests fail.
+// The MAVLink codec against pymavlink, whose Python parser and encoder share no code with the C
+// headers codec.cpp is built on (only the XML definitions): every frame the bridge's Encoder
+// sends is decoded by pymavlink's parser (no CRC or length error, nothing lost, every field what
+// was meant, byte-identical to pymavlink's own encoding of it), and frames pymavlink encodes with
+// random fields arrive through the StreamParser as the values pymavlink's side expects after the
+// parser's conversions. The pymavlink side is test/tools/mavlink_pymavlink_crosscheck.py, run
+// with /usr/bin/python3 (scripts/install_deps installs pymavlink for it); without pymavlink these
+// tests fail.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
