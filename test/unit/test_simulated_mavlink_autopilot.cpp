@@ -283,9 +283,15 @@ TEST(SimulatedMavlinkAutopilot, BadFramesAreCountedAndChangeNothing) {
   other.thrust = 0.5;
   r.send(r.bridge.setAttitudeTarget(100, 7, 1, other));  // for system 7
   r.send(mav::Bytes{0x00, 0x13, 0x37, 0x55});            // noise between frames
+  // Flagged as signed: its CRC no longer matches, and the parser would report it twice (at the
+  // CRC and after the 13 signature bytes): counted once, as the bridge counts it.
+  mav::Bytes signed_bad = r.bridge.setAttitudeTarget(100, 1, 1, a);
+  signed_bad[2] |= 0x01;  // incompat_flags: MAVLINK_IFLAG_SIGNED
+  signed_bad.insert(signed_bad.end(), 13, std::uint8_t{0});
+  r.send(signed_bad);
   r.run(0.2);
   const auto& s = r.ap.stats();
-  EXPECT_EQ(s.rejected_bad_crc, 1u);
+  EXPECT_EQ(s.rejected_bad_crc, 2u);
   EXPECT_EQ(s.rejected_unknown_id, 1u);
   EXPECT_EQ(s.rejected_bad_value, 1u);
   EXPECT_EQ(s.not_for_us, 1u);

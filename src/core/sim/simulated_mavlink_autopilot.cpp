@@ -68,7 +68,10 @@ void SimulatedMavlinkAutopilot::receive(const std::uint8_t* data, std::size_t n,
     if (r == MAVLINK_FRAMING_OK) {
       ++stats_.frames_received;
       dispatch(&s.out, t_s);
-    } else if (r == MAVLINK_FRAMING_BAD_CRC || r == MAVLINK_FRAMING_BAD_SIGNATURE) {
+    } else if ((r == MAVLINK_FRAMING_BAD_CRC || r == MAVLINK_FRAMING_BAD_SIGNATURE) &&
+               s.status.parse_state != MAVLINK_PARSE_STATE_SIGNATURE_WAIT_BAD_CRC) {
+      // Counted once, as the bridge's StreamParser does: a frame flagged as signed whose CRC is
+      // wrong is reported at its CRC and again after its signature bytes.
       // Without an entry the parser has no CRC_EXTRA to check against: an id of another dialect.
       if (mavlink_get_msg_entry(s.rx.msgid) == nullptr) {
         ++stats_.rejected_unknown_id;
