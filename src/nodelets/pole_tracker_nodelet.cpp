@@ -188,14 +188,8 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
 
   void stateCallback(const FilterState::ConstPtr& m) {
     if (m->state.size() < 6) return;
-    vision::PredictorEstimate e;
-    e.stamp_s = m->header.stamp.toSec();
-    e.x_m = m->state[0];
-    e.y_m = m->state[1];
-    e.vx_mps = m->state[2];
-    e.vy_mps = m->state[3];
-    e.roll_rad = m->state[4];
-    e.pitch_rad = m->state[5];
+    const vision::PredictorEstimate e =
+        vision::PredictorEstimate::fromState(m->header.stamp.toSec(), m->state.data());
     std::lock_guard<std::mutex> lock(mutex_);
     cycle_->setEstimate(e);
   }

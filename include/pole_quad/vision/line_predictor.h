@@ -20,6 +20,19 @@ struct PredictorEstimate {
   double stamp_s = 0.0;
   double x_m = 0.0, y_m = 0.0, vx_mps = 0.0, vy_mps = 0.0;
   double roll_rad = 0.0, pitch_rad = 0.0;
+  // From the filter's state vector as estimation/horizontal carries it (x, y, vx, vy, roll,
+  // pitch first): state must hold at least those six.
+  static PredictorEstimate fromState(double stamp_s, const double* state) {
+    PredictorEstimate e;
+    e.stamp_s = stamp_s;
+    e.x_m = state[0];
+    e.y_m = state[1];
+    e.vx_mps = state[2];
+    e.vy_mps = state[3];
+    e.roll_rad = state[4];
+    e.pitch_rad = state[5];
+    return e;
+  }
 };
 
 enum class PredictionOutcome : std::uint8_t {

@@ -89,15 +89,7 @@ void FlightReplayer::horizontalCycle(const est::LineMeasurement& z, bool have_li
   if (!r.publish()) return;
   const est::HorizontalEkf& ekf = horizontal_.filter();
   // What estimation/horizontal carries to the tracker: the estimate at this frame's stamp.
-  vision::PredictorEstimate e;
-  e.stamp_s = z.stamp_s;
-  e.x_m = ekf.state()[0];
-  e.y_m = ekf.state()[1];
-  e.vx_mps = ekf.state()[2];
-  e.vy_mps = ekf.state()[3];
-  e.roll_rad = ekf.state()[4];
-  e.pitch_rad = ekf.state()[5];
-  tracking_->setEstimate(e);
+  tracking_->setEstimate(vision::PredictorEstimate::fromState(z.stamp_s, ekf.state().data()));
   if (!on_horizontal) return;
   ReplayHorizontal h;
   h.t = z.stamp_s;

@@ -305,17 +305,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopConfig& c, std::uint32_t seed) {
         h.velocity_mps = ekf.state().segment<2>(2);
         h.updates = ekf.lineCounters().count(estimation::Outcome::kAccepted);
         trigger = servo.onHorizontal(h, t);
-        if (tracking) {
-          vision::PredictorEstimate e;
-          e.stamp_s = ekf.time();
-          e.x_m = ekf.state()[0];
-          e.y_m = ekf.state()[1];
-          e.vx_mps = ekf.state()[2];
-          e.vy_mps = ekf.state()[3];
-          e.roll_rad = ekf.state()[4];
-          e.pitch_rad = ekf.state()[5];
-          tracking->setEstimate(e);
-        }
+        // What estimation/horizontal carries to the tracker.
+        if (tracking)
+          tracking->setEstimate(
+              vision::PredictorEstimate::fromState(ekf.time(), ekf.state().data()));
       }
       servo.onSetpoint(setpointAt(c.setpoints, t));
       const control::CycleResult cycle = servo.cycle(trigger, t);
