@@ -48,7 +48,9 @@ class KeepOutMonitor {
                           const geometry::CameraIntrinsics& camera = geometry::CameraIntrinsics(),
                           double pole_diameter_m = 0.15);
   void setParams(const KeepOutParams& p) { params_ = p; }
-  // The pole and camera as the EKF has them (its pole_diameter_m and camera/*).
+  // The pole and camera as the EKF has them (its pole_diameter_m and camera/*). The same
+  // intrinsics (K, size, distortion) and diameter again keep the edge history (the controller
+  // re-sends them with every camera_info); any change clears it (reset()).
   void setGeometry(const geometry::CameraIntrinsics& camera, double pole_diameter_m);
   const KeepOutParams& params() const { return params_; }
 
