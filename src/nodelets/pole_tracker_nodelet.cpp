@@ -149,21 +149,13 @@ class PoleTrackerNodelet : public nodelets_ros::CheckedNodelet<nodelets_ros::tra
                              error.c_str(), have_camera_ ? "the last calibration" : "no lines");
       return;
     }
-    if (have_camera_ && sameCalibration(c, camera_)) {
+    if (have_camera_ && c == camera_) {
       camera_info_ = m;
       return;
     }
     pending_camera_ = c;
     pending_camera_info_ = m;
     camera_pending_ = true;
-  }
-
-  static bool sameCalibration(const geometry::CameraIntrinsics& a,
-                              const geometry::CameraIntrinsics& b) {
-    const geometry::LensDistortion &p = a.distortion, &q = b.distortion;
-    return a.fx == b.fx && a.fy == b.fy && a.u0 == b.u0 && a.v0 == b.v0 && a.width == b.width &&
-           a.height == b.height && p.k1 == q.k1 && p.k2 == q.k2 && p.p1 == q.p1 && p.p2 == q.p2 &&
-           p.k3 == q.k3;
   }
 
   // Under mutex_: a calibration received since the last frame is this frame's.

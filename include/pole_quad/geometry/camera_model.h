@@ -13,6 +13,9 @@ namespace geometry {
 struct LensDistortion {
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
   bool any() const { return k1 != 0.0 || k2 != 0.0 || p1 != 0.0 || p2 != 0.0 || k3 != 0.0; }
+  bool operator==(const LensDistortion& o) const {
+    return k1 == o.k1 && k2 == o.k2 && p1 == o.p1 && p2 == o.p2 && k3 == o.k3;
+  }
 };
 
 struct CameraIntrinsics {
@@ -33,6 +36,13 @@ struct CameraIntrinsics {
   bool valid() const;
   // The same camera at another resolution (calibration scales with the image).
   CameraIntrinsics scaled(int new_width, int new_height) const;
+  // Exact, field by field: one camera_info message converts to the same values every time, and
+  // a calibration that differs at all is a new one.
+  bool operator==(const CameraIntrinsics& o) const {
+    return fx == o.fx && fy == o.fy && u0 == o.u0 && v0 == o.v0 && width == o.width &&
+           height == o.height && distortion == o.distortion;
+  }
+  bool operator!=(const CameraIntrinsics& o) const { return !(*this == o); }
 };
 
 // Camera pose in the world: position of the optical centre and WRC.

@@ -11,16 +11,6 @@ namespace control {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Field by field and exact: the same camera_info message converts to the same values each
-// time, and any change, however small, moves the edges' range.
-bool sameGeometry(const geometry::CameraIntrinsics& a, double da,
-                  const geometry::CameraIntrinsics& b, double db) {
-  const geometry::LensDistortion &p = a.distortion, &q = b.distortion;
-  return da == db && a.fx == b.fx && a.fy == b.fy && a.u0 == b.u0 && a.v0 == b.v0 &&
-         a.width == b.width && a.height == b.height && p.k1 == q.k1 && p.k2 == q.k2 &&
-         p.p1 == q.p1 && p.p2 == q.p2 && p.k3 == q.k3;
-}
 }  // namespace
 
 const char* keepOutBreachName(KeepOutBreach b) {
@@ -41,7 +31,7 @@ void KeepOutMonitor::setGeometry(const geometry::CameraIntrinsics& camera, doubl
   // The controller re-sends the calibration with every camera_info (one per image): resetting
   // on each would leave one frame of history, and the closing-speed and disagreement checks
   // could never trip.
-  if (sameGeometry(camera_, diameter_m_, camera, pole_diameter_m)) return;
+  if (camera == camera_ && pole_diameter_m == diameter_m_) return;
   camera_ = camera;
   diameter_m_ = pole_diameter_m;
   reset();

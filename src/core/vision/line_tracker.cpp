@@ -92,13 +92,7 @@ void LineTracker::setParams(const VisionParams& params) {
 const cv::Mat& LineTracker::idealImageForBootstrap(const cv::Mat& image) {
   if (!camera_.distortion.any()) return image;
   if (lens_map_x_.rows != camera_.height || lens_map_x_.cols != camera_.width ||
-      !(lens_map_camera_.distortion.k1 == camera_.distortion.k1 &&
-        lens_map_camera_.distortion.k2 == camera_.distortion.k2 &&
-        lens_map_camera_.distortion.p1 == camera_.distortion.p1 &&
-        lens_map_camera_.distortion.p2 == camera_.distortion.p2 &&
-        lens_map_camera_.distortion.k3 == camera_.distortion.k3 &&
-        lens_map_camera_.fx == camera_.fx && lens_map_camera_.fy == camera_.fy &&
-        lens_map_camera_.u0 == camera_.u0 && lens_map_camera_.v0 == camera_.v0)) {
+      lens_map_camera_ != camera_) {
     // Each ideal pixel samples the delivered image where the lens put it.
     lens_map_x_.create(camera_.height, camera_.width, CV_32FC1);
     lens_map_y_.create(camera_.height, camera_.width, CV_32FC1);
