@@ -19,6 +19,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "pole_quad/estimation/sonar_calibration.h"
 #include "tools/tool_options.h"
@@ -104,6 +105,9 @@ bool readBag(const std::string& path, const std::string& sonar_topic,
     return false;
   } catch (const ros::Exception& e) {  // a message that does not deserialise
     *error = std::string("corrupted message in bag: ") + e.what();
+    return false;
+  } catch (const std::runtime_error& e) {  // rostime: a record's time out of 32-bit range
+    *error = std::string("cannot read bag: ") + e.what();
     return false;
   } catch (const std::bad_alloc&) {  // a corrupted length field asking for gigabytes
     *error = "corrupted bag: a message claims more memory than there is";

@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <stdexcept>
 #include <string>
 
 #include "pole_quad/AttitudeThrustCommand.h"
@@ -114,6 +115,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     bag.open(file.path(), rosbag::bagmode::Read);
   } catch (const rosbag::BagException&) {
     return 0;  // not a bag, or its header/index is unreadable: refused at open
+  } catch (const std::runtime_error&) {
+    // FINDING (upstream, rostime): an index record's time beyond 32-bit seconds throws
+    // std::runtime_error ("Time is out of dual 32-bit range") from Bag::open, not a
+    // BagException (test/fuzz/findings/bag_index_time_out_of_range.bag). Readers must catch it.
+    return 0;
   }
   std::uint64_t messages = 0, known = 0;
   try {
@@ -147,6 +153,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // corrupted chunk, record or index found while reading
   } catch (const ros::Exception&) {
     // ros::serialization::StreamOverrunException: a message shorter than its type says
+  } catch (const std::runtime_error&) {
+    // a time out of 32-bit range in a record read while iterating (see the open above)
   } catch (const std::bad_alloc&) {
     // FINDING (upstream, roscpp_serialization): a vector's element count is resized to before
     // it is checked against the message's bytes, so a corrupted count allocates up to 4 G

@@ -61,13 +61,14 @@ TEST(SonarCalibrateBag, FitsSonarAgainstViconAndNamesWhatIsMissing) {
 }
 
 // Corrupted bags (the fuzzer's reproducers: a header field longer than its record, a chunk
-// position past the end, a message vector claiming 132 GB) are refused with a message naming
-// the problem, never a crash: the structural check runs before rosbag reads the file.
+// position past the end, a message vector claiming 132 GB, an index time beyond 32 bits) are
+// refused with a message naming the problem, never a crash: the structural check runs before rosbag
+// reads the file.
 TEST(SonarCalibrateBag, CorruptedBagsAreRefusedNotCrashedOn) {
   const std::string tool = std::string(POLE_QUAD_TOOL_DIR) + "/sonar_calibrate";
   const std::string dir = std::string(POLE_QUAD_SOURCE_DIR) + "/test/fuzz/findings/";
   for (const char* f : {"bag_header_field_overflow.bag", "bag_chunk_pos_overflow.bag",
-                        "bag_message_vector_length_132GB.bag"}) {
+                        "bag_message_vector_length_132GB.bag", "bag_index_time_out_of_range.bag"}) {
     int status = 0;
     const std::string out = run(tool + " --bag " + dir + f, &status);
     ASSERT_TRUE(WIFEXITED(status)) << f << ": killed by a signal\n" << out;
