@@ -53,6 +53,7 @@
 #include "pole_quad/control/servo_cycle.h"
 #include "pole_quad/geometry/geometry_param_table.h"
 #include "pole_quad/geometry/lens_model.h"
+#include "ros_adapters/camera_info_unchanged.h"
 #include "ros_adapters/controller_estimate_msgs.h"
 #include "ros_adapters/nodelet_setup.h"
 #include "ros_adapters/pole_controller_params_ros.h"
@@ -245,6 +246,11 @@ class PoleControllerNodelet
   }
 
   void cameraInfoCallback(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    {
+      // The camera repeats its calibration with every image: the applied one, nothing to do.
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (nodelets_ros::repeatsCalibration(camera_info_, *m)) return;
+    }
     geometry::CameraIntrinsics c;
     const std::string error = geometry::cameraFromCalibration(
         m->K.data(), m->D, m->distortion_model, static_cast<int>(m->width),
@@ -254,6 +260,7 @@ class PoleControllerNodelet
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
+    camera_info_ = m;
     servo_.setKeepOutGeometry(c, pole_diameter_m_);
   }
 
@@ -499,6 +506,8 @@ class PoleControllerNodelet
   AttitudeThrustCommand last_command_;
   uint64_t last_cycles_ = 0, setpoints_refused_ = 0, reconfigures_refused_ = 0;
   std::string last_enable_refusal_, last_reconfigure_refusal_;
+  // The last camera_info applied to the keep-out monitor (repeats are skipped).
+  sensor_msgs::CameraInfo::ConstPtr camera_info_;
   double pole_diameter_m_ = 0.15;         // the EKF's, for the stand-off check on reconfigure
   PoleControllerConfig config_in_force_;  // the last accepted reconfigure, answered on a refusal
   nodelets_ros::DiagnosticsSpan span_;
